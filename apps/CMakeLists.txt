@@ -1,0 +1,12 @@
+add_executable(fowtccd
+  fowtccd/main.cc
+  fowtccd/cli_common.cc
+  fowtccd/command_trim.cc
+  fowtccd/command_linearize.cc)
+target_link_libraries(fowtccd PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
+
+add_executable(fowtccd_bench bench/fowtccd_bench.cc)
+target_link_libraries(fowtccd_bench PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
+
+add_executable(resample_rotor_table tools/resample_rotor_table.cc)
+target_link_libraries(resample_rotor_table PRIVATE fowtccd_core gflags)

@@ -1,0 +1,13 @@
+// The fowtccd subcommands. Each returns the process exit code and throws
+// InputError on bad input (main prints it as one line and exits 1).
+#ifndef FOWTCCD_APPS_FOWTCCD_COMMANDS_H_
+#define FOWTCCD_APPS_FOWTCCD_COMMANDS_H_
+
+namespace fowtccd::cli {
+
+int RunTrim();
+int RunLinearize();
+
+}  // namespace fowtccd::cli
+
+#endif  // FOWTCCD_APPS_FOWTCCD_COMMANDS_H_

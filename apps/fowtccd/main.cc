@@ -1,0 +1,90 @@
+// fowtccd: control co-design of floating offshore wind turbines.
+//   fowtccd <command> [--flags]     (fowtccd help for the list)
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "apps/fowtccd/cli_common.h"
+#include "apps/fowtccd/commands.h"
+#include "core/util/error.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)();
+  const char* usage;
+};
+
+const Command kCommands[] = {
+    {"trim", fowtccd::cli::RunTrim,
+     "fowtccd trim [--config=F] [--cs=M --cd=M] --out=DIR\n"
+     "  Trims the reduced-order model at the config's linearization winds\n"
+     "  (default 3..25 m/s) for one plant design (default: nominal).\n"
+     "  Writes operating_points.csv and summary.json (rated power and wind,\n"
+     "  platform-pitch period and tower frequency from the eigenvalues of A,\n"
+     "  static stability). A statically unstable design writes summary.json\n"
+     "  only, with statically_stable=false and the reason.\n"},
+    {"linearize", fowtccd::cli::RunLinearize,
+     "fowtccd linearize [--config=F] [--threads=N] --out=DIR\n"
+     "  Trims and linearizes every plant design of the config's grid at\n"
+     "  every linearization wind, in parallel. Writes linear_models.json\n"
+     "  (docs/database-format.md) and summary.json (n_models, n_unstable,\n"
+     "  the unstable designs by name, elapsed_s).\n"},
+};
+
+void PrintOverview() {
+  std::cout << "fowtccd: control co-design of floating offshore wind turbines\n"
+               "usage: fowtccd <command> [--flags]; fowtccd <command> --help\n\n"
+               "commands:\n";
+  for (const Command& c : kCommands) std::cout << "  " << c.name << "\n";
+  std::cout << "\ncommon flags: --config=F (study YAML; default "
+               "data/iea15-volturnus-s.yaml), --out=DIR\n"
+               "docs/cli.md has the full reference.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "help") ||
+      !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    PrintOverview();
+    return argc < 2 ? 2 : 0;
+  }
+  const Command* cmd = nullptr;
+  for (const Command& c : kCommands) {
+    if (std::string(argv[1]) == c.name) cmd = &c;
+  }
+  if (cmd == nullptr) {
+    std::cerr << "fowtccd: unknown command '" << argv[1]
+              << "' (fowtccd help lists them)\n";
+    return 2;
+  }
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h") ||
+        !std::strcmp(argv[i], "-help")) {
+      std::cout << cmd->usage;
+      return 0;
+    }
+  }
+  // Parse the flags after the command name.
+  int sub_argc = argc - 1;
+  char** sub_argv = argv + 1;
+  gflags::SetUsageMessage(cmd->usage);
+  gflags::ParseCommandLineFlags(&sub_argc, &sub_argv, true);
+  if (sub_argc > 1) {
+    std::cerr << "fowtccd " << cmd->name << ": unexpected argument '"
+              << sub_argv[1] << "'\n";
+    return 2;
+  }
+  try {
+    return cmd->run();
+  } catch (const fowtccd::InputError& e) {
+    std::cerr << "fowtccd " << cmd->name << ": " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "fowtccd " << cmd->name << ": internal error: " << e.what()
+              << "\n";
+    return 3;
+  }
+}

@@ -1,0 +1,19 @@
+add_library(fowtccd_core
+  util/error.cc
+  util/staged_output.cc
+  util/paths.cc
+  config/yaml_section.cc
+  config/study_config.cc
+  model/rotor_performance.cc
+  model/platform.cc
+  model/fowt_model.cc
+  model/trim.cc
+  linear/linearize.cc
+  linear/model_database.cc
+)
+target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fowtccd_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(fowtccd_core PUBLIC
+  FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

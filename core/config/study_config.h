@@ -1,0 +1,195 @@
+// The study configuration: everything a fowtccd study needs, read from one
+// YAML file (data/iea15-volturnus-s.yaml is the shipped default).
+//
+// All quantities are SI unless the field name says otherwise (`_deg`,
+// `_per_kw`). Parsing is strict: unknown keys, missing keys, wrong types and
+// out-of-range values are InputErrors naming the file, line and dotted key.
+// Paths inside the file are relative to the file's own folder.
+#ifndef FOWTCCD_CORE_CONFIG_STUDY_CONFIG_H_
+#define FOWTCCD_CORE_CONFIG_STUDY_CONFIG_H_
+
+#include <string>
+#include <vector>
+
+namespace fowtccd {
+
+struct EnvironmentConfig {
+  double gravity_mps2;
+  double air_density_kgpm3;
+  double water_density_kgpm3;
+  double water_depth_m;
+};
+
+struct RotorConfig {
+  std::string performance_table;  // resolved path, ROSCO Cp_Ct_Cq format
+  double tip_radius_m;
+  double hub_height_m;        // above still water level
+  double shaft_tilt_deg;
+  double rotor_inertia_kgm2;  // blades + hub about the shaft
+};
+
+struct DrivetrainConfig {
+  double gearbox_ratio;
+  double generator_efficiency;
+  double generator_inertia_kgm2;  // about the high-speed shaft
+};
+
+// The stationary control schedule used to trim the model.
+struct ScheduleConfig {
+  double rated_power_W;           // electrical
+  double rated_gen_speed_radps;
+  double min_gen_speed_radps;
+  double optimal_tsr;
+  double fine_pitch_rad;
+  double max_pitch_rad;           // trim fails above this
+  double cut_in_wind_mps;
+  double cut_out_wind_mps;
+};
+
+struct RnaConfig {
+  double mass_kg;
+  double cg_height_m;  // above SWL
+  double cg_upwind_m;  // horizontal offset of the CG upwind of the tower axis
+};
+
+struct TowerConfig {
+  double base_height_m;
+  double top_height_m;
+  double mass_kg;
+  double cg_height_m;
+  double damping_ratio;
+  double modal_mass_kg;               // includes the RNA at phi = 1
+  double modal_stiffness_Npm;         // includes gravity softening
+  double coupling_mass_kgm;           // M12 with platform pitch about SWL
+  double coupling_stiffness_Nprad;    // K12 (gravity)
+  double mode_slope_top_1pm;          // phi'(top), for tower-top moments
+  double pitch_inertia_swl_kgm2;      // tower only, rigid, about SWL
+  double modal_first_moment_kg;       // int mu phi dh (tower only)
+  double moment_arm_base_kgm;         // int mu (z - z_base) z dh
+  double modal_moment_arm_base_kgm;   // int mu phi (z - z_base) dh
+  double drag_coefficient;            // AeroDyn TwrCd
+  double drag_area_m2;                // int D dz over the tower
+  double drag_center_height_m;        // area centroid above SWL
+  double drag_center_mode_value;      // phi at the centroid
+};
+
+struct PlatformConfig {
+  double nominal_column_spacing_m;
+  double nominal_column_diameter_m;
+  double central_column_diameter_m;
+  double draft_m;
+  double freeboard_m;
+  double pontoon_width_m;
+  double pontoon_height_m;
+  double pontoon_center_depth_m;   // positive down
+  double pontoon_inner_radius_m;
+  double strut_diameter_m;
+  double strut_height_m;           // above SWL
+  double shell_thickness_m;
+  double steel_density_kgpm3;
+  double junction_volume_m3;
+  double hull_steel_mass_nominal_kg;     // calibrates the shell-area model
+  double fixed_ballast_mass_kg;
+  double fixed_ballast_density_kgpm3;
+  double transition_piece_mass_kg;
+  double platform_mass_nominal_kg;       // incl. ballast; fixes mooring load
+  double pitch_inertia_cg_nominal_kgm2;  // calibrates the inertia model
+  double added_pitch_inertia_nominal_kgm2;  // calibrates strip theory
+  double transverse_added_mass_coefficient;
+  double end_added_mass_coefficient;
+  double quadratic_pitch_drag_Nms2;
+  // Trims with a larger static platform pitch are rejected: the linear
+  // hydrostatics and small-angle kinematics are not valid there.
+  double max_static_pitch_deg;
+};
+
+struct MooringConfig {
+  double pitch_stiffness_nominal_Nmprad;
+  double fairlead_depth_m;
+};
+
+struct AxisGrid {
+  double min;
+  double max;
+  int count;
+  std::vector<double> Values() const;
+};
+
+struct PlantGridConfig {
+  AxisGrid column_spacing_m;
+  AxisGrid column_diameter_m;
+};
+
+struct LinearizationConfig {
+  std::vector<double> wind_speeds_mps;
+  int threads;  // 0: all hardware threads
+};
+
+struct WindCasesConfig {
+  std::vector<double> mean_speeds_mps;
+  std::vector<int> seeds;
+  double horizon_s;
+  double time_step_s;
+  double turbulence_reference_intensity;  // IEC I_ref
+  double turbulence_scale_parameter_m;    // IEC Lambda_1
+};
+
+struct ConstraintsConfig {
+  double gen_speed_max_radps;
+  double platform_pitch_max_deg;
+  double gen_torque_max_Nm;
+  double blade_pitch_max_rad;
+  double tower_base_shear_max_N;
+  double tower_base_ss_moment_max_Nm;
+};
+
+struct ObjectiveConfig {
+  double power_weight;           // k in -k P
+  double torque_penalty;         // Pi_c (1,1), per N^2 m^2
+  double pitch_penalty;          // Pi_c (2,2), per rad^2
+  double platform_pitch_penalty; // Pi_p, per rad^2
+};
+
+struct CostConfig {
+  double fixed_charge_rate;
+  double wake_loss_factor;
+  double opex_per_kw_yr;
+  double capital_base_per_kw;        // capital cost at zero hull steel
+  double hull_cost_per_kg;           // $ per kg of hull steel
+  double weibull_shape;
+  double weibull_scale_mps;
+};
+
+struct SolverConfig {
+  int nodes;
+  std::string backend;  // "ceres" or "ipopt"
+  int max_iterations;
+  double tolerance;
+};
+
+struct StudyConfig {
+  std::string source_file;
+  std::string name;
+  EnvironmentConfig environment;
+  RotorConfig rotor;
+  DrivetrainConfig drivetrain;
+  ScheduleConfig schedule;
+  RnaConfig rna;
+  TowerConfig tower;
+  PlatformConfig platform;
+  MooringConfig mooring;
+  PlantGridConfig plant_grid;
+  LinearizationConfig linearization;
+  WindCasesConfig wind_cases;
+  ConstraintsConfig constraints;
+  ObjectiveConfig objective;
+  CostConfig cost;
+  SolverConfig solver;
+};
+
+// Reads and validates a study file. Throws InputError.
+StudyConfig LoadStudyConfig(const std::string& path);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_CONFIG_STUDY_CONFIG_H_

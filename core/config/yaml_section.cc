@@ -1,0 +1,227 @@
+#include "core/config/yaml_section.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+
+#include "core/util/error.h"
+
+namespace fowtccd {
+
+std::string Range::Describe() const {
+  auto bound = [](double v) {
+    return std::abs(v) >= 1e299 ? std::string(v < 0 ? "-inf" : "inf") : Num(v);
+  };
+  return std::string(min_exclusive ? "(" : "[") + bound(min) + ", " +
+         bound(max) + (max_exclusive ? ")" : "]");
+}
+
+bool Range::Contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_exclusive ? !(v > min) : !(v >= min)) return false;
+  if (max_exclusive ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+namespace {
+int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
+}  // namespace
+
+YamlSection::YamlSection(std::unique_ptr<YAML::Node> node, std::string file,
+                         std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+YamlSection::YamlSection(YamlSection&&) noexcept = default;
+YamlSection::~YamlSection() = default;
+
+YamlSection YamlSection::LoadFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open the study file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(Located(path, e.mark.line + 1,
+                             "YAML syntax error: " + e.msg));
+  }
+  if (!root.IsMap()) {
+    throw InputError(Located(path, 1, "expected a mapping at the top level"));
+  }
+  return YamlSection(std::make_unique<YAML::Node>(root), path, "");
+}
+
+std::string YamlSection::KeyPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string YamlSection::Where(const std::string& key,
+                               const std::string& message) const {
+  int line = LineOf(*node_);
+  if (!key.empty()) {
+    const YAML::Node v = (*node_)[key];
+    if (v) line = LineOf(v);
+  }
+  return Located(file_, line,
+                 (key.empty() ? path_ : KeyPath(key)) + ": " + message);
+}
+
+bool YamlSection::Has(const std::string& key) const {
+  return static_cast<bool>((*node_)[key]);
+}
+
+YAML::Node YamlSection::Get(const std::string& key) const {
+  const YAML::Node v = (*node_)[key];
+  if (!v) {
+    throw InputError(Located(file_, LineOf(*node_),
+                             (path_.empty() ? std::string("top level")
+                                            : path_) +
+                                 ": missing key '" + key + "'"));
+  }
+  used_.insert(key);
+  return v;
+}
+
+double YamlSection::Number(const std::string& key, const Range& range) const {
+  const YAML::Node v = Get(key);
+  double x = 0;
+  bool ok = v.IsScalar();
+  if (ok) {
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    throw InputError(Where(key, "expected a number in " + range.Describe() +
+                                    ", got '" +
+                                    (v.IsScalar() ? v.Scalar() : "non-scalar") +
+                                    "'"));
+  }
+  if (!range.Contains(x)) {
+    throw InputError(Where(key, "value " + v.Scalar() + " is out of range " +
+                                    range.Describe()));
+  }
+  return x;
+}
+
+int YamlSection::Integer(const std::string& key, int min, int max) const {
+  const YAML::Node v = Get(key);
+  int x = 0;
+  bool ok = v.IsScalar();
+  if (ok) {
+    try {
+      x = v.as<int>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    throw InputError(Where(key, "expected an integer in [" +
+                                    std::to_string(min) + ", " +
+                                    std::to_string(max) + "], got '" +
+                                    (v.IsScalar() ? v.Scalar() : "non-scalar") +
+                                    "'"));
+  }
+  if (x < min || x > max) {
+    throw InputError(Where(key, "value " + v.Scalar() + " is out of range [" +
+                                    std::to_string(min) + ", " +
+                                    std::to_string(max) + "]"));
+  }
+  return x;
+}
+
+std::string YamlSection::String(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsScalar() || v.Scalar().empty()) {
+    throw InputError(Where(key, "expected a non-empty string"));
+  }
+  return v.Scalar();
+}
+
+std::string YamlSection::Choice(const std::string& key,
+                                const std::vector<std::string>& choices) const {
+  const std::string s = String(key);
+  std::string list;
+  for (const auto& c : choices) {
+    if (c == s) return s;
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  throw InputError(Where(key, "expected one of {" + list + "}, got '" + s + "'"));
+}
+
+bool YamlSection::Bool(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  try {
+    if (v.IsScalar()) return v.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  throw InputError(Where(key, "expected true or false, got '" +
+                                  (v.IsScalar() ? v.Scalar() : "non-scalar") +
+                                  "'"));
+}
+
+std::vector<double> YamlSection::NumberList(const std::string& key,
+                                            const Range& range,
+                                            size_t min_count) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsSequence() || v.size() < min_count) {
+    throw InputError(Where(key, "expected a list of at least " +
+                                    std::to_string(min_count) + " numbers"));
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    double x = 0;
+    bool ok = v[i].IsScalar();
+    if (ok) {
+      try {
+        x = v[i].as<double>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || !range.Contains(x)) {
+      throw InputError(Located(
+          file_, LineOf(v[i]),
+          KeyPath(key) + "[" + std::to_string(i) + "]: expected a number in " +
+              range.Describe() + ", got '" +
+              (v[i].IsScalar() ? v[i].Scalar() : "non-scalar") + "'"));
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<int> YamlSection::IntegerList(const std::string& key, int min,
+                                          int max, size_t min_count) const {
+  const std::vector<double> xs =
+      NumberList(key, Range::Closed(min, max), min_count);
+  std::vector<int> out;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (xs[i] != std::floor(xs[i])) {
+      throw InputError(Where(key, "entry " + std::to_string(i) +
+                                      " must be an integer, got " + Num(xs[i])));
+    }
+    out.push_back(static_cast<int>(xs[i]));
+  }
+  return out;
+}
+
+YamlSection YamlSection::Section(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  if (!v.IsMap()) {
+    throw InputError(Where(key, "expected a mapping (a block of key: value)"));
+  }
+  return YamlSection(std::make_unique<YAML::Node>(v), file_, KeyPath(key));
+}
+
+void YamlSection::Finish() const {
+  for (auto it = node_->begin(); it != node_->end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (!used_.count(k)) {
+      throw InputError(Located(file_, LineOf(it->first),
+                               KeyPath(k) + ": unknown key"));
+    }
+  }
+}
+
+}  // namespace fowtccd

@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+set(FOWTCCD_TESTS
+  config_test
+  staged_output_test
+  rotor_performance_test
+  platform_test
+  fowt_model_test
+  trim_test
+  linearize_test
+  model_database_test
+  rbf_interpolator_test
+  cli_test
+)
+foreach(t ${FOWTCCD_TESTS})
+  add_executable(${t} ${t}.cc test_util.cc)
+  target_link_libraries(${t} PRIVATE fowtccd_core fowtccd_surrogate Ceres::ceres
+                        nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE
+    FOWTCCD_CLI_PATH="$<TARGET_FILE:fowtccd>")
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
+endforeach()
+add_dependencies(cli_test fowtccd)

@@ -1,0 +1,134 @@
+// The fowtccd commands as a user runs them: exit codes, files, messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/util/paths.h"
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun Cli(const std::string& args) {
+  const std::string cmd = std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
+  CliRun r{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+int CountFiles(const std::string& dir) {
+  if (!fs::exists(dir)) return 0;
+  int n = 0;
+  for (auto& e : fs::directory_iterator(dir)) (void)e, ++n;
+  return n;
+}
+
+TEST(Cli, HelpForEveryCommandExitsZero) {
+  for (const char* c : {"trim", "linearize"}) {
+    const CliRun r = Cli(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find(std::string("fowtccd ") + c), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(Cli("help").code, 0);
+  EXPECT_NE(Cli("frobnicate").code, 0);
+}
+
+TEST(Cli, TrimWritesOperatingPointsAndSummary) {
+  const std::string dir = testing::TempDir("cli") + "/trim";
+  const CliRun r = Cli("trim --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = testing::ReadFile(dir + "/operating_points.csv");
+  EXPECT_EQ(csv.rfind("wind_mps,rotor_speed_radps,gen_torque_Nm,blade_pitch_rad,"
+                      "platform_pitch_rad,tower_defl_m,thrust_N,power_W,"
+                      "twr_bs_fxt_N,twr_bs_myt_Nm",
+                      0),
+            0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 24);  // header + 23
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  for (const char* k : {"rated_power_W", "rated_wind_mps", "platform_pitch_period_s",
+                        "tower_fa_freq_hz", "statically_stable"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_NEAR(s["rated_power_W"].get<double>(), 15e6, 0.005 * 15e6);
+  EXPECT_TRUE(s["statically_stable"].get<bool>());
+}
+
+TEST(Cli, UnstableDesignReportedNotLinearized) {
+  const std::string dir = testing::TempDir("cli") + "/unstable";
+  const CliRun r = Cli("trim --cs=36 --cd=6 --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("statically unstable"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/operating_points.csv"));
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  EXPECT_FALSE(s["statically_stable"].get<bool>());
+}
+
+TEST(Cli, FailuresExitNonZeroWithOneLineAndNoFiles) {
+  const std::string base = testing::TempDir("cli");
+  const std::string bad = base + "/bad.yaml";
+  testing::WriteFile(bad, "schema_version: 1\nname: x\n");
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"trim --config=" + bad + " --out=" + base + "/o1", "missing key"},
+      {"trim --cs=40 --out=" + base + "/o2", "--cs and --cd go together"},
+      {"trim --cs=-3 --cd=10 --out=" + base + "/o3", "--cs: expected a positive"},
+      {"trim", "--out=DIR is required"},
+      {"trim --cs=10 --cd=12.5 --out=" + base + "/o4", "pontoon length"},
+      {"linearize --config=/nonexistent.yaml --out=" + base + "/o5", "cannot open"},
+      {"trim --nonsense=1 --out=" + base + "/o6", "nonsense"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Cli(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << " -> " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  }
+  for (int i = 1; i <= 6; ++i) {
+    EXPECT_EQ(CountFiles(base + "/o" + std::to_string(i)), 0) << i;
+  }
+}
+
+TEST(Cli, LinearizeSmallGrid) {
+  const std::string base = testing::TempDir("cli");
+  std::string text = testing::ReadFile(DefaultConfigPath());
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  };
+  replace("column_spacing_m: {min: 36.0, max: 78.0, count: 7}",
+          "column_spacing_m: {min: 36.0, max: 78.0, count: 2}");
+  replace("column_diameter_m: {min: 6.0, max: 24.0, count: 7}",
+          "column_diameter_m: {min: 6.0, max: 24.0, count: 3}");
+  replace("performance_table: iea15_rotor_performance.txt",
+          "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
+  testing::WriteFile(base + "/small.yaml", text);
+  const CliRun r = Cli("linearize --config=" + base + "/small.yaml --out=" + base + "/db");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(base + "/db/summary.json"));
+  EXPECT_EQ(s["n_unstable"].get<int>(), 1);  // (36, 6)
+  // (78, 6) is stable but too soft: its trim exceeds the validity limit.
+  EXPECT_EQ(s["n_trim_failed"].get<int>(), 1);
+  EXPECT_EQ(s["n_models"].get<int>(), 4 * 23);
+  EXPECT_DOUBLE_EQ(s["unstable_designs"][0]["column_diameter_m"].get<double>(), 6.0);
+  EXPECT_TRUE(s.contains("elapsed_s"));
+  EXPECT_TRUE(fs::exists(base + "/db/linear_models.json"));
+  EXPECT_NE(r.out.find("unstable: c_s=36"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fowtccd

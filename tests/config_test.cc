@@ -1,0 +1,135 @@
+// Study configuration: the default loads, and every kind of bad input is an
+// error naming file, line and key.
+#include "core/config/study_config.h"
+
+#include <gtest/gtest.h>
+
+#include "core/util/paths.h"
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+
+using testing::ThrowsWith;
+
+std::string DefaultText() { return testing::ReadFile(DefaultConfigPath()); }
+
+// Writes the default text with `from` replaced by `to` into a temp file and
+// loads it (the rotor table path is made absolute so it still resolves).
+StudyConfig LoadEdited(const std::string& from, const std::string& to,
+                       std::string* path_out = nullptr) {
+  std::string text = DefaultText();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not found";
+  text.replace(at, from.size(), to);
+  const std::string table = DataDir() + "/iea15_rotor_performance.txt";
+  const std::string key = "performance_table: iea15_rotor_performance.txt";
+  const size_t t = text.find(key);
+  if (t != std::string::npos) {
+    text.replace(t, key.size(), "performance_table: " + table);
+  }
+  const std::string path = testing::TempDir("config") + "/study.yaml";
+  testing::WriteFile(path, text);
+  if (path_out) *path_out = path;
+  return LoadStudyConfig(path);
+}
+
+int LineOf(const std::string& text, const std::string& needle) {
+  const size_t at = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+TEST(StudyConfig, DefaultLoadsWithPaperValues) {
+  const StudyConfig& c = testing::DefaultConfig();
+  EXPECT_EQ(c.plant_grid.column_spacing_m.count, 7);
+  EXPECT_EQ(c.plant_grid.column_diameter_m.Values().front(), 6.0);
+  EXPECT_EQ(c.plant_grid.column_diameter_m.Values().back(), 24.0);
+  EXPECT_EQ(c.linearization.wind_speeds_mps.size(), 23u);
+  EXPECT_EQ(c.wind_cases.mean_speeds_mps.size(), 11u);
+  EXPECT_DOUBLE_EQ(c.constraints.blade_pitch_max_rad, 0.3948);
+  EXPECT_DOUBLE_EQ(c.constraints.gen_speed_max_radps, 0.7850);
+  EXPECT_DOUBLE_EQ(c.cost.fixed_charge_rate, 0.056);
+  EXPECT_DOUBLE_EQ(c.platform.nominal_column_spacing_m, 51.75);
+}
+
+TEST(StudyConfig, UnknownKeyNamesFileLineAndKey) {
+  std::string path;
+  const std::string edit = "  tip_radius_m: 120.97";
+  EXPECT_TRUE(ThrowsWith(
+      [&] { LoadEdited(edit, edit + "\n    tip_radius_typo: 1.0", &path); },
+      "turbine.rotor.tip_radius_typo: unknown key"));
+  EXPECT_TRUE(ThrowsWith(
+      [&] { LoadEdited(edit, edit + "\n    tip_radius_typo: 1.0"); },
+      "study.yaml:" + std::to_string(LineOf(DefaultText(), edit) + 1) + ":"));
+}
+
+TEST(StudyConfig, MissingKeyNamed) {
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("    hub_height_m: 150.0", "    # removed"); },
+      "turbine.rotor: missing key 'hub_height_m'"));
+}
+
+TEST(StudyConfig, WrongTypeNamed) {
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("  draft_m: 20.0", "  draft_m: deep"); },
+      "platform.draft_m: expected a number in (0, inf], got 'deep'"));
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("  nodes: 2500", "  nodes: 2500.5"); },
+      "solver.nodes: expected an integer"));
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("environment:\n  gravity_mps2: 9.80665",
+                      "environment: 3\nenv2:\n  gravity_mps2: 9.80665"); },
+      "environment: expected a mapping"));
+}
+
+TEST(StudyConfig, OutOfRangeNamed) {
+  std::string path;
+  const std::string edit = "  generator_efficiency: 0.9655";
+  EXPECT_TRUE(ThrowsWith(
+      [&] { LoadEdited(edit, "  generator_efficiency: 1.5", &path); },
+      "turbine.drivetrain.generator_efficiency: value 1.5 is out of range (0, 1]"));
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("column_spacing_m: {min: 36.0, max: 78.0, count: 7}",
+                   "column_spacing_m: {min: 36.0, max: 30.0, count: 7}");
+      },
+      "plant_grid.column_spacing_m.max: must be greater than min"));
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("backend: ceres", "backend: osqp"); },
+      "solver.backend: expected one of {ceres, ipopt}, got 'osqp'"));
+}
+
+TEST(StudyConfig, ListErrorsNamed) {
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("wind_speeds_mps: [3, 4, 5,", "wind_speeds_mps: [3, 5, 4,"); },
+      "linearization.wind_speeds_mps: must be strictly increasing"));
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("1010, 1011]", "1010]"); },
+      "wind_cases.seeds: needs one seed per mean speed (11), got 10"));
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("mean_speeds_mps: [4, 6,", "mean_speeds_mps: [4, x,"); },
+      "wind_cases.mean_speeds_mps[1]: expected a number"));
+}
+
+TEST(StudyConfig, SyntaxAndFileErrors) {
+  EXPECT_TRUE(ThrowsWith([] { LoadStudyConfig("/nonexistent/study.yaml"); },
+                         "/nonexistent/study.yaml: cannot open"));
+  const std::string path = testing::TempDir("config") + "/bad.yaml";
+  testing::WriteFile(path, "name: x\nturbine: [unclosed\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); }, "YAML syntax error"));
+  testing::WriteFile(path, "- a list\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); },
+                         "bad.yaml:1: expected a mapping at the top level"));
+}
+
+TEST(StudyConfig, CrossFieldChecks) {
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("min_gen_speed_radps: 0.523598775",
+                   "min_gen_speed_radps: 0.9");
+      },
+      "min_gen_speed_radps: must be below rated_gen_speed_radps"));
+}
+
+}  // namespace
+}  // namespace fowtccd

@@ -1,0 +1,43 @@
+#include "tests/test_util.h"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/util/paths.h"
+
+namespace fowtccd::testing {
+namespace fs = std::filesystem;
+
+const StudyConfig& DefaultConfig() {
+  static const StudyConfig c = LoadStudyConfig(DefaultConfigPath());
+  return c;
+}
+
+std::string TempDir(const std::string& tag) {
+  std::random_device rd;
+  const fs::path p = fs::temp_directory_path() /
+                     ("fowtccd-test-" + tag + "-" + std::to_string(rd()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string SharedData(const std::string& relative) {
+  const fs::path p = fs::path(SharedDataDir()) / relative;
+  return fs::exists(p) ? p.string() : "";
+}
+
+}  // namespace fowtccd::testing

@@ -1,0 +1,53 @@
+// Helpers shared by the tests.
+#ifndef FOWTCCD_TESTS_TEST_UTIL_H_
+#define FOWTCCD_TESTS_TEST_UTIL_H_
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/config/study_config.h"
+
+namespace fowtccd::testing {
+
+// The shipped default study, loaded once.
+const StudyConfig& DefaultConfig();
+
+// A fresh empty folder under the system temp dir.
+std::string TempDir(const std::string& tag);
+
+// Writes `text` to `path`.
+void WriteFile(const std::string& path, const std::string& text);
+std::string ReadFile(const std::string& path);
+
+// Path of a file in ../shared/data, or "" when the shared data is absent
+// (callers GTEST_SKIP with a message).
+std::string SharedData(const std::string& relative);
+
+#define FOWTCCD_REQUIRE_SHARED(var, rel)                                   \
+  const std::string var = ::fowtccd::testing::SharedData(rel);            \
+  if (var.empty()) {                                                       \
+    GTEST_SKIP() << "shared data " << rel                                  \
+                 << " not found (expected ../shared/data beside the "      \
+                    "project, or FOWTCCD_SHARED_DATA): skipping";          \
+  }
+
+// Checks that `fn` throws InputError whose message contains `needle`.
+template <class Fn>
+::testing::AssertionResult ThrowsWith(Fn&& fn, const std::string& needle) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    if (std::string(e.what()).find(needle) != std::string::npos) {
+      return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure()
+           << "message '" << e.what() << "' lacks '" << needle << "'";
+  }
+  return ::testing::AssertionFailure() << "no exception (wanted '" << needle
+                                       << "')";
+}
+
+}  // namespace fowtccd::testing
+
+#endif  // FOWTCCD_TESTS_TEST_UTIL_H_

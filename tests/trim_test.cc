@@ -1,0 +1,158 @@
+// Trim of the nominal design against the issue's acceptance figures and the
+// OpenFAST-derived operating points.
+#include "core/model/trim.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/linear/linearize.h"
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+class NominalTrim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const StudyConfig& c = testing::DefaultConfig();
+    model_ = new FowtModel(c, LoadRotorPerformance(c), 51.75, 12.5);
+  }
+  static void TearDownTestSuite() { delete model_; }
+  static OperatingPoint At(double w) {
+    const TrimResult t = Trim(*model_, w);
+    EXPECT_TRUE(t.ok) << t.message;
+    return t.point;
+  }
+  static FowtModel* model_;
+};
+FowtModel* NominalTrim::model_ = nullptr;
+
+TEST_F(NominalTrim, EveryPointIsStationary) {
+  for (double w = 3; w <= 25; w += 0.5) {
+    const OperatingPoint op = At(w);
+    double xdot[kNumStates];
+    model_->Evaluate(op.x.data(), op.u.data(), w, xdot,
+                     static_cast<double*>(nullptr));
+    for (double v : xdot) EXPECT_LE(std::abs(v), 1e-9) << "w=" << w;
+    EXPECT_LE(op.residual, 1e-9);
+  }
+}
+
+TEST_F(NominalTrim, RatedPowerAndSpeedLimits) {
+  const double rated_wind = RatedWindSpeed(*model_);
+  EXPECT_GT(rated_wind, 10.3);  // FACTS: rated ~10.6-10.7; ROSCO 10.74
+  EXPECT_LT(rated_wind, 11.3);
+  const double rated = model_->config().schedule.rated_gen_speed_radps;
+  for (double w = 3; w <= 25; w += 0.25) {
+    const OperatingPoint op = At(w);
+    EXPECT_LE(op.x[kGenSpeed], rated * (1 + 1e-12)) << w;
+    EXPECT_GE(op.x[kGenSpeed], 0.523598775 * (1 - 1e-12)) << w;
+    EXPECT_GE(op.u[kGenTorque], 0) << w;
+    if (w >= rated_wind + 1e-6) {
+      EXPECT_NEAR(op.y[kOutGenPower], 15e6, 0.005 * 15e6) << w;
+      EXPECT_EQ(op.region, Region::kAboveRated) << w;
+    } else {
+      EXPECT_LT(op.y[kOutGenPower], 15e6 * (1 + 1e-9)) << w;
+    }
+  }
+}
+
+TEST_F(NominalTrim, RegionsInScheduleOrder) {
+  EXPECT_EQ(At(4).region, Region::kMinSpeed);
+  EXPECT_EQ(At(9).region, Region::kBelowRated);
+  EXPECT_NEAR(At(9).y[kOutTsr], 9.0, 1e-9);
+  EXPECT_DOUBLE_EQ(At(9).u[kBladePitch], 0.0);
+  EXPECT_EQ(At(15).region, Region::kAboveRated);
+}
+
+// OpenFAST-derived reference values, read from SS2py.mat (WISDEM/WEIS,
+// weis/dtqpy/examples/Linear-Quadratic/fowt, commit 2ef6259f) with scipy:
+// Chan(k).uop(3) (collective blade pitch, rad) and Chan(k).yop of
+// 'AD RtAeroFxh' (aerodynamic rotor thrust, N) at the nominal plant.
+struct Reference {
+  double wind, pitch_rad, aero_thrust_N;
+};
+const Reference kSs2py[] = {{8, 5.324e-06, 1316000.0},
+                            {13, 0.1389, 1500000.0},
+                            {15, 0.1976, 1243000.0},
+                            {20, 0.30695833333333333, 922900.0},
+                            {25, 0.3948, 771100.0}};
+
+TEST_F(NominalTrim, BladePitchWithinOnePointFiveDegreesOfOpenFast) {
+  for (const Reference& r : kSs2py) {
+    if (r.wind < 13) continue;  // issue #2: 13, 15, 20, 25 m/s
+    EXPECT_NEAR(At(r.wind).u[kBladePitch], r.pitch_rad, 1.5 * kDeg) << r.wind;
+  }
+}
+
+TEST_F(NominalTrim, AerodynamicThrustWithinTenPercentOfOpenFast) {
+  for (const Reference& r : kSs2py) {
+    EXPECT_NEAR(At(r.wind).y[kOutRotorThrust], r.aero_thrust_N,
+                0.10 * r.aero_thrust_N)
+        << r.wind;
+  }
+}
+
+TEST_F(NominalTrim, PlatformPitchAndTowerModes) {
+  std::vector<double> periods;
+  for (double w = 3; w <= 25; w += 1) {
+    const ModalSummary s = AnalyzeModes(Linearize(*model_, At(w)).A);
+    periods.push_back(1 / s.platform_pitch_freq_hz);
+    EXPECT_GE(s.tower_fa_freq_hz, 0.35) << w;
+    EXPECT_LE(s.tower_fa_freq_hz, 0.55) << w;
+    // Every wind: within a band around the issue's 25-32 s; near rated the
+    // pitch mode couples with the rotor-speed mode and shortens.
+    EXPECT_GE(1 / s.platform_pitch_freq_hz, 24.0) << w;
+    EXPECT_LE(1 / s.platform_pitch_freq_hz, 33.0) << w;
+  }
+  std::sort(periods.begin(), periods.end());
+  const double median = periods[periods.size() / 2];
+  EXPECT_GE(median, 25.0);
+  EXPECT_LE(median, 32.0);
+}
+
+TEST(Trim, StaticallyUnstableDesignIsRefusedNotTrimmed) {
+  const StudyConfig& c = testing::DefaultConfig();
+  const FowtModel m(c, LoadRotorPerformance(c), 36, 6);
+  const TrimResult t = Trim(m, 12.0);
+  EXPECT_FALSE(t.ok);
+  EXPECT_NE(t.message.find("statically unstable"), std::string::npos)
+      << t.message;
+}
+
+TEST(Trim, BadWindIsRefused) {
+  const StudyConfig& c = testing::DefaultConfig();
+  const FowtModel m(c, LoadRotorPerformance(c), 51.75, 12.5);
+  EXPECT_FALSE(Trim(m, -1.0).ok);
+  EXPECT_FALSE(Trim(m, std::nan("")).ok);
+}
+
+TEST(Trim, StiffDesignsOfTheGridTrimEverywhereSoftOnesSayWhy) {
+  const StudyConfig& c = testing::DefaultConfig();
+  const auto rotor = LoadRotorPerformance(c);
+  int trimmed = 0;
+  for (double cs : c.plant_grid.column_spacing_m.Values()) {
+    for (double cd : c.plant_grid.column_diameter_m.Values()) {
+      const FowtModel m(c, rotor, cs, cd);
+      if (!m.StaticallyStable(nullptr)) continue;
+      bool all = true;
+      for (double w : {3.0, 7.5, 10.8, 11.0, 18.0, 25.0}) {
+        const TrimResult t = Trim(m, w);
+        all = all && t.ok;
+        if (m.params().c55 >= 1.5e9) {
+          EXPECT_TRUE(t.ok) << cs << "," << cd << ": " << t.message;
+        } else if (!t.ok) {
+          EXPECT_FALSE(t.message.empty());
+        }
+      }
+      trimmed += all;
+    }
+  }
+  EXPECT_GE(trimmed, 30);
+}
+
+}  // namespace
+}  // namespace fowtccd
