@@ -34,7 +34,11 @@ nlohmann::json PlatformJson(const PlatformProperties& p) {
           {"hydrostatic_pitch_stiffness_Nmprad",
            p.hydrostatic_pitch_stiffness_Nmprad},
           {"gravity_pitch_stiffness_Nmprad", p.gravity_pitch_stiffness_Nmprad},
-          {"mooring_pitch_stiffness_Nmprad", p.mooring_pitch_stiffness_Nmprad}};
+          {"mooring_pitch_stiffness_Nmprad", p.mooring_pitch_stiffness_Nmprad},
+          {"mooring_vertical_load_N", p.mooring_vertical_load_N},
+          {"steel_calibration", p.steel_calibration},
+          {"inertia_calibration", p.inertia_calibration},
+          {"added_mass_calibration", p.added_mass_calibration}};
 }
 
 }  // namespace
