@@ -10,6 +10,8 @@ add_library(fowtccd_core
   model/trim.cc
   linear/linearize.cc
   linear/model_database.cc
+  lpv/linear_model_set.cc
+  io/openfast_lin.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core

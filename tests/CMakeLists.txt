@@ -11,6 +11,7 @@ set(FOWTCCD_TESTS
   model_database_test
   rbf_interpolator_test
   cli_test
+  openfast_lin_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
