@@ -12,10 +12,18 @@ add_library(fowtccd_core
   linear/model_database.cc
   lpv/linear_model_set.cc
   io/openfast_lin.cc
+  io/openfast_units.cc
+  io/matlab_lpv.cc
+  lpv/pchip.cc
+  lpv/lpv_model.cc
+  lpv/plant_grid.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO)
 target_compile_definitions(fowtccd_core PUBLIC
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

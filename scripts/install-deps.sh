@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev libgoogle-glog-dev
-  libgtest-dev libyaml-cpp-dev nlohmann-json3-dev
+  libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -12,6 +12,9 @@ set(FOWTCCD_TESTS
   rbf_interpolator_test
   cli_test
   openfast_lin_test
+  pchip_test
+  lpv_model_test
+  matlab_lpv_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
