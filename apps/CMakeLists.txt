@@ -2,7 +2,8 @@ add_executable(fowtccd
   fowtccd/main.cc
   fowtccd/cli_common.cc
   fowtccd/command_trim.cc
-  fowtccd/command_linearize.cc)
+  fowtccd/command_linearize.cc
+  fowtccd/command_lpv.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)

@@ -17,6 +17,9 @@ add_library(fowtccd_core
   lpv/pchip.cc
   lpv/lpv_model.cc
   lpv/plant_grid.cc
+  lpv/frequency_response.cc
+  lpv/validation.cc
+  lpv/lpv_source.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core

@@ -7,6 +7,8 @@ namespace fowtccd::cli {
 
 int RunTrim();
 int RunLinearize();
+int RunValidateLpv();
+int RunLpvEval();
 
 }  // namespace fowtccd::cli
 

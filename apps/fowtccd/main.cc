@@ -31,6 +31,23 @@ const Command kCommands[] = {
      "  every linearization wind, in parallel. Writes linear_models.json\n"
      "  (docs/database-format.md) and summary.json (n_models, n_unstable,\n"
      "  the unstable designs by name, elapsed_s).\n"},
+    {"validate-lpv", fowtccd::cli::RunValidateLpv,
+     "fowtccd validate-lpv --source=rom|lin:DIR|mat:FILE [--config=F]\n"
+     "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
+     "    --out=DIR\n"
+     "  The paper's LPV checks P1-P6 on one design's linear models: structure,\n"
+     "  sparsity, stationarity, alternate-point prediction, H-infinity error of\n"
+     "  (gen speed, platform pitch) x (torque, blade pitch) at left-out winds,\n"
+     "  and for rom the time-domain comparison (nonlinear vs LPV vs LTI) and\n"
+     "  the plant-direction check at 12 m/s. Writes hinf.csv,\n"
+     "  alternate_points.csv, time_domain.csv and plant_hinf.csv (rom),\n"
+     "  summary.json.\n"},
+    {"lpv-eval", fowtccd::cli::RunLpvEval,
+     "fowtccd lpv-eval --source=rom|lin:DIR|mat:FILE --wind=W [--cs=M --cd=M]\n"
+     "    [--plant-interp=linear|cubic] [--extrapolation=...] --out=DIR\n"
+     "  The interpolated A, B, C, D, operating points and d xop/dw at wind W\n"
+     "  (and, for rom, at a plant design interpolated over the plant grid),\n"
+     "  as lpv_model.json.\n"},
 };
 
 void PrintOverview() {
