@@ -15,6 +15,7 @@ set(FOWTCCD_TESTS
   pchip_test
   lpv_model_test
   matlab_lpv_test
+  validation_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)

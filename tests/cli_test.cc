@@ -37,7 +37,7 @@ int CountFiles(const std::string& dir) {
 }
 
 TEST(Cli, HelpForEveryCommandExitsZero) {
-  for (const char* c : {"trim", "linearize"}) {
+  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval"}) {
     const CliRun r = Cli(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find(std::string("fowtccd ") + c), std::string::npos) << r.out;
@@ -128,6 +128,65 @@ TEST(Cli, LinearizeSmallGrid) {
   EXPECT_TRUE(s.contains("elapsed_s"));
   EXPECT_TRUE(fs::exists(base + "/db/linear_models.json"));
   EXPECT_NE(r.out.find("unstable: c_s=36"), std::string::npos);
+}
+
+TEST(Cli, ValidateLpvRomWritesEveryFile) {
+  const std::string dir = testing::TempDir("cli") + "/val";
+  const CliRun r = Cli("validate-lpv --source=rom --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"hinf.csv", "alternate_points.csv", "time_domain.csv",
+                        "plant_hinf.csv", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  }
+  EXPECT_EQ(testing::ReadFile(dir + "/hinf.csv").rfind(
+                "wind_mps,channel,hinf_err,hinf_err_db", 0), 0u);
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  for (const char* k : {"max_hinf_err_db", "worst_wind_mps", "n_models",
+                        "sparsity_mismatch"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_LT(s["time_domain"]["platform_pitch_rms_err_rad"]["lpv"].get<double>(),
+            s["time_domain"]["platform_pitch_rms_err_rad"]["lti"].get<double>());
+}
+
+TEST(Cli, LpvEvalRomAtAPlantDesign) {
+  const std::string dir = testing::TempDir("cli") + "/eval";
+  const CliRun r =
+      Cli("lpv-eval --source=rom --wind=13.5 --cs=60 --cd=15 --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(testing::ReadFile(dir + "/lpv_model.json"));
+  EXPECT_EQ(j["A"].size(), 5u);
+  EXPECT_EQ(j["B"][0].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["uop"][0].get<double>(), 13.5);
+  EXPECT_EQ(j["dxop_dw"].size(), 5u);
+  EXPECT_FALSE(j["extrapolated"].get<bool>());
+}
+
+TEST(Cli, LpvCommandErrors) {
+  const std::string base = testing::TempDir("cli");
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"lpv-eval --source=rom --out=" + base + "/a", "--wind=W (m/s) is required"},
+      {"lpv-eval --source=hdf5:x --wind=5 --out=" + base + "/b",
+       "expected rom, lin:DIR or mat:FILE"},
+      {"lpv-eval --source=mat:/nonexistent.mat --wind=5 --out=" + base + "/c",
+       "cannot open"},
+      {"lpv-eval --source=mat:/x.mat --wind=5 --cs=50 --cd=10 --out=" + base + "/d",
+       "holds one design"},
+      {"lpv-eval --source=rom --wind=30 --extrapolation=error --out=" + base + "/e",
+       "outside the LPV model's range"},
+      {"validate-lpv --source=lin:/nonexistent --out=" + base + "/f", "/nonexistent"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Cli(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << " -> " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  }
+  for (const char* d : {"a", "b", "c", "d", "e", "f"}) {
+    EXPECT_EQ(CountFiles(base + "/" + d), 0) << d;
+  }
 }
 
 }  // namespace
