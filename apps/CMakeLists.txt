@@ -11,3 +11,6 @@ target_link_libraries(fowtccd_bench PRIVATE fowtccd_core fowtccd_surrogate gflag
 
 add_executable(resample_rotor_table tools/resample_rotor_table.cc)
 target_link_libraries(resample_rotor_table PRIVATE fowtccd_core gflags)
+
+add_executable(validation_report tools/validation_report.cc)
+target_link_libraries(validation_report PRIVATE fowtccd_core gflags)
