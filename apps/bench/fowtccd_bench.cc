@@ -10,7 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include <filesystem>
+
+#include "core/io/matlab_lpv.h"
+#include "core/io/openfast_lin.h"
 #include "core/linear/model_database.h"
+#include "core/lpv/lpv_model.h"
+#include "core/lpv/plant_grid.h"
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
@@ -67,6 +73,54 @@ int DoMain() {
                               {"parse_s", read_s}}
                    .dump()
             << std::endl;
+
+  // LPV evaluation over a 2,500-node horizon (issue #3 target <= 2 ms).
+  auto bench_lpv = [&](const fowtccd::LinearModelSet& set, const char* name) {
+    const fowtccd::LpvModel lpv = fowtccd::LpvModel::Build(set);
+    Eigen::VectorXd w(2500);
+    for (int k = 0; k < w.size(); ++k) w(k) = 14 + 3 * std::sin(0.01 * k) + 0.5 * std::sin(0.37 * k);
+    fowtccd::LpvBatch batch;
+    double best = 1e300;
+    for (int r = 0; r < 20 * FLAGS_repeats; ++r) {
+      const auto t = std::chrono::steady_clock::now();
+      lpv.EvaluateBatch(w, &batch);
+      best = std::min(best, Seconds(t));
+    }
+    std::cout << nlohmann::json{{"bench", "lpv_eval_batch"},
+                                {"source", name},
+                                {"nodes", w.size()},
+                                {"channels", lpv.num_channels()},
+                                {"elapsed_s", best}}
+                     .dump()
+              << std::endl;
+  };
+  bench_lpv(*fowtccd::DesignModelSet(db.Design(2, 3), "rom"), "rom");
+  const std::string shared = fowtccd::SharedDataDir();
+  if (std::filesystem::exists(shared + "/weis-lpv/SS2py.mat")) {
+    bench_lpv(fowtccd::ReadWeisMat(shared + "/weis-lpv/SS2py.mat"), "SS2py.mat");
+  }
+  const std::string lin = shared + "/openfast-lin/iea15-umainesemi";
+  if (std::filesystem::exists(lin)) {
+    double best = 1e300;
+    int models = 0;
+    for (int r = 0; r < FLAGS_repeats; ++r) {
+      const auto t = std::chrono::steady_clock::now();
+      models = static_cast<int>(
+          fowtccd::ReadLinFolder(lin, fowtccd::LinSelection::PaperDefault()).points.size());
+      best = std::min(best, Seconds(t));
+    }
+    std::cout << nlohmann::json{{"bench", "load_lin_folder"},
+                                {"files", 31},
+                                {"models", models},
+                                {"elapsed_s", best}}
+                     .dump()
+              << std::endl;
+  } else {
+    std::cout << nlohmann::json{{"bench", "load_lin_folder"},
+                                {"skipped", "no ../shared/data"}}
+                     .dump()
+              << std::endl;
+  }
   return 0;
 }
 
