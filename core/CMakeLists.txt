@@ -20,6 +20,8 @@ add_library(fowtccd_core
   lpv/frequency_response.cc
   lpv/validation.cc
   lpv/lpv_source.cc
+  wind/wind_series.cc
+  wind/turbulence.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core

@@ -16,6 +16,7 @@ set(FOWTCCD_TESTS
   lpv_model_test
   matlab_lpv_test
   validation_test
+  wind_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
