@@ -37,7 +37,7 @@ int CountFiles(const std::string& dir) {
 }
 
 TEST(Cli, HelpForEveryCommandExitsZero) {
-  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval"}) {
+  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval", "wind"}) {
     const CliRun r = Cli(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find(std::string("fowtccd ") + c), std::string::npos) << r.out;
@@ -160,6 +160,21 @@ TEST(Cli, LpvEvalRomAtAPlantDesign) {
   EXPECT_DOUBLE_EQ(j["uop"][0].get<double>(), 13.5);
   EXPECT_EQ(j["dxop_dw"].size(), 5u);
   EXPECT_FALSE(j["extrapolated"].get<bool>());
+}
+
+TEST(Cli, WindCaseSeries) {
+  const std::string dir = testing::TempDir("cli") + "/wind";
+  const CliRun r = Cli("wind --case=5 --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = testing::ReadFile(dir + "/wind.csv");
+  EXPECT_EQ(csv.rfind("t_s,wind_mps\n0,", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12002);
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  EXPECT_DOUBLE_EQ(s["mean_speed_mps"].get<double>(), 12.0);
+  EXPECT_NEAR(s["series_mean_mps"].get<double>(), 12.0, 0.01);
+  const CliRun bad = Cli("wind --case=0 --out=" + dir + "2");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
 }
 
 TEST(Cli, LpvCommandErrors) {

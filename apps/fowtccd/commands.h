@@ -9,6 +9,7 @@ int RunTrim();
 int RunLinearize();
 int RunValidateLpv();
 int RunLpvEval();
+int RunWind();
 
 }  // namespace fowtccd::cli
 

@@ -48,6 +48,12 @@ const Command kCommands[] = {
      "  The interpolated A, B, C, D, operating points and d xop/dw at wind W\n"
      "  (and, for rom, at a plant design interpolated over the plant grid),\n"
      "  as lpv_model.json.\n"},
+    {"wind", fowtccd::cli::RunWind,
+     "fowtccd wind [--config=F] --case=N --out=DIR\n"
+     "  The rotor-effective turbulent wind of DLC 1.1 case N (1..11: mean 4, 6,\n"
+     "  ..., 24 m/s; IEC class I/B NTM, Kaimal spectrum, rotor-disk averaging,\n"
+     "  one fixed seed per case). Writes wind.csv (t_s, wind_mps) and\n"
+     "  summary.json.\n"},
 };
 
 void PrintOverview() {
