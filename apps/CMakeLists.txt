@@ -4,7 +4,8 @@ add_executable(fowtccd
   fowtccd/command_trim.cc
   fowtccd/command_linearize.cc
   fowtccd/command_lpv.cc
-  fowtccd/command_wind.cc)
+  fowtccd/command_wind.cc
+  fowtccd/command_solve.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)

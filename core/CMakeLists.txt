@@ -22,6 +22,10 @@ add_library(fowtccd_core
   lpv/lpv_source.cc
   wind/wind_series.cc
   wind/turbulence.cc
+  ocp/ocp_problem.cc
+  ocp/ocp_solution.cc
+  ocp/ipopt_solver.cc
+  ocp/ceres_solver.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core
@@ -29,6 +33,7 @@ target_link_libraries(fowtccd_core
   PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO PkgConfig::IPOPT)
 target_compile_definitions(fowtccd_core PUBLIC
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

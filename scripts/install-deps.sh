@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev libgoogle-glog-dev
   libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
+  coinor-libipopt-dev
 )
 missing=()
 for p in "${packages[@]}"; do

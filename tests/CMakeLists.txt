@@ -17,6 +17,7 @@ set(FOWTCCD_TESTS
   matlab_lpv_test
   validation_test
   wind_test
+  ocp_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)

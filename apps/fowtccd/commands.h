@@ -10,6 +10,7 @@ int RunLinearize();
 int RunValidateLpv();
 int RunLpvEval();
 int RunWind();
+int RunSolve();
 
 }  // namespace fowtccd::cli
 

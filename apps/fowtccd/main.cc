@@ -54,6 +54,17 @@ const Command kCommands[] = {
      "  ..., 24 m/s; IEC class I/B NTM, Kaimal spectrum, rotor-disk averaging,\n"
      "  one fixed seed per case). Writes wind.csv (t_s, wind_mps) and\n"
      "  summary.json.\n"},
+    {"solve", fowtccd::cli::RunSolve,
+     "fowtccd solve [--config=F] [--source=rom|lin:DIR|mat:FILE] --case=N\n"
+     "    --theta-max-deg=X [--omega-max-radps=Y] [--cs=M --cd=M]\n"
+     "    [--solver=ceres|ipopt] [--nodes=2500] [--wind-file=F]\n"
+     "    [--output-constraints=twr_bs_fxt_N,twr_bs_mxt_Nm] --out=DIR\n"
+     "  Problem (OC) of the paper for one design and wind case: maximum power\n"
+     "  under bounds on generator speed, platform pitch, torque, blade pitch\n"
+     "  and tower-base loads, by direct transcription (trapezoidal, equidistant\n"
+     "  mesh). Writes trajectory.csv and summary.json (status optimal,\n"
+     "  infeasible or failed; objective, average power, defects, violation,\n"
+     "  iterations, time, active constraints).\n"},
 };
 
 void PrintOverview() {

@@ -230,7 +230,8 @@ StudyConfig LoadStudyConfig(const std::string& path) {
                      s.Number("gen_torque_max_Nm", kPos),
                      s.Number("blade_pitch_max_rad", Range::Closed(0, 1.6)),
                      s.Number("tower_base_shear_max_N", kPos),
-                     s.Number("tower_base_ss_moment_max_Nm", kPos)};
+                     s.Number("tower_base_ss_moment_max_Nm", kPos),
+                     s.Number("bounds_start_s", Range::Closed(0, 1e5))};
     s.Finish();
   }
   {

@@ -141,6 +141,7 @@ struct ConstraintsConfig {
   double blade_pitch_max_rad;
   double tower_base_shear_max_N;
   double tower_base_ss_moment_max_Nm;
+  double bounds_start_s;  // state/output bounds hold from this time on
 };
 
 struct ObjectiveConfig {

@@ -1,0 +1,28 @@
+// The fast backend: Problem (OC) as bounded nonlinear least squares in Ceres,
+// constraints by an augmented Lagrangian (docs/ocp.md).
+#ifndef FOWTCCD_CORE_OCP_CERES_SOLVER_H_
+#define FOWTCCD_CORE_OCP_CERES_SOLVER_H_
+
+#include <vector>
+
+#include "core/ocp/ocp_solution.h"
+
+namespace fowtccd {
+
+struct CeresOcpOptions {
+  double defect_tolerance = 5e-9;     // scaled
+  double violation_tolerance = 1e-7;  // scaled
+  int max_outer_iterations = 100;
+  int max_inner_iterations = 200;
+  double initial_defect_penalty = 30;
+  double initial_hinge_penalty = 10;
+  double max_penalty = 1e4;
+};
+
+[[nodiscard]] OcpResult SolveWithCeres(const OcpProblem& problem,
+                                       const CeresOcpOptions& options = {},
+                                       const std::vector<double>* warm = nullptr);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_OCP_CERES_SOLVER_H_

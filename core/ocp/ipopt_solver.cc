@@ -1,0 +1,248 @@
+#include "core/ocp/ipopt_solver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+
+namespace fowtccd {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class OcpTnlp : public Ipopt::TNLP {
+ public:
+  OcpTnlp(const OcpProblem& p, const std::vector<double>* warm)
+      : p_(p), warm_(warm), n_(p.num_states()), nz_(n_ + 2), N_(p.nodes()),
+        nb_(p.num_outputs_bounded()) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = N_ * nz_;
+    m = (N_ - 1) * (n_ + nb_);
+    nnz_jac = (N_ - 1) * n_ * 2 * nz_ + (N_ - 1) * nb_ * nz_;
+    nnz_h = N_ * 4;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl,
+                       Number* gu) override {
+    for (int k = 0; k < N_; ++k) p_.VariableBounds(k, xl + k * nz_, xu + k * nz_);
+    for (int i = 0; i < n; ++i) {
+      if (std::isinf(xl[i])) xl[i] = -2e19;
+      if (std::isinf(xu[i])) xu[i] = 2e19;
+    }
+    int r = 0;
+    for (int k = 0; k + 1 < N_; ++k) {
+      for (int i = 0; i < n_; ++i, ++r) gl[r] = gu[r] = 0;
+    }
+    for (int k = 1; k < N_; ++k) {
+      for (int j = 0; j < nb_; ++j, ++r) {
+        gl[r] = -2e19;
+        gu[r] = p_.StateBoundsAt(k) ? p_.output_bounds()[j].max / Scale(j) : 2e19;
+      }
+    }
+    (void)m;
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*,
+                          Index, bool, Number*) override {
+    if (!init_x) return true;
+    for (int i = 0; i < n; ++i) x[i] = warm_ ? (*warm_)[i] : 0.0;
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = p_.Objective(x) / p_.horizon();
+    return true;
+  }
+
+  bool eval_grad_f(Index n, const Number* z, bool, Number* g) override {
+    const OcpOptions& o = p_.options();
+    const double tf = p_.horizon(), ke = o.power_weight * o.gen_efficiency;
+    const auto& sx = p_.state_scale();
+    const auto& su = p_.control_scale();
+    const int iw = p_.omega_index(), it = p_.theta_index();
+    for (int i = 0; i < n; ++i) g[i] = 0;
+    Eigen::VectorXd x;
+    Eigen::Vector2d v;
+    for (int k = 0; k < N_; ++k) {
+      p_.Unscale(z, k, &x, &v);
+      const double w = p_.Weight(k) / tf;
+      const double tau = p_.uo(k)(0) + v(0), beta = p_.uo(k)(1) + v(1);
+      const double om = p_.xo(k)(iw) + x(iw), th = p_.xo(k)(it) + x(it);
+      double* gk = g + k * nz_;
+      gk[iw] += w * (-ke * tau) * sx(iw);
+      gk[it] += w * 2 * o.platform_pitch_penalty * th * sx(it);
+      gk[n_] += w * (-ke * om + 2 * o.torque_penalty * tau) * su(0);
+      gk[n_ + 1] += w * 2 * o.pitch_penalty * beta * su(1);
+    }
+    return true;
+  }
+
+  bool eval_g(Index, const Number* z, bool, Index, Number* g) override {
+    int r = 0;
+    for (int k = 0; k + 1 < N_; ++k, r += n_) p_.Defect(z, k, g + r);
+    Eigen::VectorXd x;
+    Eigen::Vector2d v;
+    for (int k = 1; k < N_; ++k) {
+      p_.Unscale(z, k, &x, &v);
+      for (int j = 0; j < nb_; ++j, ++r) {
+        g[r] = (p_.yo(j, k) + p_.Cx(j, k).dot(x) + p_.Dv(j, k).dot(v)) / Scale(j);
+      }
+    }
+    return true;
+  }
+
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* irow,
+                  Index* jcol, Number* val) override {
+    const auto& sx = p_.state_scale();
+    const auto& su = p_.control_scale();
+    const double h = p_.h();
+    int e = 0;
+    for (int k = 0; k + 1 < N_; ++k) {
+      for (int i = 0; i < n_; ++i) {
+        const int row = k * n_ + i;
+        for (int side = 0; side < 2; ++side) {
+          const int node = k + side;
+          const double sign = side ? 1.0 : -1.0;
+          for (int c = 0; c < nz_; ++c, ++e) {
+            if (irow) {
+              irow[e] = row;
+              jcol[e] = node * nz_ + c;
+              continue;
+            }
+            double d;
+            if (c < n_) {
+              d = (sign * (i == c ? 1.0 : 0.0) - 0.5 * h * p_.A(node)(i, c)) * sx(c);
+            } else {
+              d = -0.5 * h * p_.Bu(node)(i, c - n_) * su(c - n_);
+            }
+            val[e] = d / sx(i);
+          }
+        }
+      }
+    }
+    const int base = (N_ - 1) * n_;
+    for (int k = 1; k < N_; ++k) {
+      for (int j = 0; j < nb_; ++j) {
+        const int row = base + (k - 1) * nb_ + j;
+        for (int c = 0; c < nz_; ++c, ++e) {
+          if (irow) {
+            irow[e] = row;
+            jcol[e] = k * nz_ + c;
+            continue;
+          }
+          val[e] = (c < n_ ? p_.Cx(j, k)(c) * sx(c) : p_.Dv(j, k)(c - n_) * su(c - n_)) /
+                   Scale(j);
+        }
+      }
+    }
+    return true;
+  }
+
+  bool eval_h(Index, const Number*, bool, Number obj_factor, Index, const Number*,
+              bool, Index, Index* irow, Index* jcol, Number* val) override {
+    const OcpOptions& o = p_.options();
+    const double tf = p_.horizon(), ke = o.power_weight * o.gen_efficiency;
+    const auto& sx = p_.state_scale();
+    const auto& su = p_.control_scale();
+    const int iw = p_.omega_index(), it = p_.theta_index();
+    int e = 0;
+    for (int k = 0; k < N_; ++k) {
+      const int b = k * nz_;
+      const double w = obj_factor * p_.Weight(k) / tf;
+      if (irow) {
+        irow[e] = b + n_, jcol[e++] = b + n_;
+        irow[e] = b + n_ + 1, jcol[e++] = b + n_ + 1;
+        irow[e] = b + it, jcol[e++] = b + it;
+        irow[e] = b + n_, jcol[e++] = b + iw;  // n_ > iw: lower triangle
+        continue;
+      }
+      val[e++] = w * 2 * o.torque_penalty * su(0) * su(0);
+      val[e++] = w * 2 * o.pitch_penalty * su(1) * su(1);
+      val[e++] = w * 2 * o.platform_pitch_penalty * sx(it) * sx(it);
+      val[e++] = w * (-ke) * su(0) * sx(iw);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x,
+                         const Number*, const Number*, Index, const Number*,
+                         const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    z_.assign(x, x + n);
+  }
+
+  Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
+  std::vector<double> z_;
+
+ private:
+  double Scale(int j) const {
+    return std::max(std::abs(p_.output_bounds()[j].max), 1e-9);
+  }
+  const OcpProblem& p_;
+  const std::vector<double>* warm_;
+  const int n_, nz_, N_, nb_;
+};
+
+}  // namespace
+
+OcpResult SolveWithIpopt(const OcpProblem& problem, const IpoptOptions& opt,
+                         const std::vector<double>* warm) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::SmartPtr<OcpTnlp> nlp = new OcpTnlp(problem, warm);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetNumericValue("tol", opt.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", opt.constraint_tolerance);
+  app->Options()->SetIntegerValue("max_iter", opt.max_iterations);
+  app->Options()->SetIntegerValue("print_level", opt.print_level);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetStringValue("hessian_constant", "yes");
+  app->Options()->SetStringValue("jac_c_constant", "yes");
+  app->Options()->SetStringValue("jac_d_constant", "yes");
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // The variables and constraints are already scaled to order one; Ipopt's
+  // gradient-based rescaling would loosen the constraint tolerance.
+  app->Options()->SetStringValue("nlp_scaling_method", "none");
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
+  OcpResult r;
+  r.summary.backend = "ipopt";
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    r.summary.message = "Ipopt failed to initialize";
+    return r;
+  }
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+  r.summary.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (Ipopt::IsValid(app->Statistics())) {
+    r.summary.iterations = app->Statistics()->IterationCount();
+  }
+  r.z = nlp->z_;
+  if (r.z.empty()) r.z.assign(problem.num_vars(), 0.0);
+  switch (st) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      r.summary.status = OcpStatus::kOptimal;
+      r.summary.message = st == Ipopt::Solve_Succeeded ? "Ipopt: optimal"
+                                                       : "Ipopt: acceptable level";
+      break;
+    case Ipopt::Infeasible_Problem_Detected:
+      r.summary.status = OcpStatus::kInfeasible;
+      r.summary.message = "Ipopt: converged to a point of local infeasibility";
+      break;
+    default:
+      r.summary.status = OcpStatus::kFailed;
+      r.summary.message = "Ipopt: return status " + std::to_string(static_cast<int>(st));
+  }
+  FinishSummary(problem, r.z, &r.summary);
+  return r;
+}
+
+}  // namespace fowtccd

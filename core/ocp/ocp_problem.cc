@@ -1,0 +1,278 @@
+#include "core/ocp/ocp_problem.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+#include "core/util/error.h"
+
+namespace fowtccd {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+bool OcpOptions::IsValid(std::string* e) const {
+  auto bad = [&](const std::string& m) {
+    if (e) *e = m;
+    return false;
+  };
+  if (!(omega_max_radps > 0)) return bad("omega_max_radps must be positive");
+  if (!std::isfinite(theta_max_rad)) return bad("theta_max_rad must be finite");
+  if (!(bounds_start_s >= 0) || !std::isfinite(bounds_start_s)) {
+    return bad("bounds_start_s must be >= 0");
+  }
+  if (!(torque_max_Nm > 0)) return bad("torque_max_Nm must be positive");
+  if (!(pitch_max_rad > 0)) return bad("pitch_max_rad must be positive");
+  if (!(power_weight > 0)) return bad("power_weight must be positive");
+  if (torque_penalty < 0 || pitch_penalty < 0 || platform_pitch_penalty < 0) {
+    return bad("penalties must be >= 0");
+  }
+  for (const auto& b : output_bounds) {
+    if (!std::isfinite(b.max)) return bad("output bound " + b.name + " must be finite");
+  }
+  return true;
+}
+
+OcpOptions OcpOptionsFromConfig(const StudyConfig& c, double theta_max_deg,
+                                double omega_max) {
+  OcpOptions o;
+  const ConstraintsConfig& k = c.constraints;
+  o.omega_max_radps = omega_max > 0 ? omega_max : k.gen_speed_max_radps;
+  o.theta_max_rad =
+      (theta_max_deg > 0 ? theta_max_deg : k.platform_pitch_max_deg) * M_PI / 180;
+  o.torque_max_Nm = k.gen_torque_max_Nm;
+  o.pitch_max_rad = k.blade_pitch_max_rad;
+  o.output_bounds = {{"twr_bs_fxt_N", k.tower_base_shear_max_N},
+                     {"twr_bs_mxt_Nm", k.tower_base_ss_moment_max_Nm}};
+  o.power_weight = c.objective.power_weight;
+  o.torque_penalty = c.objective.torque_penalty;
+  o.pitch_penalty = c.objective.pitch_penalty;
+  o.platform_pitch_penalty = c.objective.platform_pitch_penalty;
+  o.gen_efficiency = c.drivetrain.generator_efficiency;
+  o.bounds_start_s = k.bounds_start_s;
+  return o;
+}
+
+OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
+                       const OcpOptions& options)
+    : options_(options) {
+  std::string err;
+  if (!options.IsValid(&err)) throw InputError("optimal control options: " + err);
+  const LinearModelSet& s = lpv.training();
+  N_ = static_cast<int>(wind.t_s.size());
+  if (N_ < 3) throw InputError("the mesh needs at least 3 nodes");
+  n_ = s.num_states();
+  h_ = (wind.t_s(N_ - 1) - wind.t_s(0)) / (N_ - 1);
+  iw_ = s.StateIndex("gen_speed_radps");
+  it_ = s.StateIndex("platform_pitch_rad");
+  const int itau = s.InputIndex("gen_torque_Nm"), ibeta = s.InputIndex("blade_pitch_rad");
+  if (iw_ < 0 || it_ < 0 || itau < 0 || ibeta < 0) {
+    throw InputError(s.source + ": the optimal control problem needs states "
+                     "gen_speed_radps, platform_pitch_rad and inputs "
+                     "gen_torque_Nm, blade_pitch_rad");
+  }
+  std::vector<int> out_rows;
+  for (const OutputBound& b : options.output_bounds) {
+    const int j = s.OutputIndex(b.name);
+    if (j < 0) {
+      throw InputError(s.source + ": bounded output '" + b.name +
+                       "' is not an output of this model");
+    }
+    out_rows.push_back(j);
+    bounds_.push_back(b);
+    bound_scale_.push_back(std::max(std::abs(b.max), 1e-9));
+  }
+  LpvBatch batch;
+  lpv.EvaluateBatch(wind.w_mps, &batch);
+  wind_ = wind.w_mps;
+  A_.resize(N_);
+  B_.resize(N_);
+  C_.resize(N_);
+  D_.resize(N_);
+  d_.resize(n_, N_);
+  xo_.resize(n_, N_);
+  uo_.resize(2, N_);
+  yo_.resize(bounds_.size(), N_);
+  LinearPoint p;
+  for (int k = 0; k < N_; ++k) {
+    lpv.Unpack(batch, k, &p);
+    A_[k] = p.A;
+    B_[k].resize(n_, 2);
+    B_[k].col(0) = p.B.col(itau);
+    B_[k].col(1) = p.B.col(ibeta);
+    C_[k].resize(bounds_.size(), n_);
+    D_[k].resize(bounds_.size(), 2);
+    for (size_t j = 0; j < bounds_.size(); ++j) {
+      C_[k].row(j) = p.C.row(out_rows[j]);
+      D_[k](j, 0) = p.D(out_rows[j], itau);
+      D_[k](j, 1) = p.D(out_rows[j], ibeta);
+      yo_(j, k) = p.yop(out_rows[j]);
+    }
+    d_.col(k) = batch.dxop_dw.col(k) * wind.dw_dt_mps2(k);
+    xo_.col(k) = p.xop;
+    uo_(0, k) = p.uop(itau);
+    uo_(1, k) = p.uop(ibeta);
+  }
+  // Scales: physical magnitudes of deviations for the named states; for
+  // other states (e.g. hydrodynamic) the static response to 1 m/s of wind.
+  sx_.resize(n_);
+  const LinearPoint mid = lpv.Evaluate(0.5 * (lpv.min_wind() + lpv.max_wind()));
+  Eigen::VectorXd gain = Eigen::VectorXd::Zero(n_);
+  const int iwind = s.InputIndex("wind_mps");
+  if (iwind >= 0) {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(mid.A);
+    if (lu.isInvertible()) gain = (lu.solve(mid.B.col(iwind))).cwiseAbs();
+  }
+  for (int i = 0; i < n_; ++i) {
+    const std::string& nm = s.state_names[i];
+    double sc;
+    if (nm == "platform_pitch_rate_radps") sc = 0.01;
+    else if (nm == "platform_pitch_rad") sc = 0.05;
+    else if (nm == "tower_vel_mps") sc = 0.1;
+    else if (nm == "tower_defl_m") sc = 0.1;
+    else if (nm == "gen_speed_radps") sc = 0.05;
+    else sc = gain(i) > 1e-12 ? gain(i) : 1.0;
+    sx_(i) = sc;
+  }
+  su_ << 1e6, 0.05;
+}
+
+void OcpProblem::Unscale(const double* z, int k, Eigen::VectorXd* x,
+                         Eigen::Vector2d* v) const {
+  const double* zk = z + k * (n_ + 2);
+  *x = Eigen::Map<const Eigen::VectorXd>(zk, n_).cwiseProduct(sx_);
+  *v = Eigen::Map<const Eigen::Vector2d>(zk + n_).cwiseProduct(su_);
+}
+
+void OcpProblem::Defect(const double* z, int k, double* c) const {
+  Eigen::VectorXd x0, x1;
+  Eigen::Vector2d v0, v1;
+  Unscale(z, k, &x0, &v0);
+  Unscale(z, k + 1, &x1, &v1);
+  const Eigen::VectorXd f0 = A_[k] * x0 + B_[k] * v0 - d_.col(k);
+  const Eigen::VectorXd f1 = A_[k + 1] * x1 + B_[k + 1] * v1 - d_.col(k + 1);
+  Eigen::Map<Eigen::VectorXd>(c, n_) =
+      (x1 - x0 - 0.5 * h_ * (f0 + f1)).cwiseQuotient(sx_);
+}
+
+double OcpProblem::Objective(const double* z) const {
+  const OcpOptions& o = options_;
+  double J = 0;
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  for (int k = 0; k < N_; ++k) {
+    Unscale(z, k, &x, &v);
+    const double tau = uo_(0, k) + v(0), beta = uo_(1, k) + v(1);
+    const double omega = xo_(iw_, k) + x(iw_), theta = xo_(it_, k) + x(it_);
+    J += Weight(k) * (-o.power_weight * o.gen_efficiency * tau * omega +
+                      o.torque_penalty * tau * tau + o.pitch_penalty * beta * beta +
+                      o.platform_pitch_penalty * theta * theta);
+  }
+  return J;
+}
+
+double OcpProblem::AveragePower(const double* z) const {
+  double e = 0;
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  for (int k = 0; k < N_; ++k) {
+    Unscale(z, k, &x, &v);
+    e += Weight(k) * options_.gen_efficiency * (uo_(0, k) + v(0)) *
+         (xo_(iw_, k) + x(iw_));
+  }
+  return e / horizon();
+}
+
+double OcpProblem::MaxDefect(const double* z) const {
+  double m = 0;
+  std::vector<double> c(n_);
+  for (int k = 0; k + 1 < N_; ++k) {
+    Defect(z, k, c.data());
+    for (double v : c) m = std::max(m, std::abs(v));
+  }
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  Unscale(z, 0, &x, &v);
+  m = std::max(m, x.cwiseQuotient(sx_).cwiseAbs().maxCoeff());
+  return m;
+}
+
+void OcpProblem::VariableBounds(int k, double* lo, double* hi) const {
+  for (int i = 0; i < n_ + 2; ++i) lo[i] = -kInf, hi[i] = kInf;
+  if (k == 0) {
+    for (int i = 0; i < n_; ++i) lo[i] = hi[i] = 0;
+  } else if (StateBoundsAt(k)) {
+    lo[iw_] = (0 - xo_(iw_, k)) / sx_(iw_);
+    hi[iw_] = (options_.omega_max_radps - xo_(iw_, k)) / sx_(iw_);
+    hi[it_] = (options_.theta_max_rad - xo_(it_, k)) / sx_(it_);
+  }
+  lo[n_] = (0 - uo_(0, k)) / su_(0);
+  hi[n_] = (options_.torque_max_Nm - uo_(0, k)) / su_(0);
+  lo[n_ + 1] = (0 - uo_(1, k)) / su_(1);
+  hi[n_ + 1] = (options_.pitch_max_rad - uo_(1, k)) / su_(1);
+}
+
+double OcpProblem::MaxViolation(const double* z) const {
+  double m = 0;
+  std::vector<double> lo(n_ + 2), hi(n_ + 2);
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  for (int k = 0; k < N_; ++k) {
+    VariableBounds(k, lo.data(), hi.data());
+    const double* zk = z + k * (n_ + 2);
+    for (int i = 0; i < n_ + 2; ++i) {
+      if (k == 0 && i < n_) continue;  // fixed, counted as a defect
+      m = std::max({m, lo[i] - zk[i], zk[i] - hi[i]});
+    }
+    if (!StateBoundsAt(k)) continue;
+    Unscale(z, k, &x, &v);
+    for (size_t j = 0; j < bounds_.size(); ++j) {
+      const double y = yo_(j, k) + C_[k].row(j).dot(x) + D_[k].row(j).dot(v);
+      m = std::max(m, (y - bounds_[j].max) / bound_scale_[j]);
+    }
+  }
+  return std::max(0.0, m);
+}
+
+std::vector<std::string> OcpProblem::ActiveConstraints(const double* z,
+                                                       double tol) const {
+  bool w_lo = false, w_hi = false, t_hi = false, q_lo = false, q_hi = false,
+       b_lo = false, b_hi = false;
+  std::vector<bool> out(bounds_.size(), false);
+  std::vector<double> lo(n_ + 2), hi(n_ + 2);
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  for (int k = 1; k < N_; ++k) {
+    VariableBounds(k, lo.data(), hi.data());
+    const double* zk = z + k * (n_ + 2);
+    if (!StateBoundsAt(k)) continue;
+    w_lo |= zk[iw_] - lo[iw_] < tol;
+    w_hi |= hi[iw_] - zk[iw_] < tol;
+    t_hi |= hi[it_] - zk[it_] < tol;
+    q_lo |= zk[n_] - lo[n_] < tol;
+    q_hi |= hi[n_] - zk[n_] < tol;
+    b_lo |= zk[n_ + 1] - lo[n_ + 1] < tol;
+    b_hi |= hi[n_ + 1] - zk[n_ + 1] < tol;
+    if (!StateBoundsAt(k)) continue;
+    Unscale(z, k, &x, &v);
+    for (size_t j = 0; j < bounds_.size(); ++j) {
+      const double y = yo_(j, k) + C_[k].row(j).dot(x) + D_[k].row(j).dot(v);
+      if ((bounds_[j].max - y) / bound_scale_[j] < tol) out[j] = true;
+    }
+  }
+  std::vector<std::string> a;
+  if (w_lo) a.push_back("gen_speed_min");
+  if (w_hi) a.push_back("gen_speed_max");
+  if (t_hi) a.push_back("platform_pitch_max");
+  if (q_lo) a.push_back("gen_torque_min");
+  if (q_hi) a.push_back("gen_torque_max");
+  if (b_lo) a.push_back("blade_pitch_min");
+  if (b_hi) a.push_back("blade_pitch_max");
+  for (size_t j = 0; j < bounds_.size(); ++j) {
+    if (out[j]) a.push_back(bounds_[j].name + "_max");
+  }
+  return a;
+}
+
+}  // namespace fowtccd

@@ -1,0 +1,149 @@
+// Problem (OC) of the paper transcribed on an equidistant mesh.
+//
+// Unknowns (deviation variables, the paper's Eq. (operatingpoint)): at every
+// node t_k = k h, k = 0..N-1, the state deviation x_k = xi_D(t_k) (n) and
+// the control deviation v_k = u_D(t_k) = [tau_g, beta] - u_o(w_k) (2). The
+// solvers see them scaled to order one: x = S_x x~, v = S_u v~.
+//
+// Dynamics, LPV with the operating-point term (Eq. (dynamics)):
+//   x' = A(w) x + B_u(w) v - d,   d = (d xi_o / d w)(w) dw/dt,
+// trapezoidal defects for k = 0..N-2:
+//   c_k = x_{k+1} - x_k - h/2 (f_k + f_{k+1}) = 0,   f_k = A_k x_k + B_k v_k - d_k,
+// initial condition x_0 = 0 (xi(0) = xi_o(w(0))).
+//
+// Objective, composite trapezoid on the original variables:
+//   J = int_0^tf ( -k eta tau_g omega_g + a_tau tau_g^2 + a_beta beta^2
+//                  + a_theta Theta_p^2 ) dt
+// with tau_g = tau_o + v_0, omega_g = omega_o + x_iw, etc. (the bilinear
+// power term expanded exactly about the operating point). The solvers
+// minimize J / tf.
+//
+// Bounds (absolute): 0 <= omega_g <= omega_max, Theta_p <= Theta_max,
+// 0 <= tau_g <= tau_max, 0 <= beta <= beta_max, and upper bounds on the
+// chosen outputs y_j = y_o,j + C_j x + D_j [0; v]. State and output bounds
+// hold at nodes 1..N-1: node 0 is the fixed operating point, which may sit
+// on the wrong side of a bound (rated speed 0.7917 rad/s > omega_max 0.785
+// rad/s); control bounds hold at every node.
+#ifndef FOWTCCD_CORE_OCP_OCP_PROBLEM_H_
+#define FOWTCCD_CORE_OCP_OCP_PROBLEM_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/config/study_config.h"
+#include "core/lpv/lpv_model.h"
+#include "core/wind/wind_series.h"
+
+namespace fowtccd {
+
+struct OutputBound {
+  std::string name;  // an output of the LPV model
+  double max = 0;    // SI
+};
+
+struct OcpOptions {
+  double omega_max_radps = 0.7850;
+  double theta_max_rad = 6 * 3.14159265358979323846 / 180;
+  double torque_max_Nm = 19.8e6;
+  double pitch_max_rad = 0.3948;
+  std::vector<OutputBound> output_bounds;
+  double power_weight = 1e-8;            // k
+  double torque_penalty = 1e-16;         // a_tau
+  double pitch_penalty = 10;             // a_beta
+  double platform_pitch_penalty = 1;     // a_theta
+  double gen_efficiency = 0.9655;
+  // State and output bounds hold from this time on (and never at node 0).
+  // The initial operating point can violate the speed bound (rated speed
+  // 0.7917 rad/s > 0.7850 rad/s); a few seconds let the controls bring the
+  // turbine within it, so an infeasible verdict is about the case, not the
+  // start.
+  double bounds_start_s = 0;
+  bool IsValid(std::string* error) const;
+};
+
+// Table 1 of the paper from the config (output bounds on tower-base
+// fore-aft shear and side-to-side moment), with theta_max and omega_max
+// from the arguments when positive.
+OcpOptions OcpOptionsFromConfig(const StudyConfig& config,
+                                double theta_max_deg = 0,
+                                double omega_max_radps = 0);
+
+class OcpProblem {
+ public:
+  // Evaluates the LPV model at every node (one batch). Throws InputError if
+  // the model lacks the generator-speed or platform-pitch state, the torque
+  // or pitch input, or a bounded output.
+  OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
+             const OcpOptions& options);
+
+  int nodes() const { return N_; }
+  int num_states() const { return n_; }
+  int vars_per_node() const { return n_ + 2; }
+  int num_vars() const { return N_ * (n_ + 2); }
+  int num_outputs_bounded() const { return static_cast<int>(bounds_.size()); }
+  double h() const { return h_; }
+  double horizon() const { return h_ * (N_ - 1); }
+  const OcpOptions& options() const { return options_; }
+  int omega_index() const { return iw_; }
+  int theta_index() const { return it_; }
+
+  // Scales: x = sx .* x~, v = su .* v~.
+  const Eigen::VectorXd& state_scale() const { return sx_; }
+  const Eigen::Vector2d& control_scale() const { return su_; }
+
+  // Per-node data.
+  const Eigen::MatrixXd& A(int k) const { return A_[k]; }
+  const Eigen::MatrixXd& Bu(int k) const { return B_[k]; }
+  Eigen::VectorXd d(int k) const { return d_.col(k); }
+  Eigen::VectorXd xo(int k) const { return xo_.col(k); }
+  Eigen::Vector2d uo(int k) const { return uo_.col(k); }
+  double wind(int k) const { return wind_(k); }
+  // Bounded output j at node k: value = yo + Cx x + Dv v.
+  double yo(int j, int k) const { return yo_(j, k); }
+  Eigen::RowVectorXd Cx(int j, int k) const { return C_[k].row(j); }
+  Eigen::RowVector2d Dv(int j, int k) const { return D_[k].row(j); }
+  const std::vector<OutputBound>& output_bounds() const { return bounds_; }
+
+  // Trapezoid weight of node k (h/2 at the ends, h inside).
+  double Weight(int k) const { return (k == 0 || k == N_ - 1) ? 0.5 * h_ : h_; }
+
+  // Unscaled deviations from a scaled solver vector z.
+  void Unscale(const double* z, int k, Eigen::VectorXd* x, Eigen::Vector2d* v) const;
+
+  // Scaled defect of interval k (n values; S_x^-1 c_k).
+  void Defect(const double* z, int k, double* c) const;
+  // The objective J (paper's integral, not divided by tf).
+  double Objective(const double* z) const;
+  // Mean generator power over the horizon (trapezoid), W.
+  double AveragePower(const double* z) const;
+  // Largest |scaled defect| and largest bound violation (scaled by the
+  // bounded quantity's scale).
+  double MaxDefect(const double* z) const;
+  double MaxViolation(const double* z) const;
+  // Names of the constraints active (within tol, scaled) somewhere.
+  std::vector<std::string> ActiveConstraints(const double* z, double tol) const;
+
+  // Whether state and output bounds apply at node k.
+  bool StateBoundsAt(int k) const {
+    return k > 0 && k * h_ >= options_.bounds_start_s - 1e-9 * h_;
+  }
+  // Simple bounds of the scaled node variables at node k (lo, hi of size n+2;
+  // +-inf where unbounded). Node 0 states are fixed at 0.
+  void VariableBounds(int k, double* lo, double* hi) const;
+
+ private:
+  OcpOptions options_;
+  int N_ = 0, n_ = 0, iw_ = -1, it_ = -1;
+  double h_ = 0;
+  Eigen::VectorXd wind_, sx_;
+  Eigen::Vector2d su_;
+  std::vector<Eigen::MatrixXd> A_, B_, C_, D_;
+  Eigen::MatrixXd d_, xo_, uo_, yo_;
+  std::vector<OutputBound> bounds_;
+  std::vector<double> bound_scale_;
+};
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_OCP_OCP_PROBLEM_H_

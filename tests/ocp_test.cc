@@ -1,0 +1,248 @@
+// Problem (OC): transcription checked exactly, a closed-form optimum, the
+// Ceres residual Jacobians against differences, Ceres against Ipopt, and the
+// paper's trends.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "core/lpv/plant_grid.h"
+#include "core/ocp/ceres_solver.h"
+#include "core/ocp/internal/ceres_costs.h"
+#include "core/ocp/ipopt_solver.h"
+#include "core/wind/turbulence.h"
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+
+const LpvModel& RomLpv() {
+  static const LpvModel lpv = [] {
+    const StudyConfig& c = testing::DefaultConfig();
+    return LpvModel::Build(*DesignModelSet(
+        BuildDesign(c, LoadRotorPerformance(c), 51.75, 12.5), "rom"));
+  }();
+  return lpv;
+}
+
+// A short horizon of wind case `index` (to keep the tests quick).
+WindOnMesh ShortCase(int index, double horizon, int nodes) {
+  return ResampleWind(
+      GenerateRotorEffectiveWind(WindCaseOptions(testing::DefaultConfig(), index)),
+      nodes, horizon);
+}
+
+OcpOptions Options(double theta_deg, double omega_max = 0) {
+  OcpOptions o = OcpOptionsFromConfig(testing::DefaultConfig(), theta_deg, omega_max);
+  return o;
+}
+
+TEST(Transcription, DefectsVanishForATrapezoidalTrajectory) {
+  const OcpProblem p(RomLpv(), ShortCase(7, 60, 121), Options(6));
+  const int n = p.num_states(), nz = n + 2;
+  std::vector<double> z(p.num_vars(), 0.0);
+  // Controls: arbitrary smooth deviations; states: the exact trapezoidal
+  // recursion (I - h/2 A1) x1 = (I + h/2 A0) x0 + h/2 (B0 v0 + B1 v1 - d0 - d1).
+  for (int k = 0; k < p.nodes(); ++k) {
+    z[k * nz + n] = 0.3 * std::sin(0.1 * k);
+    z[k * nz + n + 1] = 0.2 * std::cos(0.07 * k);
+  }
+  const double h = p.h();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n), xn;
+  Eigen::Vector2d v0, v1;
+  for (int k = 0; k + 1 < p.nodes(); ++k) {
+    v0 << z[k * nz + n] * 1e6, z[k * nz + n + 1] * 0.05;
+    v1 << z[(k + 1) * nz + n] * 1e6, z[(k + 1) * nz + n + 1] * 0.05;
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+    const Eigen::VectorXd rhs = (I + 0.5 * h * p.A(k)) * x +
+                                0.5 * h * (p.Bu(k) * v0 + p.Bu(k + 1) * v1 - p.d(k) - p.d(k + 1));
+    xn = (I - 0.5 * h * p.A(k + 1)).fullPivLu().solve(rhs);
+    for (int i = 0; i < n; ++i) z[(k + 1) * nz + i] = xn(i) / p.state_scale()(i);
+    x = xn;
+  }
+  EXPECT_LE(p.MaxDefect(z.data()), 1e-12);
+  // Perturbing the (scaled) platform pitch at node 50 by eps changes the
+  // kinematic defect rows (pitch' = pitch rate) of intervals 49 and 50 by
+  // exactly +eps and -eps.
+  std::vector<double> before(n), after(n);
+  p.Defect(z.data(), 49, before.data());
+  z[50 * nz + kPitch] += 1e-6;
+  p.Defect(z.data(), 49, after.data());
+  EXPECT_NEAR(after[kPitch] - before[kPitch], 1e-6, 1e-15);
+  p.Defect(z.data(), 50, after.data());
+  EXPECT_NEAR(after[kPitch], -1e-6, 1e-12);
+}
+
+// With the dynamics switched off (A = B = 0, d = 0) the problem decouples by
+// node: minimize -k eta tau omega_o + a_tau tau^2 + a_beta beta^2 with
+// 0 <= beta: tau* = k eta omega_o / (2 a_tau), beta* = 0 (at its bound).
+TEST(Solvers, ClosedFormStaticOptimum) {
+  LinearModelSet s = RomLpv().training();
+  for (LinearPoint& q : s.points) {
+    q.A.setZero();
+    q.B.setZero();
+  }
+  for (LinearPoint& q : s.points) q.xop = s.points[10].xop;  // no dxo/dw
+  const LpvModel lpv = LpvModel::Build(s);
+  OcpOptions o = Options(10, 2.0);
+  o.torque_penalty = 1e-15;
+  o.output_bounds.clear();
+  const OcpProblem p(lpv, ShortCase(5, 30, 61), o);
+  const double omega = s.points[10].xop(kGenSpeed);
+  const double tau_star = o.power_weight * o.gen_efficiency * omega / (2 * o.torque_penalty);
+  ASSERT_LT(tau_star, o.torque_max_Nm);
+  for (int b = 0; b < 2; ++b) {
+    const OcpResult r = b ? SolveWithIpopt(p) : SolveWithCeres(p);
+    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << r.summary.message;
+    Eigen::VectorXd x;
+    Eigen::Vector2d v;
+    for (int k = 1; k < p.nodes(); k += 7) {
+      p.Unscale(r.z.data(), k, &x, &v);
+      EXPECT_NEAR(p.uo(k)(0) + v(0), tau_star, 1e-4 * tau_star) << r.summary.backend;
+      // beta* = 0 is a degenerate bound (zero multiplier, gradient 20 beta
+      // vanishing at it): 1e-4 rad is 0.006 deg.
+      EXPECT_NEAR(p.uo(k)(1) + v(1), 0.0, 1e-4) << r.summary.backend;
+    }
+    EXPECT_NEAR(r.summary.avg_power_W, o.gen_efficiency * tau_star * omega,
+                1e-4 * o.gen_efficiency * tau_star * omega);
+  }
+}
+
+TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
+  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
+  internal::AlState al;
+  al.hinges_per_node = 7 + p.num_outputs_bounded();
+  al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.01);
+  al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.05);
+  const int n = p.num_states();
+  std::vector<double> x0(n), u0(2), x1(n), u1(2);
+  for (int i = 0; i < n; ++i) x0[i] = 0.1 * (i + 1), x1[i] = -0.05 * i + 0.3;
+  u0 = {0.4, -0.3};
+  u1 = {-0.2, 0.5};
+  auto check = [&](const ceres::CostFunction& f, std::vector<double*> blocks) {
+    const int m = f.num_residuals();
+    std::vector<std::vector<double>> J(blocks.size());
+    std::vector<double*> Jp;
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      J[b].resize(m * f.parameter_block_sizes()[b]);
+      Jp.push_back(J[b].data());
+    }
+    std::vector<double> r(m), rp(m), rm(m);
+    ASSERT_TRUE(f.Evaluate(blocks.data(), r.data(), Jp.data()));
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      const int nb = f.parameter_block_sizes()[b];
+      for (int c = 0; c < nb; ++c) {
+        const double save = blocks[b][c], h = 1e-6;
+        blocks[b][c] = save + h;
+        f.Evaluate(blocks.data(), rp.data(), nullptr);
+        blocks[b][c] = save - h;
+        f.Evaluate(blocks.data(), rm.data(), nullptr);
+        blocks[b][c] = save;
+        for (int i = 0; i < m; ++i) {
+          const double fd = (rp[i] - rm[i]) / (2 * h);
+          EXPECT_NEAR(J[b][i * nb + c], fd, 1e-6 * std::max(1.0, std::abs(fd)))
+              << "block " << b << " col " << c << " residual " << i;
+        }
+      }
+    }
+  };
+  for (int k : {0, 3, 60, 119}) {
+    const internal::DefectCost d(p, k, &al);
+    check(d, {x0.data(), u0.data(), x1.data(), u1.data()});
+  }
+  for (int k : {0, 10, 80, 120}) {
+    const internal::NodeCost c(p, k, &al, 0.6);
+    check(c, {x0.data(), u0.data()});
+  }
+}
+
+TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
+  for (int c : {2, 5, 7}) {
+    for (double theta : {4.0, 6.0}) {
+      const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), Options(theta));
+      const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
+      ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+      ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+      EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W,
+                  1e-3 * b.summary.avg_power_W) << c << " " << theta;
+      EXPECT_NEAR(a.summary.objective, b.summary.objective,
+                  1e-4 * std::abs(b.summary.objective)) << c << " " << theta;
+      EXPECT_LE(a.summary.max_defect, 1e-8);
+      EXPECT_LE(b.summary.max_defect, 1e-8);
+      EXPECT_LE(a.summary.max_violation, 1e-6);
+      EXPECT_LE(b.summary.max_violation, 1e-6);
+    }
+  }
+}
+
+TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
+  // Case 7 (16 m/s): even with zero thrust the RNA overhang pitches the
+  // platform only to about -1 deg; a -5 deg bound cannot be met.
+  OcpOptions o = Options(6);
+  o.theta_max_rad = -5 * M_PI / 180;
+  const OcpProblem p(RomLpv(), ShortCase(7, 60, 241), o);
+  EXPECT_EQ(SolveWithIpopt(p).summary.status, OcpStatus::kInfeasible);
+  const OcpResult c = SolveWithCeres(p);
+  EXPECT_EQ(c.summary.status, OcpStatus::kInfeasible) << c.summary.message;
+  EXPECT_GT(c.summary.max_violation, 1e-3);
+}
+
+TEST(Trends, TighterPitchBoundLowersPower) {
+  // Case 5 (12 m/s), the full 600 s: 14.68, 14.67, 14.65, 14.43, 13.38 MW.
+  double prev = 1e300, first = 0;
+  for (double theta : {7.0, 6.0, 5.0, 4.0, 3.0}) {
+    const OcpProblem p(RomLpv(), ShortCase(5, 600, 1201), Options(theta));
+    const OcpResult r = SolveWithIpopt(p);
+    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << theta;
+    EXPECT_LT(r.summary.avg_power_W, prev) << theta;
+    if (theta == 7.0) first = r.summary.avg_power_W;
+    prev = r.summary.avg_power_W;
+  }
+  EXPECT_LT(prev, 0.95 * first);  // 3 deg costs more than 5 % of the power
+}
+
+TEST(Trends, RatedRegionPitchDoesTheWorkAndSpeedBoundMatters) {
+  const WindOnMesh w = ShortCase(8, 120, 481);  // 18 m/s
+  const OcpProblem p1(RomLpv(), w, Options(6, 0.7850));
+  const OcpProblem p2(RomLpv(), w, Options(6, 0.9424));
+  const OcpResult r1 = SolveWithIpopt(p1), r2 = SolveWithIpopt(p2);
+  ASSERT_EQ(r1.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(r2.summary.status, OcpStatus::kOptimal);
+  EXPECT_GT(r2.summary.avg_power_W, r1.summary.avg_power_W);
+  // Torque nearly constant, blade pitch varying (after the 10 s window).
+  auto stats = [](const OcpProblem& p, const OcpResult& r, double* tau_cv,
+                  double* beta_sd, double* beta_mean) {
+    Eigen::VectorXd x;
+    Eigen::Vector2d v;
+    std::vector<double> tau, beta;
+    for (int k = 0; k < p.nodes(); ++k) {
+      if (!p.StateBoundsAt(k)) continue;
+      p.Unscale(r.z.data(), k, &x, &v);
+      tau.push_back(p.uo(k)(0) + v(0));
+      beta.push_back(p.uo(k)(1) + v(1));
+    }
+    auto mean = [](const std::vector<double>& a) {
+      double s = 0;
+      for (double q : a) s += q;
+      return s / a.size();
+    };
+    auto sd = [&](const std::vector<double>& a) {
+      const double m = mean(a);
+      double s = 0;
+      for (double q : a) s += (q - m) * (q - m);
+      return std::sqrt(s / a.size());
+    };
+    *tau_cv = sd(tau) / mean(tau);
+    *beta_sd = sd(beta);
+    *beta_mean = mean(beta);
+  };
+  double cv1, sd1, m1, cv2, sd2, m2;
+  stats(p1, r1, &cv1, &sd1, &m1);
+  stats(p2, r2, &cv2, &sd2, &m2);
+  EXPECT_LT(cv1, 0.05);          // torque within a few percent of its mean
+  EXPECT_GT(sd1, 0.5 * M_PI / 180);  // pitch moves by more than half a degree
+  EXPECT_LT(m2, m1);             // relaxing omega_max lowers blade pitch
+}
+
+}  // namespace
+}  // namespace fowtccd
