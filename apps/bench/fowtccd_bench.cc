@@ -17,10 +17,21 @@
 #include "core/linear/model_database.h"
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
+#include "core/lpv/lpv_source.h"
+#include "core/ocp/ceres_solver.h"
+#include "core/ocp/ipopt_solver.h"
+#include "core/wind/turbulence.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sys/resource.h>
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
+DEFINE_string(suite, "all", "database, lpv, ocp or all");
+DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
+DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
 
 namespace {
 
@@ -29,9 +40,88 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
       .count();
 }
 
+long PeakRssKb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return 0;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV.
+void BenchOcp(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const auto rotor = LoadRotorPerformance(config);
+  const LpvModel lpv = LpvModel::Build(*DesignModelSet(
+      BuildDesign(config, rotor, config.platform.nominal_column_spacing_m,
+                  config.platform.nominal_column_diameter_m),
+      "rom"));
+  const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
+  std::vector<double> tc, ti;
+  const long rss0 = PeakRssKb();
+  for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
+    const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
+    const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
+    const OcpResult a = SolveWithCeres(p);
+    const OcpResult b = SolveWithIpopt(p);
+    tc.push_back(a.summary.solve_time_s);
+    ti.push_back(b.summary.solve_time_s);
+    std::cout << nlohmann::json{{"bench", "ocp_case"},
+                                {"case", c},
+                                {"nodes", p.nodes()},
+                                {"ceres_status", OcpStatusName(a.summary.status)},
+                                {"ipopt_status", OcpStatusName(b.summary.status)},
+                                {"ceres_s", a.summary.solve_time_s},
+                                {"ipopt_s", b.summary.solve_time_s},
+                                {"ceres_iterations", a.summary.iterations},
+                                {"ceres_outer", a.summary.outer_iterations},
+                                {"ipopt_iterations", b.summary.iterations},
+                                {"power_rel_diff", std::abs(a.summary.avg_power_W / b.summary.avg_power_W - 1)},
+                                {"objective_rel_diff", std::abs(a.summary.objective / b.summary.objective - 1)}}
+                     .dump()
+              << std::endl;
+  }
+  std::cout << nlohmann::json{{"bench", "ocp_median"},
+                              {"cases", tc.size()},
+                              {"ceres_median_s", Median(tc)},
+                              {"ipopt_median_s", Median(ti)},
+                              {"ipopt_over_ceres", Median(ti) / Median(tc)},
+                              {"peak_rss_growth_kb", PeakRssKb() - rss0}}
+                   .dump()
+            << std::endl;
+  // Warm start after a small plant change (plant-interpolated ROM LPV).
+  const ModelDatabase db = BuildModelDatabase(config, rotor);
+  const PlantGridModels grid = PlantGridModels::FromDatabase(db, "rom");
+  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, 5));
+  const WindOnMesh mesh = ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s);
+  const OcpProblem p0(LpvModel::Build(grid.At(57.0, 15.0, PlantInterpolation::kLinear)), mesh, opt);
+  const OcpProblem p1(LpvModel::Build(grid.At(57.5, 15.2, PlantInterpolation::kLinear)), mesh, opt);
+  const OcpResult r0 = SolveWithCeres(p0);
+  const OcpResult cold = SolveWithCeres(p1);
+  const OcpResult warm = SolveWithCeres(p1, {}, &r0.z);
+  std::cout << nlohmann::json{{"bench", "ocp_warm_start"},
+                              {"case", 5},
+                              {"cold_s", cold.summary.solve_time_s},
+                              {"warm_s", warm.summary.solve_time_s},
+                              {"warm_status", OcpStatusName(warm.summary.status)},
+                              {"warm_iterations", warm.summary.iterations}}
+                   .dump()
+            << std::endl;
+}
+
 int DoMain() {
   const fowtccd::StudyConfig config = fowtccd::LoadStudyConfig(
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
+  if (FLAGS_suite == "ocp") {
+    BenchOcp(config);
+    return 0;
+  }
   const auto rotor = fowtccd::LoadRotorPerformance(config);
   const int hw = std::max(1u, std::thread::hardware_concurrency());
   for (int threads : {1, hw}) {
@@ -121,6 +211,7 @@ int DoMain() {
                      .dump()
               << std::endl;
   }
+  if (FLAGS_suite == "all") BenchOcp(config);
   return 0;
 }
 

@@ -101,7 +101,11 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
     measure(&dmax, &vmax);
     const double viol = std::max(dmax, vmax);
     if (std::getenv("FOWTCCD_DEBUG_AL")) {
-      std::fprintf(stderr, "%s\n", sum.message.c_str());
+      std::fprintf(stderr, "%s | pre %.4f min %.4f lin %.4f eval %.4f jac %.4f total %.4f\n",
+                   sum.message.c_str(), sum.preprocessor_time_in_seconds,
+                   sum.minimizer_time_in_seconds, sum.linear_solver_time_in_seconds,
+                   sum.residual_evaluation_time_in_seconds,
+                   sum.jacobian_evaluation_time_in_seconds, sum.total_time_in_seconds);
       std::fprintf(stderr, "outer %d inner %zu term %d cost %.12g dmax %.3g vmax %.3g mu %.3g/%.3g obj %.12g\n",
                    outer, sum.iterations.size(), int(sum.termination_type), sum.final_cost,
                    dmax, vmax, al.mu_defect, al.mu_hinge, p.Objective(z.data()));
