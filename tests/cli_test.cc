@@ -37,7 +37,7 @@ int CountFiles(const std::string& dir) {
 }
 
 TEST(Cli, HelpForEveryCommandExitsZero) {
-  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval", "wind"}) {
+  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval", "wind", "solve"}) {
     const CliRun r = Cli(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find(std::string("fowtccd ") + c), std::string::npos) << r.out;
@@ -175,6 +175,47 @@ TEST(Cli, WindCaseSeries) {
   const CliRun bad = Cli("wind --case=0 --out=" + dir + "2");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
+}
+
+TEST(Cli, SolveWritesTrajectoryAndSummary) {
+  const std::string base = testing::TempDir("cli");
+  std::string wnd = "! 60 s of 14 m/s with a ramp\n";
+  for (int k = 0; k <= 60; ++k) {
+    wnd += std::to_string(k) + " " + std::to_string(13.0 + 2.0 * k / 60) + "\n";
+  }
+  testing::WriteFile(base + "/w.wnd", wnd);
+  for (const char* solver : {"ceres", "ipopt"}) {
+    const std::string dir = base + "/" + solver;
+    const CliRun r = Cli(std::string("solve --wind-file=") + base + "/w.wnd --nodes=121 "
+                         "--theta-max-deg=6 --solver=" + solver + " --out=" + dir);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::string csv = testing::ReadFile(dir + "/trajectory.csv");
+    EXPECT_EQ(csv.rfind("t_s,wind_mps,platform_pitch_rate_radps,platform_pitch_rad,"
+                        "tower_vel_mps,tower_defl_m,gen_speed_radps,gen_torque_Nm,"
+                        "blade_pitch_rad,power_W,twr_bs_fxt_N,twr_bs_mxt_Nm\n", 0),
+              0u);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 122);
+    const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+    EXPECT_EQ(s["status"].get<std::string>(), "optimal") << solver;
+    for (const char* k : {"avg_power_W", "objective", "max_defect", "max_violation",
+                          "iterations", "solve_time_s", "active_constraints"}) {
+      EXPECT_TRUE(s.contains(k)) << k;
+    }
+  }
+  struct Case {
+    std::string args, needle;
+  } bad[] = {
+      {"solve --theta-max-deg=6 --out=" + base + "/x1", "--case=N (1..11) or --wind-file=F"},
+      {"solve --case=3 --solver=osqp --out=" + base + "/x2", "--solver: expected ceres or ipopt"},
+      {"solve --case=3 --output-constraints=twr_bs_myt_Nm --out=" + base + "/x3",
+       "unknown constraint 'twr_bs_myt_Nm'"},
+      {"solve --wind-file=/nonexistent.wnd --out=" + base + "/x4", "cannot open"},
+  };
+  for (const Case& c : bad) {
+    const CliRun r = Cli(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << " -> " << r.out;
+  }
 }
 
 TEST(Cli, LpvCommandErrors) {

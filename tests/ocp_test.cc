@@ -175,6 +175,23 @@ TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
   }
 }
 
+TEST(Solvers, MeshContinuationReachesTheSameOptimum) {
+  const OcpProblem p(RomLpv(), ShortCase(5, 120, 481), Options(4));
+  CeresOcpOptions o;
+  o.coarse_factor = 8;
+  o.min_coarse_intervals = 20;
+  const OcpResult a = SolveWithCeres(p), b = SolveWithCeres(p, o);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal);
+  EXPECT_NEAR(a.summary.objective, b.summary.objective,
+              1e-6 * std::abs(a.summary.objective));
+  // The coarse problem is the fine one on every 8th node.
+  const OcpProblem c = p.Subsample(8);
+  EXPECT_EQ(c.nodes(), 61);
+  EXPECT_DOUBLE_EQ(c.h(), 8 * p.h());
+  EXPECT_TRUE(c.A(3) == p.A(24));
+}
+
 TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   // Case 7 (16 m/s): even with zero thrust the RNA overhang pitches the
   // platform only to about -1 deg; a -5 deg bound cannot be met.

@@ -5,8 +5,6 @@
 #include "core/ocp/internal/ceres_costs.h"
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <memory>
 
@@ -17,23 +15,20 @@ using internal::DefectCost;
 using internal::NodeCost;
 
 
-OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
-                         const std::vector<double>* warm) {
+namespace {
+
+// The augmented-Lagrangian loop from a start z and multiplier state al (both
+// updated in place).
+OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt,
+                                 std::vector<double> z_start, AlState* al_state) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int N = p.nodes(), n = p.num_states(), nz = n + 2, nb = p.num_outputs_bounded();
+  const int N = p.nodes(), n = p.num_states(), nz = n + 2;
+  AlState& al = *al_state;
   OcpResult result;
   result.summary.backend = "ceres";
   std::vector<double>& z = result.z;
-  z.assign(p.num_vars(), 0.0);
-  if (warm) z = *warm;
+  z = std::move(z_start);
   for (int i = 0; i < n; ++i) z[i] = 0;  // x_0 = 0
-
-  AlState al;
-  al.mu_defect = opt.initial_defect_penalty;
-  al.mu_hinge = opt.initial_hinge_penalty;
-  al.hinges_per_node = 7 + nb;
-  al.lambda_defect.assign((N - 1) * n, 0.0);
-  al.lambda_hinge.assign(N * al.hinges_per_node, 0.0);
 
   const OcpOptions& o = p.options();
   const double shift = 3 * o.power_weight * o.gen_efficiency * o.torque_max_Nm *
@@ -71,6 +66,7 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-14;
   so.logging_type = ceres::SILENT;
+
   so.minimizer_progress_to_stdout = false;
 
   auto measure = [&](double* dmax, double* vmax) {
@@ -100,16 +96,6 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
     double dmax, vmax;
     measure(&dmax, &vmax);
     const double viol = std::max(dmax, vmax);
-    if (std::getenv("FOWTCCD_DEBUG_AL")) {
-      std::fprintf(stderr, "%s | pre %.4f min %.4f lin %.4f eval %.4f jac %.4f total %.4f\n",
-                   sum.message.c_str(), sum.preprocessor_time_in_seconds,
-                   sum.minimizer_time_in_seconds, sum.linear_solver_time_in_seconds,
-                   sum.residual_evaluation_time_in_seconds,
-                   sum.jacobian_evaluation_time_in_seconds, sum.total_time_in_seconds);
-      std::fprintf(stderr, "outer %d inner %zu term %d cost %.12g dmax %.3g vmax %.3g mu %.3g/%.3g obj %.12g\n",
-                   outer, sum.iterations.size(), int(sum.termination_type), sum.final_cost,
-                   dmax, vmax, al.mu_defect, al.mu_hinge, p.Objective(z.data()));
-    }
     // Multiplier updates (first-order).
     for (int k = 0; k + 1 < N; ++k) {
       const double* blocks[4] = {X(k), U(k), X(k + 1), U(k + 1)};
@@ -167,6 +153,82 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   }
   FinishSummary(p, z, &result.summary);
   return result;
+}
+
+AlState InitialState(const OcpProblem& p, const CeresOcpOptions& opt) {
+  AlState al;
+  al.mu_defect = opt.initial_defect_penalty;
+  al.mu_hinge = opt.initial_hinge_penalty;
+  al.hinges_per_node = 7 + p.num_outputs_bounded();
+  al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
+  al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.0);
+  return al;
+}
+
+}  // namespace
+
+OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
+                         const std::vector<double>* warm) {
+  const int n = p.num_states(), nz = n + 2, N = p.nodes();
+  // The divisor of N - 1 nearest the requested factor (2499 = 3 7^2 17).
+  int f = 1;
+  for (int d = 0; d <= opt.coarse_factor && f == 1; ++d) {
+    for (int cand : {opt.coarse_factor - d, opt.coarse_factor + d}) {
+      if (cand >= 2 && (N - 1) % cand == 0) {
+        f = cand;
+        break;
+      }
+    }
+  }
+  if (opt.coarse_factor <= 1) f = 1;
+  std::vector<double> z0 = warm ? *warm : std::vector<double>(p.num_vars(), 0.0);
+  AlState al = InitialState(p, opt);
+  if (f <= 1 || (N - 1) % f != 0 || (N - 1) / f < opt.min_coarse_intervals) {
+    return RunAugmentedLagrangian(p, opt, std::move(z0), &al);
+  }
+  // Mesh continuation: solve every f-th node first, then start the full mesh
+  // from the interpolated solution and hinge multipliers. Defect multipliers
+  // start from zero: transferring them (scaled by f, 1 or 1/f) was measured
+  // slower.
+  const OcpProblem coarse = p.Subsample(f);
+  const int Nc = coarse.nodes();
+  std::vector<double> zc(coarse.num_vars());
+  for (int k = 0; k < Nc; ++k) {
+    std::copy(z0.begin() + k * f * nz, z0.begin() + (k * f + 1) * nz, zc.begin() + k * nz);
+  }
+  AlState alc = InitialState(coarse, opt);
+  const OcpResult rc = RunAugmentedLagrangian(coarse, opt, std::move(zc), &alc);
+  if (rc.summary.status != OcpStatus::kOptimal) {
+    // Fall back to the full mesh from the caller's start.
+    OcpResult r = RunAugmentedLagrangian(p, opt, std::move(z0), &al);
+    r.summary.iterations += rc.summary.iterations;
+    r.summary.solve_time_s += rc.summary.solve_time_s;
+    return r;
+  }
+  std::vector<double> z(p.num_vars());
+  for (int k = 0; k < N; ++k) {
+    const int kc = std::min(k / f, Nc - 2);
+    const double t = double(k - kc * f) / f;
+    for (int i = 0; i < nz; ++i) {
+      z[k * nz + i] = (1 - t) * rc.z[kc * nz + i] + t * rc.z[(kc + 1) * nz + i];
+    }
+  }
+  const int H = al.hinges_per_node;
+  for (int k = 0; k < N; ++k) {
+    const int kc = std::min(k / f, Nc - 2);
+    const double t = double(k - kc * f) / f;
+    for (int h = 0; h < H; ++h) {
+      al.lambda_hinge[k * H + h] = (1 - t) * alc.lambda_hinge[kc * H + h] +
+                                   t * alc.lambda_hinge[(kc + 1) * H + h];
+    }
+  }
+  al.mu_defect = alc.mu_defect;
+  al.mu_hinge = alc.mu_hinge;
+  OcpResult r = RunAugmentedLagrangian(p, opt, std::move(z), &al);
+  r.summary.iterations += rc.summary.iterations;
+  r.summary.outer_iterations += rc.summary.outer_iterations;
+  r.summary.solve_time_s += rc.summary.solve_time_s;
+  return r;
 }
 
 }  // namespace fowtccd

@@ -16,7 +16,13 @@ struct CeresOcpOptions {
   int max_inner_iterations = 200;
   double initial_defect_penalty = 30;
   double initial_hinge_penalty = 10;
-  double max_penalty = 1e4;
+  double max_penalty = 1e6;
+  // Mesh continuation: solve on every coarse_factor-th node first (1: off),
+  // when that leaves at least min_coarse_intervals intervals. Off by
+  // default: measured on the 11 cases it made the full-mesh augmented-
+  // Lagrangian phase slower, not faster (docs/performance.md).
+  int coarse_factor = 1;
+  int min_coarse_intervals = 50;
 };
 
 [[nodiscard]] OcpResult SolveWithCeres(const OcpProblem& problem,
