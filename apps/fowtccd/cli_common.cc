@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/util/error.h"
+#include "core/io/openfast_lin.h"
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML file (default: data/iea15-volturnus-s.yaml)");
@@ -11,6 +12,13 @@ DEFINE_double(cs, 0.0, "column spacing c_s, m (default: the nominal design)");
 DEFINE_double(cd, 0.0, "outer column diameter c_d, m (default: nominal)");
 DEFINE_string(out, "", "output folder (created if needed)");
 DEFINE_int32(threads, -1, "worker threads (default: the config's setting)");
+DEFINE_string(source, "rom", "linear models: rom, lin:DIR or mat:FILE");
+DEFINE_string(extrapolation, "linear",
+              "outside the training winds: linear, pchip, clamp or error");
+DEFINE_string(plant_interp, "linear", "over the plant grid: linear or cubic");
+DEFINE_string(reduction, "truncate",
+              "dropped .lin states: truncate (as WEIS) or residualize");
+
 
 namespace fowtccd::cli {
 
@@ -41,6 +49,28 @@ void PlantFromFlags(const StudyConfig& config, double* cs, double* cd) {
   }
   *cs = FLAGS_cs;
   *cd = FLAGS_cd;
+}
+
+SourceOptions SourceOptionsFromFlags(const StudyConfig& config) {
+  SourceOptions o;
+  gflags::CommandLineFlagInfo ics, icd;
+  gflags::GetCommandLineFlagInfo("cs", &ics);
+  gflags::GetCommandLineFlagInfo("cd", &icd);
+  if (!ics.is_default || !icd.is_default) {
+    double cs, cd;
+    PlantFromFlags(config, &cs, &cd);
+    o.plant = std::make_pair(cs, cd);
+  }
+  o.plant_interpolation = ParsePlantInterpolation(FLAGS_plant_interp);
+  if (FLAGS_reduction == "truncate") {
+    o.reduction = StateReduction::kTruncate;
+  } else if (FLAGS_reduction == "residualize") {
+    o.reduction = StateReduction::kResidualize;
+  } else {
+    throw InputError("--reduction: expected truncate or residualize, got '" +
+                     FLAGS_reduction + "'");
+  }
+  return o;
 }
 
 std::string OutFromFlags() {

@@ -8,12 +8,17 @@
 #include <string>
 
 #include "core/config/study_config.h"
+#include "core/lpv/lpv_source.h"
 
 DECLARE_string(config);
 DECLARE_double(cs);
 DECLARE_double(cd);
 DECLARE_string(out);
 DECLARE_int32(threads);
+DECLARE_string(source);
+DECLARE_string(extrapolation);
+DECLARE_string(plant_interp);
+DECLARE_string(reduction);
 
 namespace fowtccd::cli {
 
@@ -23,6 +28,9 @@ StudyConfig LoadConfigFromFlags();
 // The plant design from --cs/--cd (both or neither; default: nominal).
 // Throws InputError for one without the other or non-positive values.
 void PlantFromFlags(const StudyConfig& config, double* cs, double* cd);
+
+// --cs/--cd (optional plant), --plant-interp and --reduction.
+SourceOptions SourceOptionsFromFlags(const StudyConfig& config);
 
 // --out, required.
 std::string OutFromFlags();

@@ -9,41 +9,11 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
-DEFINE_string(source, "rom", "linear models: rom, lin:DIR or mat:FILE");
 DEFINE_double(wind, 0.0, "wind speed for lpv-eval, m/s");
-DEFINE_string(extrapolation, "linear",
-              "outside the training winds: linear, pchip, clamp or error");
-DEFINE_string(plant_interp, "linear", "over the plant grid: linear or cubic");
-DEFINE_string(reduction, "truncate",
-              "dropped .lin states: truncate (as WEIS) or residualize");
 
 namespace fowtccd::cli {
 
 namespace {
-
-SourceOptions SourceOptionsFromFlags(const StudyConfig& config,
-                                     const LpvSource& src) {
-  SourceOptions o;
-  gflags::CommandLineFlagInfo ics, icd;
-  gflags::GetCommandLineFlagInfo("cs", &ics);
-  gflags::GetCommandLineFlagInfo("cd", &icd);
-  if (!ics.is_default || !icd.is_default) {
-    double cs, cd;
-    PlantFromFlags(config, &cs, &cd);
-    o.plant = std::make_pair(cs, cd);
-  }
-  o.plant_interpolation = ParsePlantInterpolation(FLAGS_plant_interp);
-  if (FLAGS_reduction == "truncate") {
-    o.reduction = StateReduction::kTruncate;
-  } else if (FLAGS_reduction == "residualize") {
-    o.reduction = StateReduction::kResidualize;
-  } else {
-    throw InputError("--reduction: expected truncate or residualize, got '" +
-                     FLAGS_reduction + "'");
-  }
-  (void)src;
-  return o;
-}
 
 nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -71,7 +41,7 @@ int RunLpvEval() {
   if (!(FLAGS_wind > 0) || !std::isfinite(FLAGS_wind)) {
     throw InputError("--wind: expected a positive speed in m/s, got " + Num(FLAGS_wind));
   }
-  const SourceOptions so = SourceOptionsFromFlags(config, src);
+  const SourceOptions so = SourceOptionsFromFlags(config);
   LpvOptions lo;
   lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
   const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
@@ -109,7 +79,7 @@ int RunValidateLpv() {
   const StudyConfig config = LoadConfigFromFlags();
   const LpvSource src = ParseLpvSource(FLAGS_source);
   StagedOutput out(OutFromFlags());
-  const SourceOptions so = SourceOptionsFromFlags(config, src);
+  const SourceOptions so = SourceOptionsFromFlags(config);
   if (so.plant) {
     throw InputError("--cs/--cd: validate-lpv checks the nominal design "
                      "(the plant direction is checked at 12 m/s for rom)");

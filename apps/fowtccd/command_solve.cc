@@ -11,10 +11,7 @@
 #include "core/util/staged_output.h"
 #include "core/wind/turbulence.h"
 
-DECLARE_string(source);
 DECLARE_int32(case);
-DECLARE_string(extrapolation);
-DECLARE_string(plant_interp);
 DEFINE_double(theta_max_deg, 0.0, "platform pitch bound Theta_p,max, deg (default: config)");
 DEFINE_double(omega_max_radps, 0.0, "generator speed bound, rad/s (default: config)");
 DEFINE_string(solver, "", "ceres or ipopt (default: config solver.backend)");
@@ -41,17 +38,7 @@ int RunSolve() {
   const StudyConfig config = LoadConfigFromFlags();
   StagedOutput out(OutFromFlags());
   const LpvSource src = ParseLpvSource(FLAGS_source);
-  SourceOptions so;
-  gflags::CommandLineFlagInfo ics;
-  gflags::GetCommandLineFlagInfo("cs", &ics);
-  gflags::CommandLineFlagInfo icd;
-  gflags::GetCommandLineFlagInfo("cd", &icd);
-  if (!ics.is_default || !icd.is_default) {
-    double cs, cd;
-    PlantFromFlags(config, &cs, &cd);
-    so.plant = std::make_pair(cs, cd);
-    so.plant_interpolation = ParsePlantInterpolation(FLAGS_plant_interp);
-  }
+  const SourceOptions so = SourceOptionsFromFlags(config);
   LpvOptions lo;
   lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
   const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
