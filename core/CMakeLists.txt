@@ -31,9 +31,6 @@ target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO PkgConfig::IPOPT)
 target_compile_definitions(fowtccd_core PUBLIC
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <matio.h>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -50,6 +52,73 @@ TEST(MatlabLpv, ReadsSs2pyWithPaperStateOrderAndSiUnits) {
   EXPECT_GT(f[1], 0.41);
   EXPECT_LT(f[1], 0.415);
   EXPECT_NO_THROW(LpvModel::Build(s));
+}
+
+// Writes a WEIS-layout file with two winds; `edit` may break one field.
+// Matrices: n = 5 states, 3 inputs, the nine OpenFAST outputs fowtccd maps.
+std::string WriteSyntheticMat(const std::string& path, int b_cols, bool with_outname) {
+  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  const char* names[] = {"ED GenSpeed", "ED PtfmPitch", "AD RtAeroFxh", "ED TwrBsFxt",
+                         "ED TwrBsMyt", "ED TwrBsMxt", "ED RotTorq", "AD RtTSR",
+                         "AD RtVAvgxh"};
+  const int n = 5, m = 3, p = 9;
+  size_t cdims[2] = {1, 2};
+  matvar_t* chan = Mat_VarCreate("Chan", MAT_C_CELL, MAT_T_CELL, 2, cdims, nullptr, 0);
+  const char* fields[] = {"A", "B", "C", "D", "xop", "uop", "yop", "WindSpeed"};
+  for (int k = 0; k < 2; ++k) {
+    size_t sd[2] = {1, 1};
+    matvar_t* s = Mat_VarCreateStruct(nullptr, 2, sd, fields, 8);
+    auto put = [&](const char* f, int r, int c, double base) {
+      std::vector<double> v(r * c);
+      for (int i = 0; i < r * c; ++i) v[i] = base + 0.01 * i + k;
+      if (std::string(f) == "A" && r == c) {  // stable: -I on the diagonal
+        for (int i = 0; i < r; ++i) v[i * r + i] = -1.0;
+      }
+      size_t d[2] = {size_t(r), size_t(c)};
+      Mat_VarSetStructFieldByName(
+          s, f, 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d, v.data(), 0));
+    };
+    put("A", n, n, 0.0);
+    put("B", n, b_cols, 0.1);
+    put("C", p, n, 0.2);
+    put("D", p, m, 0.3);
+    put("xop", n, 1, 0.4);
+    put("uop", m, 1, 0.5);
+    put("yop", p, 1, 0.6);
+    put("WindSpeed", 1, 1, 10.0 + 2 * k);
+    Mat_VarSetCell(chan, k, s);
+  }
+  Mat_VarWrite(mat, chan, MAT_COMPRESSION_NONE);
+  Mat_VarFree(chan);
+  if (with_outname) {
+    size_t od[2] = {size_t(p), 1};
+    matvar_t* out = Mat_VarCreate("OutName", MAT_C_CELL, MAT_T_CELL, 2, od, nullptr, 0);
+    for (int i = 0; i < p; ++i) {
+      size_t nd[2] = {1, strlen(names[i])};
+      Mat_VarSetCell(out, i,
+                     Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, nd,
+                                   const_cast<char*>(names[i]), 0));
+    }
+    Mat_VarWrite(mat, out, MAT_COMPRESSION_NONE);
+    Mat_VarFree(out);
+  }
+  Mat_Close(mat);
+  return path;
+}
+
+TEST(MatlabLpv, SyntheticFileRoundTripsAndMalformedOnesAreNamed) {
+  const std::string dir = testing::TempDir("mat");
+  const LinearModelSet s = ReadWeisMat(WriteSyntheticMat(dir + "/ok.mat", 3, true));
+  ASSERT_EQ(s.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.points[1].wind_mps, 12.0);
+  // Paper state 0 (pitch rate) is file state 2: A(0,0) = A_file(2,2) = -1.
+  EXPECT_DOUBLE_EQ(s.points[0].A(0, 0), -1.0);
+  // yop of ED TwrBsFxt (file output 3, kN) is converted to N.
+  EXPECT_NEAR(s.points[0].yop(s.OutputIndex("twr_bs_fxt_N")), (0.6 + 0.03) * 1e3, 1e-9);
+  const std::string b = WriteSyntheticMat(dir + "/b.mat", 2, true);
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReadWeisMat(b); }, "b.mat: Chan{1}.B: expected 5 x 3"));
+  const std::string o = WriteSyntheticMat(dir + "/o.mat", 3, false);
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReadWeisMat(o); }, "o.mat: OutName: variable not found"));
 }
 
 TEST(MatlabLpv, ErrorsNameTheFile) {
