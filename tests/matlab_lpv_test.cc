@@ -70,7 +70,8 @@ std::string WriteSyntheticMat(const std::string& path, int b_cols, bool with_out
     matvar_t* s = Mat_VarCreateStruct(nullptr, 2, sd, fields, 8);
     auto put = [&](const char* f, int r, int c, double base) {
       std::vector<double> v(r * c);
-      for (int i = 0; i < r * c; ++i) v[i] = base + 0.01 * i + k;
+      const double offset = std::string(f) == "WindSpeed" ? 0.0 : k;
+      for (int i = 0; i < r * c; ++i) v[i] = base + 0.01 * i + offset;
       if (std::string(f) == "A" && r == c) {  // stable: -I on the diagonal
         for (int i = 0; i < r; ++i) v[i * r + i] = -1.0;
       }
