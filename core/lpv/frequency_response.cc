@@ -8,12 +8,10 @@ namespace fowtccd {
 std::complex<double> ChannelResponse(const Eigen::MatrixXd& A,
                                      const Eigen::MatrixXd& B, int state,
                                      int input, double omega) {
-  const int n = static_cast<int>(A.rows());
   Eigen::MatrixXcd M = -A.cast<std::complex<double>>();
   M.diagonal().array() += std::complex<double>(0.0, omega);
   const Eigen::VectorXcd x =
       M.partialPivLu().solve(B.col(input).cast<std::complex<double>>());
-  (void)n;
   return x(state);
 }
 

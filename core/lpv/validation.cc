@@ -161,7 +161,6 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
     u[0] = p.uop(1) * (1 + 0.02 * std::sin(2 * M_PI * t / 50));
     u[1] = p.uop(2) + 0.5 * M_PI / 180 * std::sin(2 * M_PI * t / 37);
   };
-  const int n = kNumStates;
   using Vec = Eigen::Matrix<double, kNumStates, 1>;
   double rate;
   const double wstart = wind(0, &rate);
@@ -235,7 +234,6 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
       throw InputError("time-domain check diverged at t = " + Num(t) + " s");
     }
   }
-  (void)n;
   r.pitch_rms_lpv = std::sqrt(sp_l / count);
   r.pitch_rms_lti = std::sqrt(sp_t / count);
   r.speed_rms_lpv = std::sqrt(ss_l / count);
