@@ -192,6 +192,27 @@ TEST(Solvers, MeshContinuationReachesTheSameOptimum) {
   EXPECT_TRUE(c.A(3) == p.A(24));
 }
 
+TEST(Solvers, WarmStartFromANeighbouringPlantReachesTheSameOptimumSooner) {
+  StudyConfig c = testing::DefaultConfig();
+  c.linearization.wind_speeds_mps = {4, 6, 8, 10, 11, 12, 14, 16, 20, 25};
+  const ModelDatabase db = BuildModelDatabase(c, LoadRotorPerformance(c));
+  const PlantGridModels grid = PlantGridModels::FromDatabase(db, "rom");
+  const WindOnMesh w = ShortCase(5, 120, 481);
+  const OcpProblem p0(LpvModel::Build(grid.At(57.0, 15.0, PlantInterpolation::kLinear)), w,
+                      Options(4));
+  const OcpProblem p1(LpvModel::Build(grid.At(57.5, 15.2, PlantInterpolation::kLinear)), w,
+                      Options(4));
+  const OcpResult r0 = SolveWithCeres(p0);
+  ASSERT_EQ(r0.summary.status, OcpStatus::kOptimal);
+  const OcpResult cold = SolveWithCeres(p1);
+  const OcpResult warm = SolveWithCeres(p1, CeresOcpOptions{}, r0);
+  ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal);
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
+  EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
+}
+
 TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   // Case 7 (16 m/s): even with zero thrust the RNA overhang pitches the
   // platform only to about -1 deg; a -5 deg bound cannot be met.

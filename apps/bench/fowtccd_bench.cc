@@ -105,12 +105,17 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   const OcpResult r0 = SolveWithCeres(p0);
   const OcpResult cold = SolveWithCeres(p1);
   const OcpResult warm = SolveWithCeres(p1, {}, &r0.z);
+  const OcpResult warm_all = SolveWithCeres(p1, CeresOcpOptions{}, r0);
   std::cout << nlohmann::json{{"bench", "ocp_warm_start"},
                               {"case", 5},
                               {"cold_s", cold.summary.solve_time_s},
                               {"warm_s", warm.summary.solve_time_s},
                               {"warm_status", OcpStatusName(warm.summary.status)},
-                              {"warm_iterations", warm.summary.iterations}}
+                              {"warm_iterations", warm.summary.iterations},
+                              {"warm_with_multipliers_s", warm_all.summary.solve_time_s},
+                              {"warm_with_multipliers_status", OcpStatusName(warm_all.summary.status)},
+                              {"warm_with_multipliers_iterations", warm_all.summary.iterations},
+                              {"objective_rel_diff", std::abs(warm_all.summary.objective / cold.summary.objective - 1)}}
                    .dump()
             << std::endl;
 }
@@ -119,6 +124,11 @@ int DoMain() {
   const fowtccd::StudyConfig config = fowtccd::LoadStudyConfig(
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
   if (FLAGS_suite == "ocp") {
+    BenchOcp(config);
+    return 0;
+  }
+  if (FLAGS_suite == "warm") {
+    FLAGS_cases = 0;
     BenchOcp(config);
     return 0;
   }

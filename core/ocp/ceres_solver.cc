@@ -152,6 +152,10 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
     result.summary.message = message.empty() ? "outer iteration limit reached" : message;
   }
   FinishSummary(p, z, &result.summary);
+  result.lambda_defect = al.lambda_defect;
+  result.lambda_hinge = al.lambda_hinge;
+  result.mu_defect = al.mu_defect;
+  result.mu_hinge = al.mu_hinge;
   return result;
 }
 
@@ -229,6 +233,24 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   r.summary.outer_iterations += rc.summary.outer_iterations;
   r.summary.solve_time_s += rc.summary.solve_time_s;
   return r;
+}
+
+OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
+                         const OcpResult& prev) {
+  AlState al = InitialState(p, opt);
+  if (prev.z.size() != static_cast<size_t>(p.num_vars()) ||
+      prev.lambda_defect.size() != al.lambda_defect.size() ||
+      prev.lambda_hinge.size() != al.lambda_hinge.size()) {
+    return SolveWithCeres(p, opt);
+  }
+  al.lambda_defect = prev.lambda_defect;
+  al.lambda_hinge = prev.lambda_hinge;
+  // Penalties restart moderate: the previous solve ended at the cap, and a
+  // large penalty from the first inner solve makes LM crawl (measured: the
+  // cap 1e6 took 12x the iterations of 1e3).
+  al.mu_defect = opt.warm_penalty;
+  al.mu_hinge = opt.warm_penalty;
+  return RunAugmentedLagrangian(p, opt, prev.z, &al);
 }
 
 }  // namespace fowtccd

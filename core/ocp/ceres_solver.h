@@ -22,12 +22,23 @@ struct CeresOcpOptions {
   // default: measured on the 11 cases it made the full-mesh augmented-
   // Lagrangian phase slower, not faster (docs/performance.md).
   int coarse_factor = 1;
+  // Penalty for both constraint kinds when warm-starting from a previous
+  // result's multipliers.
+  double warm_penalty = 1e3;
   int min_coarse_intervals = 50;
 };
 
+// warm: a scaled start z (e.g. a previous solution), or null for z = 0.
 [[nodiscard]] OcpResult SolveWithCeres(const OcpProblem& problem,
                                        const CeresOcpOptions& options = {},
                                        const std::vector<double>* warm = nullptr);
+
+// Warm start from a previous Ceres result on a problem of the same shape
+// (mesh, states, constraints): its z, multipliers and penalties. A result of
+// another shape falls back to a cold start.
+[[nodiscard]] OcpResult SolveWithCeres(const OcpProblem& problem,
+                                       const CeresOcpOptions& options,
+                                       const OcpResult& previous);
 
 }  // namespace fowtccd
 
