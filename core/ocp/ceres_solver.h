@@ -14,8 +14,8 @@ struct CeresOcpOptions {
   double violation_tolerance = 1e-7;  // scaled
   int max_outer_iterations = 100;
   int max_inner_iterations = 200;
-  double initial_defect_penalty = 30;
-  double initial_hinge_penalty = 10;
+  double initial_defect_penalty = 300;
+  double initial_hinge_penalty = 100;
   double max_penalty = 1e6;
   // Mesh continuation: solve on every coarse_factor-th node first (1: off),
   // when that leaves at least min_coarse_intervals intervals. Off by
