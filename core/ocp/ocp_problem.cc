@@ -1,6 +1,7 @@
 #include "core/ocp/ocp_problem.h"
 
 #include <Eigen/Dense>
+#include <complex>
 #include <cmath>
 #include <limits>
 
@@ -115,14 +116,19 @@ OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
     uo_(1, k) = p.uop(ibeta);
   }
   // Scales: physical magnitudes of deviations for the named states; for
-  // other states (e.g. hydrodynamic) the static response to 1 m/s of wind.
+  // other states (e.g. reduced hydrodynamic states, often driven by a rate
+  // and so without static response) the amplitude of their response to a
+  // 1 m/s wind oscillation at 0.2 rad/s (the platform-pitch frequency).
   sx_.resize(n_);
   const LinearPoint mid = lpv.Evaluate(0.5 * (lpv.min_wind() + lpv.max_wind()));
   Eigen::VectorXd gain = Eigen::VectorXd::Zero(n_);
   const int iwind = s.InputIndex("wind_mps");
   if (iwind >= 0) {
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(mid.A);
-    if (lu.isInvertible()) gain = (lu.solve(mid.B.col(iwind))).cwiseAbs();
+    Eigen::MatrixXcd M = -mid.A.cast<std::complex<double>>();
+    M.diagonal().array() += std::complex<double>(0.0, 0.2);
+    const Eigen::VectorXcd r =
+        M.fullPivLu().solve(mid.B.col(iwind).cast<std::complex<double>>());
+    if (r.allFinite()) gain = r.cwiseAbs();
   }
   for (int i = 0; i < n_; ++i) {
     const std::string& nm = s.state_names[i];
