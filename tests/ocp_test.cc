@@ -51,8 +51,9 @@ TEST(Transcription, DefectsVanishForATrapezoidalTrajectory) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n), xn;
   Eigen::Vector2d v0, v1;
   for (int k = 0; k + 1 < p.nodes(); ++k) {
-    v0 << z[k * nz + n] * 1e6, z[k * nz + n + 1] * 0.05;
-    v1 << z[(k + 1) * nz + n] * 1e6, z[(k + 1) * nz + n + 1] * 0.05;
+    const Eigen::Vector2d su = p.control_scale();
+    v0 << z[k * nz + n] * su(0), z[k * nz + n + 1] * su(1);
+    v1 << z[(k + 1) * nz + n] * su(0), z[(k + 1) * nz + n + 1] * su(1);
     const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
     const Eigen::VectorXd rhs = (I + 0.5 * h * p.A(k)) * x +
                                 0.5 * h * (p.Bu(k) * v0 + p.Bu(k + 1) * v1 - p.d(k) - p.d(k + 1));

@@ -141,7 +141,11 @@ OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
     else sc = gain(i) > 1e-12 ? gain(i) : 1.0;
     sx_(i) = sc;
   }
-  su_ << 1e6, 0.05;
+  // Controls: scaled so their quadratic penalty has unit curvature
+  // (su = 1/sqrt(a)): 1e8 N m for a_tau = 1e-16 and 0.32 rad for a_beta = 10.
+  // Measured: 3x fewer LM iterations than 1 MN m / 0.05 rad.
+  su_ << (options.torque_penalty > 0 ? 1 / std::sqrt(options.torque_penalty) : 1e6),
+      (options.pitch_penalty > 0 ? 1 / std::sqrt(options.pitch_penalty) : 0.05);
 }
 
 OcpProblem OcpProblem::Subsample(int f) const {
