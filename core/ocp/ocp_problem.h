@@ -99,14 +99,16 @@ class OcpProblem {
   // Per-node data.
   const Eigen::MatrixXd& A(int k) const { return A_[k]; }
   const Eigen::MatrixXd& Bu(int k) const { return B_[k]; }
-  Eigen::VectorXd d(int k) const { return d_.col(k); }
-  Eigen::VectorXd xo(int k) const { return xo_.col(k); }
-  Eigen::Vector2d uo(int k) const { return uo_.col(k); }
+  // Views into the per-node arrays (no copies: the solvers call these in
+  // their residual and Jacobian loops).
+  Eigen::MatrixXd::ConstColXpr d(int k) const { return d_.col(k); }
+  Eigen::MatrixXd::ConstColXpr xo(int k) const { return xo_.col(k); }
+  Eigen::MatrixXd::ConstColXpr uo(int k) const { return uo_.col(k); }
   double wind(int k) const { return wind_(k); }
   // Bounded output j at node k: value = yo + Cx x + Dv v.
   double yo(int j, int k) const { return yo_(j, k); }
-  Eigen::RowVectorXd Cx(int j, int k) const { return C_[k].row(j); }
-  Eigen::RowVector2d Dv(int j, int k) const { return D_[k].row(j); }
+  Eigen::MatrixXd::ConstRowXpr Cx(int j, int k) const { return C_[k].row(j); }
+  Eigen::MatrixXd::ConstRowXpr Dv(int j, int k) const { return D_[k].row(j); }
   const std::vector<OutputBound>& output_bounds() const { return bounds_; }
 
   // Trapezoid weight of node k (h/2 at the ends, h inside).
