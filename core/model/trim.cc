@@ -32,7 +32,7 @@ double RatedGenTorque(const StudyConfig& c) {
 
 namespace {
 
-// Unknowns z = [pitch, tower_defl, gen_speed, torque/torque_scale, beta].
+// Unknowns z = [pitch, tower_defl, gen_speed, torque / rated torque, beta].
 constexpr int kNz = 5;
 using Jet5 = ceres::Jet<double, kNz>;
 
@@ -40,14 +40,13 @@ struct Problem {
   const FowtModel* model;
   double wind;
   Region region;
-  double torque_scale;
-  double rated_torque;
+  double rated_torque;  // also the scale of the torque unknown
 
   template <class T>
   void Residual(const T* z, T* r) const {
     const StudyConfig& c = model->config();
     const T x[kNumStates] = {T(0.0), z[0], T(0.0), z[1], z[2]};
-    const T u[kNumControls] = {z[3] * torque_scale, z[4]};
+    const T u[kNumControls] = {z[3] * rated_torque, z[4]};
     T xdot[kNumStates];
     T y[kNumOutputs];
     model->Evaluate(x, u, T(wind), xdot, y);
@@ -75,7 +74,7 @@ struct Problem {
         break;
       case Region::kAboveRated:
         r[3] = (z[2] - w_rated) / w_rated;
-        r[4] = z[3] - rated_torque / torque_scale;
+        r[4] = z[3] - 1.0;  // tau_g = rated torque
         break;
     }
   }
@@ -168,7 +167,7 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
   const StudyConfig& c = model.config();
   const FowtParameters& p = model.params();
   const double rated_torque = RatedGenTorque(c);
-  Problem prob{&model, wind, Region::kBelowRated, rated_torque, rated_torque};
+  Problem prob{&model, wind, Region::kBelowRated, rated_torque};
 
   // Initial guess: level platform, TSR tracking speed, power-balance torque.
   const double omega_opt =
