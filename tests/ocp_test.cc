@@ -116,10 +116,11 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.01);
   al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.05);
   const int n = p.num_states();
-  std::vector<double> x0(n), u0(2), x1(n), u1(2);
-  for (int i = 0; i < n; ++i) x0[i] = 0.1 * (i + 1), x1[i] = -0.05 * i + 0.3;
-  u0 = {0.4, -0.3};
-  u1 = {-0.2, 0.5};
+  // Node vectors [x~, v~].
+  std::vector<double> z0(n + 2), z1(n + 2);
+  for (int i = 0; i < n; ++i) z0[i] = 0.1 * (i + 1), z1[i] = -0.05 * i + 0.3;
+  z0[n] = 0.4, z0[n + 1] = -0.3;
+  z1[n] = -0.2, z1[n + 1] = 0.5;
   auto check = [&](const ceres::CostFunction& f, std::vector<double*> blocks) {
     const int m = f.num_residuals();
     std::vector<std::vector<double>> J(blocks.size());
@@ -149,11 +150,11 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   };
   for (int k : {0, 3, 60, 119}) {
     const internal::DefectCost d(p, k, &al);
-    check(d, {x0.data(), u0.data(), x1.data(), u1.data()});
+    check(d, {z0.data(), z1.data()});
   }
   for (int k : {0, 10, 80, 120}) {
     const internal::NodeCost c(p, k, &al, 0.6);
-    check(c, {x0.data(), u0.data()});
+    check(c, {z0.data()});
   }
 }
 

@@ -29,7 +29,7 @@
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
-DEFINE_string(suite, "all", "database, lpv, ocp or all");
+DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe or all");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
 DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
 
@@ -120,11 +120,46 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
             << std::endl;
 }
 
+// Probe: case FLAGS_probe_case cold, then the same problem re-solved from its
+// own solution and multipliers (the end-game cost of the method).
+DEFINE_int32(probe_case, 5, "probe suite: wind case");
+DEFINE_bool(trace, false, "probe suite: print the Ceres outer iterations to stderr");
+void ProbeOcp(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const auto rotor = LoadRotorPerformance(config);
+  const LpvModel lpv = LpvModel::Build(*DesignModelSet(
+      BuildDesign(config, rotor, config.platform.nominal_column_spacing_m,
+                  config.platform.nominal_column_diameter_m),
+      "rom"));
+  const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
+  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_probe_case));
+  const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
+  CeresOcpOptions co;
+  if (FLAGS_trace) co.trace = &std::cerr;
+  const OcpResult a = SolveWithCeres(p, co);
+  const OcpResult b = SolveWithCeres(p, co, a);
+  std::cout << nlohmann::json{{"bench", "ocp_probe"},
+                              {"case", FLAGS_probe_case},
+                              {"cold_status", OcpStatusName(a.summary.status)},
+                              {"cold_s", a.summary.solve_time_s},
+                              {"cold_iterations", a.summary.iterations},
+                              {"cold_outer_iterations", a.summary.outer_iterations},
+                              {"self_warm_status", OcpStatusName(b.summary.status)},
+                              {"self_warm_s", b.summary.solve_time_s},
+                              {"self_warm_iterations", b.summary.iterations}}
+                   .dump()
+            << std::endl;
+}
+
 int DoMain() {
   const fowtccd::StudyConfig config = fowtccd::LoadStudyConfig(
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
   if (FLAGS_suite == "ocp") {
     BenchOcp(config);
+    return 0;
+  }
+  if (FLAGS_suite == "probe") {
+    ProbeOcp(config);
     return 0;
   }
   if (FLAGS_suite == "warm") {

@@ -17,6 +17,7 @@ DEFINE_double(omega_max_radps, 0.0, "generator speed bound, rad/s (default: conf
 DEFINE_string(solver, "", "ceres or ipopt (default: config solver.backend)");
 DEFINE_int32(nodes, 0, "mesh points (default: config solver.nodes)");
 DEFINE_string(wind_file, "", "use this .wnd/.mat wind series instead of --case");
+DEFINE_bool(trace, false, "ceres: print every augmented-Lagrangian iteration to stderr");
 DEFINE_string(output_constraints, "twr_bs_fxt_N,twr_bs_mxt_Nm",
               "bounded outputs, comma separated (empty: none)");
 
@@ -84,7 +85,9 @@ int RunSolve() {
   if (backend == "ipopt") {
     r = SolveWithIpopt(problem);
   } else if (backend == "ceres") {
-    r = SolveWithCeres(problem);
+    CeresOcpOptions co;
+    if (FLAGS_trace) co.trace = &std::cerr;
+    r = SolveWithCeres(problem, co);
   } else {
     throw InputError("--solver: expected ceres or ipopt, got '" + backend + "'");
   }

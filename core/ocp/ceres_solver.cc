@@ -31,27 +31,32 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   for (int i = 0; i < n; ++i) z[i] = 0;  // x_0 = 0
 
   const OcpOptions& o = p.options();
-  const double shift = 3 * o.power_weight * o.gen_efficiency * o.torque_max_Nm *
-                       std::max(o.omega_max_radps, 1.0);
+  const double ke = o.power_weight * o.gen_efficiency;
+  const double om_ref = std::max(o.omega_max_radps, 1.0);
+  // The shift keeps the power residual's argument positive with a margin of
+  // 3x its largest value in the bounds (internal/ceres_costs.h).
+  const double shift = o.torque_penalty > 0
+                           ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
+                           : 3 * ke * o.torque_max_Nm * om_ref;
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   std::vector<std::unique_ptr<DefectCost>> defects;
   std::vector<std::unique_ptr<NodeCost>> nodes;
-  auto X = [&](int k) { return z.data() + k * nz; };
-  auto U = [&](int k) { return z.data() + k * nz + n; };
-  for (int k = 0; k < N; ++k) {
-    problem.AddParameterBlock(X(k), n);
-    problem.AddParameterBlock(U(k), 2);
-  }
-  problem.SetParameterBlockConstant(X(0));
+  // One parameter block per node, z_k = [x~_k, v~_k].
+  auto Z = [&](int k) { return z.data() + k * nz; };
+  for (int k = 0; k < N; ++k) problem.AddParameterBlock(Z(k), nz);
+  // x_0 = 0: node 0's states are held, its controls are free.
+  std::vector<int> fixed_states(n);
+  for (int i = 0; i < n; ++i) fixed_states[i] = i;
+  problem.SetManifold(Z(0), new ceres::SubsetManifold(nz, fixed_states));
   for (int k = 0; k + 1 < N; ++k) {
     defects.push_back(std::make_unique<DefectCost>(p, k, &al));
-    problem.AddResidualBlock(defects.back().get(), nullptr, X(k), U(k), X(k + 1), U(k + 1));
+    problem.AddResidualBlock(defects.back().get(), nullptr, Z(k), Z(k + 1));
   }
   for (int k = 0; k < N; ++k) {
     nodes.push_back(std::make_unique<NodeCost>(p, k, &al, shift));
-    problem.AddResidualBlock(nodes.back().get(), nullptr, X(k), U(k));
+    problem.AddResidualBlock(nodes.back().get(), nullptr, Z(k));
   }
 
   ceres::Solver::Options so;
@@ -73,11 +78,11 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
     *dmax = 0, *vmax = 0;
     std::vector<double> g(al.hinges_per_node);
     for (int k = 0; k + 1 < N; ++k) {
-      const double* blocks[4] = {X(k), U(k), X(k + 1), U(k + 1)};
+      const double* blocks[2] = {Z(k), Z(k + 1)};
       for (int i = 0; i < n; ++i) *dmax = std::max(*dmax, std::abs(defects[k]->Raw(blocks, i)));
     }
     for (int k = 0; k < N; ++k) {
-      nodes[k]->Hinges(X(k), U(k), g.data());
+      nodes[k]->Hinges(Z(k), g.data());
       for (double v : g) *vmax = std::max(*vmax, v);
     }
   };
@@ -85,8 +90,10 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   int inner_total = 0, outer = 0;
   bool converged = false, infeasible = false, stalled_at_cap = false;
   std::string message;
+  double inner_tol = opt.initial_inner_tolerance;
   for (outer = 1; outer <= opt.max_outer_iterations; ++outer) {
     ceres::Solver::Summary sum;
+    so.gradient_tolerance = std::max(1e-14, inner_tol);
     ceres::Solve(so, &problem, &sum);
     inner_total += static_cast<int>(sum.iterations.size());
     if (sum.termination_type == ceres::FAILURE) {
@@ -96,23 +103,35 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
     double dmax, vmax;
     measure(&dmax, &vmax);
     const double viol = std::max(dmax, vmax);
+    if (opt.trace) {
+      *opt.trace << "outer " << outer << ": penalties " << al.mu_defect << "/" << al.mu_hinge
+                 << ", inner tolerance " << so.gradient_tolerance << ", "
+                 << sum.iterations.size() << " LM iterations, max defect " << dmax
+                 << ", max violation " << vmax << ", " << sum.total_time_in_seconds
+                 << " s (linear solver " << sum.linear_solver_time_in_seconds
+                 << " s, Jacobians " << sum.jacobian_evaluation_time_in_seconds << " s), "
+                 << ceres::TerminationTypeToString(sum.termination_type) << "\n";
+    }
     // Multiplier updates (first-order).
     for (int k = 0; k + 1 < N; ++k) {
-      const double* blocks[4] = {X(k), U(k), X(k + 1), U(k + 1)};
+      const double* blocks[2] = {Z(k), Z(k + 1)};
       for (int i = 0; i < n; ++i) {
         al.lambda_defect[k * n + i] += al.mu_defect * defects[k]->Raw(blocks, i);
       }
     }
     std::vector<double> g(al.hinges_per_node);
     for (int k = 0; k < N; ++k) {
-      nodes[k]->Hinges(X(k), U(k), g.data());
+      nodes[k]->Hinges(Z(k), g.data());
       for (int h = 0; h < al.hinges_per_node; ++h) {
         double& l = al.lambda_hinge[k * al.hinges_per_node + h];
         l = std::max(0.0, l + al.mu_hinge * g[h]);
       }
     }
-    if (dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance &&
-        sum.termination_type == ceres::CONVERGENCE) {
+    const bool inner_converged = sum.termination_type == ceres::CONVERGENCE;
+    const bool tight = so.gradient_tolerance <= opt.optimality_tolerance;
+    inner_tol *= opt.inner_tolerance_factor;
+    if (dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance && inner_converged &&
+        tight) {
       converged = true;
       break;
     }
@@ -121,7 +140,8 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
     // make the inner problems ill-conditioned (LM then suppresses exactly the
     // dynamically feasible directions).
     const bool at_cap = al.mu_defect >= opt.max_penalty && al.mu_hinge >= opt.max_penalty;
-    if (viol > 0.25 * prev_viol) {
+    const bool feasible = dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance;
+    if (!feasible && viol > 0.25 * prev_viol) {
       if (at_cap) {
         if (stalled_at_cap && vmax > 1e3 * opt.violation_tolerance) {
           infeasible = true;
@@ -130,7 +150,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
           break;
         }
         stalled_at_cap = true;
-      } else if (sum.termination_type == ceres::CONVERGENCE) {
+      } else if (inner_converged) {
         al.mu_defect = std::min(opt.max_penalty, al.mu_defect * 10);
         al.mu_hinge = std::min(opt.max_penalty, al.mu_hinge * 10);
       }

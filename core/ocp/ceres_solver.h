@@ -3,6 +3,7 @@
 #ifndef FOWTCCD_CORE_OCP_CERES_SOLVER_H_
 #define FOWTCCD_CORE_OCP_CERES_SOLVER_H_
 
+#include <ostream>
 #include <vector>
 
 #include "core/ocp/ocp_solution.h"
@@ -26,6 +27,16 @@ struct CeresOcpOptions {
   // result's multipliers.
   double warm_penalty = 1e3;
   int min_coarse_intervals = 50;
+  // Inexact inner solves: the first inner problem is solved to this gradient
+  // max-norm, each following one to `inner_tolerance_factor` times the
+  // previous (down to 1e-14). A solution is reported optimal only once the
+  // inner tolerance is at or below `optimality_tolerance`.
+  double initial_inner_tolerance = 1e-2;
+  double inner_tolerance_factor = 0.1;
+  double optimality_tolerance = 1e-7;
+  // Progress of every outer iteration (penalties, violation, LM iterations,
+  // Ceres' time split), or null for none.
+  std::ostream* trace = nullptr;
 };
 
 // warm: a scaled start z (e.g. a previous solution), or null for z = 0.

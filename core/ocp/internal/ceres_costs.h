@@ -22,55 +22,63 @@ struct AlState {
 };
 
 // Trapezoidal defect of interval k as sqrt(mu) (c + lambda / mu), with the
-// constant Jacobian blocks precomputed in scaled variables.
+// constant Jacobian blocks precomputed in scaled variables. Parameter blocks:
+// the node vectors z_k = [x~_k, v~_k] and z_{k+1} (n + 2 each).
 class DefectCost : public ceres::CostFunction {
  public:
-  DefectCost(const OcpProblem& p, int k, AlState* al) : k_(k), n_(p.num_states()), al_(al) {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  DefectCost(const OcpProblem& p, int k, AlState* al)
+      : k_(k), n_(p.num_states()), nz_(p.vars_per_node()), al_(al) {
     set_num_residuals(n_);
-    mutable_parameter_block_sizes()->assign({n_, 2, n_, 2});
+    mutable_parameter_block_sizes()->assign({nz_, nz_});
     const auto& sx = p.state_scale();
     const auto& su = p.control_scale();
     const double h = p.h();
     const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n_, n_);
     const Eigen::MatrixXd sxi = sx.cwiseInverse().asDiagonal();
-    M0x_ = sxi * (-I - 0.5 * h * p.A(k)) * sx.asDiagonal();
-    M0u_ = sxi * (-0.5 * h * p.Bu(k)) * su.asDiagonal();
-    M1x_ = sxi * (I - 0.5 * h * p.A(k + 1)) * sx.asDiagonal();
-    M1u_ = sxi * (-0.5 * h * p.Bu(k + 1)) * su.asDiagonal();
+    M0_.resize(n_, nz_);
+    M1_.resize(n_, nz_);
+    M0_.leftCols(n_) = sxi * (-I - 0.5 * h * p.A(k)) * sx.asDiagonal();
+    M0_.rightCols(2) = sxi * (-0.5 * h * p.Bu(k)) * su.asDiagonal();
+    M1_.leftCols(n_) = sxi * (I - 0.5 * h * p.A(k + 1)) * sx.asDiagonal();
+    M1_.rightCols(2) = sxi * (-0.5 * h * p.Bu(k + 1)) * su.asDiagonal();
     c0_ = sxi * (0.5 * h * (p.d(k) + p.d(k + 1)));
   }
   bool Evaluate(double const* const* x, double* r, double** J) const override {
-    using Map = Eigen::Map<const Eigen::VectorXd>;
-    const Eigen::VectorXd c = M0x_ * Map(x[0], n_) + M0u_ * Map(x[1], 2) +
-                              M1x_ * Map(x[2], n_) + M1u_ * Map(x[3], 2) + c0_;
     const double s = std::sqrt(al_->mu_defect);
     const double* lam = al_->lambda_defect.data() + k_ * n_;
-    for (int i = 0; i < n_; ++i) r[i] = s * (c(i) + lam[i] / al_->mu_defect);
+    for (int i = 0; i < n_; ++i) r[i] = s * (Raw(x, i) + lam[i] / al_->mu_defect);
     if (J) {
-      using RMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-      if (J[0]) RMap(J[0], n_, n_) = s * M0x_;
-      if (J[1]) RMap(J[1], n_, 2) = s * M0u_;
-      if (J[2]) RMap(J[2], n_, n_) = s * M1x_;
-      if (J[3]) RMap(J[3], n_, 2) = s * M1u_;
+      const int m = n_ * nz_;
+      if (J[0]) for (int i = 0; i < m; ++i) J[0][i] = s * M0_.data()[i];
+      if (J[1]) for (int i = 0; i < m; ++i) J[1][i] = s * M1_.data()[i];
     }
     return true;
   }
   double Raw(double const* const* x, int i) const {  // unpenalized c_i
-    using Map = Eigen::Map<const Eigen::VectorXd>;
-    return (M0x_.row(i) * Map(x[0], n_) + M0u_.row(i) * Map(x[1], 2) +
-            M1x_.row(i) * Map(x[2], n_) + M1u_.row(i) * Map(x[3], 2))(0) + c0_(i);
+    const double* a = M0_.data() + i * nz_;
+    const double* b = M1_.data() + i * nz_;
+    double c = c0_(i);
+    for (int j = 0; j < nz_; ++j) c += a[j] * x[0][j] + b[j] * x[1][j];
+    return c;
   }
 
  private:
-  int k_, n_;
+  int k_, n_, nz_;
   AlState* al_;
-  Eigen::MatrixXd M0x_, M0u_, M1x_, M1u_;
+  RowMajor M0_, M1_;
   Eigen::VectorXd c0_;
 };
 
-// Objective terms and PHR hinges of node k.
-//   residual 0: sqrt(2 w (C - k eta tau omega))   (power, shifted)
-//   residuals 1-3: sqrt(2 w a) * (tau, beta, theta)
+// Objective terms and PHR hinges of node k (one parameter block, the node
+// vector z_k = [x~_k, v~_k]).
+//   residuals 0, 1: the torque penalty and the power term together,
+//     a tau^2 - k eta tau omega = a (tau - kappa omega)^2 - b omega^2 with
+//     kappa = k eta / (2 a), b = (k eta)^2 / (4 a):
+//     r1 = sqrt(2 w a) (tau - kappa omega)   (linear: exact curvature)
+//     r0 = sqrt(2 w (C - b omega^2))         (the small concave rest, shifted)
+//     With a = 0: r0 = sqrt(2 w (C - k eta tau omega)), r1 = 0.
+//   residuals 2, 3: sqrt(2 w a) * (beta, theta)
 //   then hinges g <= 0 as sqrt(mu) max(0, g + lambda/mu):
 //   omega >= 0, omega <= max, theta <= max, tau >= 0, tau <= max,
 //   beta >= 0, beta <= max, outputs <= max  (state/output hinges off at k=0)
@@ -80,7 +88,7 @@ class NodeCost : public ceres::CostFunction {
       : p_(p), k_(k), n_(p.num_states()), nb_(p.num_outputs_bounded()), al_(al),
         shift_(shift) {
     set_num_residuals(4 + 7 + nb_);
-    mutable_parameter_block_sizes()->assign({n_, 2});
+    mutable_parameter_block_sizes()->assign({n_ + 2});
     w_ = p.Weight(k) / p.h();
     lo_.resize(n_ + 2);
     hi_.resize(n_ + 2);
@@ -99,34 +107,43 @@ class NodeCost : public ceres::CostFunction {
     const auto& su = p_.control_scale();
     const int iw = p_.omega_index(), it = p_.theta_index();
     const double* xs = x[0];
-    const double* us = x[1];
+    const double* us = x[0] + n_;
     const double tau = p_.uo(k_)(0) + su(0) * us[0];
     const double beta = p_.uo(k_)(1) + su(1) * us[1];
     const double om = p_.xo(k_)(iw) + sx(iw) * xs[iw];
     const double th = p_.xo(k_)(it) + sx(it) * xs[it];
     const double ke = o.power_weight * o.gen_efficiency;
-    if (J) {
-      for (int b = 0; b < 2; ++b) {
-        if (J[b]) std::fill(J[b], J[b] + num_residuals() * (b ? 2 : n_), 0.0);
-      }
-    }
+    const int nz = n_ + 2;
+    if (J && J[0]) std::fill(J[0], J[0] + num_residuals() * nz, 0.0);
     auto jx = [&](int row, int col, double v) {
-      if (J && J[0]) J[0][row * n_ + col] = v;
+      if (J && J[0]) J[0][row * nz + col] = v;
     };
     auto ju = [&](int row, int col, double v) {
-      if (J && J[1]) J[1][row * 2 + col] = v;
+      if (J && J[0]) J[0][row * nz + n_ + col] = v;
     };
-    // Power, shifted so the argument stays positive.
-    const double arg = std::max(shift_ - ke * tau * om, 1e-12 * shift_);
-    r[0] = std::sqrt(2 * w_ * arg);
-    const double dr = -w_ * ke / r[0];  // d r0 / d(tau omega)
-    jx(0, iw, dr * tau * sx(iw));
-    ju(0, 0, dr * om * su(0));
     const double qt = std::sqrt(2 * w_ * o.torque_penalty);
     const double qb = std::sqrt(2 * w_ * o.pitch_penalty);
     const double qh = std::sqrt(2 * w_ * o.platform_pitch_penalty);
-    r[1] = qt * tau;
-    ju(1, 0, qt * su(0));
+    if (o.torque_penalty > 0) {
+      // a tau^2 - ke tau om = a (tau - kappa om)^2 - beta om^2: a linear
+      // residual with exact curvature plus a small concave remainder, shifted.
+      const double kappa = ke / (2 * o.torque_penalty);
+      const double bq = ke * ke / (4 * o.torque_penalty);
+      const double arg = std::max(shift_ - bq * om * om, 1e-12 * shift_);
+      r[0] = std::sqrt(2 * w_ * arg);
+      jx(0, iw, -2 * w_ * bq * om / r[0] * sx(iw));
+      r[1] = qt * (tau - kappa * om);
+      ju(1, 0, qt * su(0));
+      jx(1, iw, -qt * kappa * sx(iw));
+    } else {
+      // Power alone, shifted so the argument stays positive.
+      const double arg = std::max(shift_ - ke * tau * om, 1e-12 * shift_);
+      r[0] = std::sqrt(2 * w_ * arg);
+      const double dr = -w_ * ke / r[0];  // d r0 / d(tau omega)
+      jx(0, iw, dr * tau * sx(iw));
+      ju(0, 0, dr * om * su(0));
+      r[1] = 0;
+    }
     r[2] = qb * beta;
     ju(2, 1, qb * su(1));
     r[3] = qh * th;
@@ -170,7 +187,9 @@ class NodeCost : public ceres::CostFunction {
   }
 
   // The raw hinge values g (<= 0 when satisfied), for multiplier updates.
-  void Hinges(const double* xs, const double* us, double* g) const {
+  void Hinges(const double* zk, double* g) const {
+    const double* xs = zk;
+    const double* us = zk + n_;
     const int iw = p_.omega_index(), it = p_.theta_index(), n = n_;
     const bool states = p_.StateBoundsAt(k_);
     g[0] = states ? lo_[iw] - xs[iw] : -1e30;
