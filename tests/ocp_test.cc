@@ -9,6 +9,7 @@
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/internal/ceres_costs.h"
+#include "core/ocp/internal/kkt_costs.h"
 #include "core/ocp/ipopt_solver.h"
 #include "core/wind/turbulence.h"
 #include "tests/test_util.h"
@@ -35,6 +36,36 @@ WindOnMesh ShortCase(int index, double horizon, int nodes) {
 OcpOptions Options(double theta_deg, double omega_max = 0) {
   OcpOptions o = OcpOptionsFromConfig(testing::DefaultConfig(), theta_deg, omega_max);
   return o;
+}
+
+// Central differences of a cost function's residuals against its analytic
+// Jacobian blocks (away from kinks: the points are generic).
+void ExpectJacobianMatchesDifferences(const ceres::CostFunction& f, std::vector<double*> blocks) {
+  const int m = f.num_residuals();
+  std::vector<std::vector<double>> J(blocks.size());
+  std::vector<double*> Jp;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    J[b].resize(m * f.parameter_block_sizes()[b]);
+    Jp.push_back(J[b].data());
+  }
+  std::vector<double> r(m), rp(m), rm(m);
+  ASSERT_TRUE(f.Evaluate(blocks.data(), r.data(), Jp.data()));
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const int nb = f.parameter_block_sizes()[b];
+    for (int c = 0; c < nb; ++c) {
+      const double save = blocks[b][c], h = 1e-6;
+      blocks[b][c] = save + h;
+      f.Evaluate(blocks.data(), rp.data(), nullptr);
+      blocks[b][c] = save - h;
+      f.Evaluate(blocks.data(), rm.data(), nullptr);
+      blocks[b][c] = save;
+      for (int i = 0; i < m; ++i) {
+        const double fd = (rp[i] - rm[i]) / (2 * h);
+        EXPECT_NEAR(J[b][i * nb + c], fd, 1e-6 * std::max(1.0, std::abs(fd)))
+            << "block " << b << " col " << c << " residual " << i;
+      }
+    }
+  }
 }
 
 TEST(Transcription, DefectsVanishForATrapezoidalTrajectory) {
@@ -121,41 +152,118 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   for (int i = 0; i < n; ++i) z0[i] = 0.1 * (i + 1), z1[i] = -0.05 * i + 0.3;
   z0[n] = 0.4, z0[n + 1] = -0.3;
   z1[n] = -0.2, z1[n + 1] = 0.5;
-  auto check = [&](const ceres::CostFunction& f, std::vector<double*> blocks) {
-    const int m = f.num_residuals();
-    std::vector<std::vector<double>> J(blocks.size());
-    std::vector<double*> Jp;
-    for (size_t b = 0; b < blocks.size(); ++b) {
-      J[b].resize(m * f.parameter_block_sizes()[b]);
-      Jp.push_back(J[b].data());
-    }
-    std::vector<double> r(m), rp(m), rm(m);
-    ASSERT_TRUE(f.Evaluate(blocks.data(), r.data(), Jp.data()));
-    for (size_t b = 0; b < blocks.size(); ++b) {
-      const int nb = f.parameter_block_sizes()[b];
-      for (int c = 0; c < nb; ++c) {
-        const double save = blocks[b][c], h = 1e-6;
-        blocks[b][c] = save + h;
-        f.Evaluate(blocks.data(), rp.data(), nullptr);
-        blocks[b][c] = save - h;
-        f.Evaluate(blocks.data(), rm.data(), nullptr);
-        blocks[b][c] = save;
-        for (int i = 0; i < m; ++i) {
-          const double fd = (rp[i] - rm[i]) / (2 * h);
-          EXPECT_NEAR(J[b][i * nb + c], fd, 1e-6 * std::max(1.0, std::abs(fd)))
-              << "block " << b << " col " << c << " residual " << i;
-        }
-      }
-    }
-  };
   for (int k : {0, 3, 60, 119}) {
-    const internal::DefectCost d(p, k, &al);
-    check(d, {z0.data(), z1.data()});
+    ExpectJacobianMatchesDifferences(internal::DefectCost(p, k, &al), {z0.data(), z1.data()});
   }
   for (int k : {0, 10, 80, 120}) {
-    const internal::NodeCost c(p, k, &al, 0.6);
-    check(c, {z0.data()});
+    ExpectJacobianMatchesDifferences(internal::NodeCost(p, k, &al, 0.6), {z0.data()});
   }
+}
+
+TEST(KktCosts, AnalyticJacobiansMatchCentralDifferences) {
+  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
+  const internal::KktData d(p);
+  const int n = d.n, nz = d.nz, nb = d.nb;
+  ASSERT_EQ(nb, 2);
+  // Node vectors with some components beyond their bounds (torque above its
+  // maximum), multipliers of both signs.
+  std::vector<double> z0(nz), z1(nz), lp(n), ln(n), nu(nb);
+  for (int i = 0; i < nz; ++i) z0[i] = 0.37 * std::sin(1.3 * i + 0.2), z1[i] = 0.21 * std::cos(0.7 * i);
+  z0[n] = 0.5;
+  for (int i = 0; i < n; ++i) lp[i] = 0.3 * std::cos(2.1 * i), ln[i] = -0.2 + 0.15 * i;
+  nu = {0.4, -0.3};
+  for (int k : {0, 3, 60, 120}) {
+    std::vector<double*> blocks{z0.data()};
+    if (k > 0) blocks.push_back(lp.data());
+    if (k + 1 < p.nodes()) blocks.push_back(ln.data());
+    blocks.push_back(nu.data());
+    ExpectJacobianMatchesDifferences(internal::StationarityCost(d, k, 1.0), blocks);
+  }
+  for (int k : {0, 59, 119}) {
+    ExpectJacobianMatchesDifferences(internal::KktDefectCost(d, k, 1.0), {z0.data(), z1.data()});
+  }
+  for (int k : {0, 30, 120}) {
+    for (bool active : {false, true}) {
+      ExpectJacobianMatchesDifferences(internal::ComplementarityCost(d, k, active, 1.0),
+                                       {nu.data(), z0.data()});
+    }
+  }
+}
+
+TEST(KktCosts, StationarityIsTheLagrangianGradient) {
+  // s = grad f + M' lambda + G' nu at node k, checked against differences of
+  // the Lagrangian assembled from the OcpProblem itself.
+  const OcpProblem p(RomLpv(), ShortCase(7, 30, 61), Options(6));
+  const internal::KktData d(p);
+  const int n = d.n, nz = d.nz, nb = d.nb, N = d.N, k = 20;
+  std::vector<double> z(p.num_vars()), lam((N - 1) * n), nu(N * nb);
+  for (size_t i = 0; i < z.size(); ++i) z[i] = 0.1 * std::sin(0.37 * i);
+  for (size_t i = 0; i < lam.size(); ++i) lam[i] = 0.2 * std::cos(0.11 * i);
+  for (size_t i = 0; i < nu.size(); ++i) nu[i] = 0.05 * (i % 3);
+  auto lagrangian = [&](const std::vector<double>& zz) {
+    double L = p.Objective(zz.data()) / p.h();  // f = J / h
+    std::vector<double> c(n);
+    for (int j = 0; j + 1 < N; ++j) {
+      p.Defect(zz.data(), j, c.data());
+      for (int i = 0; i < n; ++i) L += lam[j * n + i] * c[i];
+    }
+    for (int j = 0; j < nb; ++j) {
+      double g = d.gy[k](j);
+      for (int i = 0; i < nz; ++i) g += d.G[k](j, i) * zz[k * nz + i];
+      L += nu[k * nb + j] * g;
+    }
+    return L;
+  };
+  const internal::StationarityCost sc(d, k, 1.0);
+  const double* blocks[4] = {z.data() + k * nz, lam.data() + (k - 1) * n, lam.data() + k * n,
+                             nu.data() + k * nb};
+  std::vector<double> s(nz);
+  sc.Gradient(blocks, s.data());
+  for (int i = 0; i < nz; ++i) {
+    std::vector<double> zp = z, zm = z;
+    const double h = 1e-5;
+    zp[k * nz + i] += h;
+    zm[k * nz + i] -= h;
+    const double fd = (lagrangian(zp) - lagrangian(zm)) / (2 * h);
+    EXPECT_NEAR(s[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << i;
+  }
+}
+
+TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
+  // Re-solving a problem from its own solution and multipliers: Newton on the
+  // KKT conditions, the defects exact to rounding.
+  const OcpProblem p(RomLpv(), ShortCase(5, 120, 481), Options(6));
+  const OcpResult a = SolveWithCeres(p);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  const OcpResult b = SolveWithCeres(p, CeresOcpOptions{}, a);
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  EXPECT_NE(b.summary.message.find("Newton"), std::string::npos) << b.summary.message;
+  EXPECT_LE(b.summary.iterations, 8);
+  EXPECT_LE(b.summary.max_defect, 1e-11);
+  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
+  // Newton's multipliers warm-start the next solve as well.
+  const OcpResult c = SolveWithCeres(p, CeresOcpOptions{}, b);
+  ASSERT_EQ(c.summary.status, OcpStatus::kOptimal);
+  EXPECT_LE(c.summary.iterations, 3);
+}
+
+TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
+  const OcpProblem p(RomLpv(), ShortCase(2, 120, 481), Options(6));
+  const OcpResult a = SolveWithCeres(p);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
+  // A start on another problem (tighter pitch bound, other wind) and one
+  // Newton iteration allowed: the augmented Lagrangian must finish the job.
+  CeresOcpOptions o;
+  o.newton_max_iterations = 1;
+  o.newton_polish = false;
+  const OcpProblem q(RomLpv(), ShortCase(3, 120, 481), Options(4));
+  const OcpResult cold = SolveWithCeres(q, o);
+  const OcpResult warm = SolveWithCeres(q, o, a);
+  ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
+  EXPECT_EQ(warm.summary.message.find("Newton"), std::string::npos) << warm.summary.message;
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
 }
 
 TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
@@ -213,6 +321,13 @@ TEST(Solvers, WarmStartFromANeighbouringPlantReachesTheSameOptimumSooner) {
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
   EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
+  // The augmented-Lagrangian warm start alone reaches the same optimum.
+  CeresOcpOptions al_only;
+  al_only.warm_newton = false;
+  const OcpResult warm_al = SolveWithCeres(p1, al_only, r0);
+  ASSERT_EQ(warm_al.summary.status, OcpStatus::kOptimal);
+  EXPECT_NEAR(warm_al.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
 }
 
 TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {

@@ -30,6 +30,7 @@
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
 DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe or all");
+DEFINE_bool(trace, false, "probe and warm suites: print the Ceres iterations to stderr");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
 DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
 
@@ -105,7 +106,13 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   const OcpResult r0 = SolveWithCeres(p0);
   const OcpResult cold = SolveWithCeres(p1);
   const OcpResult warm = SolveWithCeres(p1, {}, &r0.z);
-  const OcpResult warm_all = SolveWithCeres(p1, CeresOcpOptions{}, r0);
+  CeresOcpOptions wo;
+  if (FLAGS_trace) wo.trace = &std::cerr;
+  const OcpResult warm_all = SolveWithCeres(p1, wo, r0);
+  // The augmented-Lagrangian warm start alone, for comparison.
+  CeresOcpOptions ao = wo;
+  ao.warm_newton = false;
+  const OcpResult warm_al = SolveWithCeres(p1, ao, r0);
   std::cout << nlohmann::json{{"bench", "ocp_warm_start"},
                               {"case", 5},
                               {"cold_s", cold.summary.solve_time_s},
@@ -115,6 +122,9 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                               {"warm_with_multipliers_s", warm_all.summary.solve_time_s},
                               {"warm_with_multipliers_status", OcpStatusName(warm_all.summary.status)},
                               {"warm_with_multipliers_iterations", warm_all.summary.iterations},
+                              {"warm_al_only_s", warm_al.summary.solve_time_s},
+                              {"warm_al_only_status", OcpStatusName(warm_al.summary.status)},
+                              {"warm_al_only_iterations", warm_al.summary.iterations},
                               {"objective_rel_diff", std::abs(warm_all.summary.objective / cold.summary.objective - 1)}}
                    .dump()
             << std::endl;
@@ -123,7 +133,6 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
 // Probe: case FLAGS_probe_case cold, then the same problem re-solved from its
 // own solution and multipliers (the end-game cost of the method).
 DEFINE_int32(probe_case, 5, "probe suite: wind case");
-DEFINE_bool(trace, false, "probe suite: print the Ceres outer iterations to stderr");
 void ProbeOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
   const auto rotor = LoadRotorPerformance(config);

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include "core/ocp/internal/ceres_costs.h"
+#include "core/ocp/internal/kkt_costs.h"
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,8 @@ namespace {
 
 // The augmented-Lagrangian loop from a start z and multiplier state al (both
 // updated in place).
+OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start);
+
 OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt,
                                  std::vector<double> z_start, AlState* al_state) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -91,6 +94,8 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   bool converged = false, infeasible = false, stalled_at_cap = false;
   std::string message;
   double inner_tol = opt.initial_inner_tolerance;
+  double polish_at = opt.polish_start_violation;
+  int polish_attempts = 0;
   for (outer = 1; outer <= opt.max_outer_iterations; ++outer) {
     ceres::Solver::Summary sum;
     so.gradient_tolerance = std::max(1e-14, inner_tol);
@@ -126,6 +131,24 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
         double& l = al.lambda_hinge[k * al.hinges_per_node + h];
         l = std::max(0.0, l + al.mu_hinge * g[h]);
       }
+    }
+    if (opt.newton_polish && viol < polish_at && polish_attempts < opt.max_polish_attempts) {
+      polish_at = viol * opt.polish_violation_factor;
+      ++polish_attempts;
+      OcpResult start;
+      start.z = z;
+      start.lambda_defect = al.lambda_defect;
+      start.lambda_hinge = al.lambda_hinge;
+      OcpResult rk = SolveKktFrom(p, opt, start);
+      if (rk.summary.status == OcpStatus::kOptimal) {
+        rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
+        rk.summary.iterations += inner_total;
+        rk.summary.outer_iterations = outer;
+        rk.summary.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return rk;
+      }
+      inner_total += rk.summary.iterations;
+      if (opt.trace) *opt.trace << "  (Newton polish did not converge; augmented Lagrangian continues)\n";
     }
     const bool inner_converged = sum.termination_type == ceres::CONVERGENCE;
     const bool tight = so.gradient_tolerance <= opt.optimality_tolerance;
@@ -176,6 +199,132 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   result.lambda_hinge = al.lambda_hinge;
   result.mu_defect = al.mu_defect;
   result.mu_hinge = al.mu_hinge;
+  return result;
+}
+
+
+// Newton's method on the KKT conditions (internal/kkt_costs.h) from a
+// previous result's z and multipliers, as one Ceres solve of the square
+// piecewise-linear system F = 0.
+OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const internal::KktData d(p);
+  const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
+  const int H = 7 + nb;  // AL hinges per node (ceres_costs.h order)
+  OcpResult result;
+  result.summary.backend = "ceres";
+  std::vector<double>& z = result.z;
+  z = start.z;
+  for (int i = 0; i < n; ++i) z[i] = 0;
+  std::vector<double> lam = start.lambda_defect;
+  std::vector<double> nu(std::max(1, N * nb), 0.0);
+  for (int k = 0; k < N; ++k) {
+    for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + 7 + j];
+  }
+  ceres::Problem problem;
+  for (int k = 0; k < N; ++k) problem.AddParameterBlock(z.data() + k * nz, nz);
+  for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
+  if (nb > 0) {
+    for (int k = 0; k < N; ++k) problem.AddParameterBlock(nu.data() + k * nb, nb);
+  }
+  std::vector<int> fixed_states(n);
+  for (int i = 0; i < n; ++i) fixed_states[i] = i;
+  problem.SetManifold(z.data(), new ceres::SubsetManifold(nz, fixed_states));
+  std::vector<const internal::StationarityCost*> stationarity;
+  std::vector<std::vector<double*>> stationarity_blocks;
+  const double c = 1.0;  // projection constant (scaled units)
+  for (int k = 0; k < N; ++k) {
+    std::vector<double*> blocks{z.data() + k * nz};
+    if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
+    if (k + 1 < N) blocks.push_back(lam.data() + k * n);
+    if (nb > 0) blocks.push_back(nu.data() + k * nb);
+    auto* sc = new internal::StationarityCost(d, k, c);
+    stationarity.push_back(sc);
+    stationarity_blocks.push_back(blocks);
+    problem.AddResidualBlock(sc, nullptr, blocks);
+    if (k + 1 < N) {
+      problem.AddResidualBlock(new internal::KktDefectCost(d, k, 1.0), nullptr,
+                               z.data() + k * nz, z.data() + (k + 1) * nz);
+    }
+    if (nb > 0) {
+      problem.AddResidualBlock(new internal::ComplementarityCost(d, k, p.StateBoundsAt(k), c),
+                               nullptr, nu.data() + k * nb, z.data() + k * nz);
+    }
+  }
+  // Stop as soon as F is solved (Ceres' own tolerances are relative and
+  // would keep iterating at rounding level), and give up early when Newton
+  // is not converging (|F|^2 not down by 1e4 after newton_patience
+  // iterations: the active set is far from right, or the KKT matrix is
+  // singular where speed, torque and pitch bounds are active together).
+  struct StopWhenSolved : ceres::IterationCallback {
+    double cost = 0, first = -1;
+    int patience = 0;
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+      if (first < 0) first = s.cost;
+      if (s.cost <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      if (s.iteration >= patience && s.cost > 1e-4 * first) return ceres::SOLVER_ABORT;
+      return ceres::SOLVER_CONTINUE;
+    }
+  } stop;
+  stop.patience = opt.newton_patience;
+  stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.num_threads = 1;
+  so.use_nonmonotonic_steps = true;
+  so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
+  so.max_num_iterations = opt.newton_max_iterations;
+  so.function_tolerance = 1e-30;
+  so.gradient_tolerance = 1e-30;
+  so.parameter_tolerance = 1e-30;
+  so.logging_type = ceres::SILENT;
+  so.callbacks.push_back(&stop);
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  result.summary.iterations = static_cast<int>(sum.iterations.size());
+  result.summary.outer_iterations = 0;
+  result.summary.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool solved = sum.termination_type == ceres::USER_SUCCESS;
+  const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
+  if (opt.trace) {
+    *opt.trace << "Newton on the KKT conditions: " << sum.iterations.size()
+               << " LM iterations, |F|^2/2 " << sum.final_cost << ", max defect " << dmax
+               << ", max violation " << vmax << ", " << sum.total_time_in_seconds << " s\n";
+  }
+  if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
+    result.summary.status = OcpStatus::kOptimal;
+    result.summary.message = "Newton on the KKT conditions converged from the warm start";
+  } else {
+    result.summary.status = OcpStatus::kFailed;
+    result.summary.message = "Newton on the KKT conditions did not converge: " + sum.message;
+  }
+  FinishSummary(p, z, &result.summary);
+  // Multipliers in the augmented-Lagrangian layout, for the next warm start.
+  result.lambda_defect = lam;
+  result.lambda_hinge.assign(static_cast<size_t>(N) * H, 0.0);
+  std::vector<double> s(nz);
+  const int iw = p.omega_index(), it = p.theta_index(), jt = n, jb = n + 1;
+  for (int k = 0; k < N; ++k) {
+    stationarity[k]->Gradient(stationarity_blocks[k].data(), s.data());
+    double* lh = result.lambda_hinge.data() + k * H;
+    const double* zk = z.data() + k * nz;
+    auto at = [&](int i, double bound) { return std::abs(zk[i] - bound) <= 1e-9; };
+    if (p.StateBoundsAt(k)) {
+      if (at(iw, d.lo[k](iw))) lh[0] = std::max(0.0, s[iw]);
+      if (at(iw, d.hi[k](iw))) lh[1] = std::max(0.0, -s[iw]);
+      if (at(it, d.hi[k](it))) lh[2] = std::max(0.0, -s[it]);
+    }
+    if (at(jt, d.lo[k](jt))) lh[3] = std::max(0.0, s[jt]);
+    if (at(jt, d.hi[k](jt))) lh[4] = std::max(0.0, -s[jt]);
+    if (at(jb, d.lo[k](jb))) lh[5] = std::max(0.0, s[jb]);
+    if (at(jb, d.hi[k](jb))) lh[6] = std::max(0.0, -s[jb]);
+    for (int j = 0; j < nb; ++j) lh[7 + j] = std::max(0.0, nu[k * nb + j]);
+  }
+  result.mu_defect = opt.warm_penalty;
+  result.mu_hinge = opt.warm_penalty;
   return result;
 }
 
@@ -263,6 +412,14 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
       prev.lambda_hinge.size() != al.lambda_hinge.size()) {
     return SolveWithCeres(p, opt);
   }
+  double newton_time = 0;
+  int newton_iterations = 0;
+  if (opt.warm_newton) {
+    OcpResult r = SolveKktFrom(p, opt, prev);
+    if (r.summary.status == OcpStatus::kOptimal) return r;
+    newton_time = r.summary.solve_time_s;
+    newton_iterations = r.summary.iterations;
+  }
   al.lambda_defect = prev.lambda_defect;
   al.lambda_hinge = prev.lambda_hinge;
   // Penalties restart moderate: the previous solve ended at the cap, and a
@@ -270,7 +427,10 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   // cap 1e6 took 12x the iterations of 1e3).
   al.mu_defect = opt.warm_penalty;
   al.mu_hinge = opt.warm_penalty;
-  return RunAugmentedLagrangian(p, opt, prev.z, &al);
+  OcpResult r = RunAugmentedLagrangian(p, opt, prev.z, &al);
+  r.summary.iterations += newton_iterations;
+  r.summary.solve_time_s += newton_time;
+  return r;
 }
 
 }  // namespace fowtccd

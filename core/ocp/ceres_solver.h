@@ -24,8 +24,26 @@ struct CeresOcpOptions {
   // Lagrangian phase slower, not faster (docs/performance.md).
   int coarse_factor = 1;
   // Penalty for both constraint kinds when warm-starting from a previous
-  // result's multipliers.
+  // result's multipliers (the augmented-Lagrangian warm start).
   double warm_penalty = 1e3;
+  // Warm starts from a previous result first try Newton's method on the KKT
+  // conditions (internal/kkt_costs.h): converged when |F| <= newton_tolerance
+  // within newton_max_iterations; otherwise the augmented-Lagrangian warm
+  // start takes over from the same previous result.
+  bool warm_newton = true;
+  int newton_max_iterations = 40;
+  double newton_tolerance = 1e-10;
+  // Newton gives up when |F|^2 has not fallen by 1e4 after this many
+  // iterations.
+  int newton_patience = 5;
+  // Newton polish of cold solves: once the augmented-Lagrangian violation is
+  // below polish_start_violation, and again each time it has fallen by
+  // polish_violation_factor since the last attempt, Newton on the KKT
+  // conditions is tried from the current point and multipliers.
+  bool newton_polish = true;
+  double polish_start_violation = 1e-2;
+  double polish_violation_factor = 1e-3;
+  int max_polish_attempts = 2;
   int min_coarse_intervals = 50;
   // Inexact inner solves: the first inner problem is solved to this gradient
   // max-norm, each following one to `inner_tolerance_factor` times the
@@ -45,8 +63,10 @@ struct CeresOcpOptions {
                                        const std::vector<double>* warm = nullptr);
 
 // Warm start from a previous Ceres result on a problem of the same shape
-// (mesh, states, constraints): its z, multipliers and penalties. A result of
-// another shape falls back to a cold start.
+// (mesh, states, constraints): its z and multipliers. Newton's method on the
+// KKT conditions first (options.warm_newton), then, if that does not
+// converge, the augmented Lagrangian from the same start. A result of another
+// shape falls back to a cold start.
 [[nodiscard]] OcpResult SolveWithCeres(const OcpProblem& problem,
                                        const CeresOcpOptions& options,
                                        const OcpResult& previous);

@@ -201,6 +201,27 @@ void OcpProblem::Defect(const double* z, int k, double* c) const {
       (x1 - x0 - 0.5 * h_ * (f0 + f1)).cwiseQuotient(sx_);
 }
 
+void OcpProblem::DefectBlocks(int k, RowMajorMatrix* M0, RowMajorMatrix* M1,
+                              Eigen::VectorXd* c0) const {
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n_, n_);
+  const Eigen::MatrixXd sxi = sx_.cwiseInverse().asDiagonal();
+  M0->resize(n_, n_ + 2);
+  M1->resize(n_, n_ + 2);
+  M0->leftCols(n_) = sxi * (-I - 0.5 * h_ * A_[k]) * sx_.asDiagonal();
+  M0->rightCols(2) = sxi * (-0.5 * h_ * B_[k]) * su_.asDiagonal();
+  M1->leftCols(n_) = sxi * (I - 0.5 * h_ * A_[k + 1]) * sx_.asDiagonal();
+  M1->rightCols(2) = sxi * (-0.5 * h_ * B_[k + 1]) * su_.asDiagonal();
+  *c0 = sxi * (0.5 * h_ * (d_.col(k) + d_.col(k + 1)));
+}
+
+void OcpProblem::ScaledOutputBound(int j, int k, Eigen::RowVectorXd* row, double* g0) const {
+  const double bs = bound_scale_[j];
+  row->resize(n_ + 2);
+  row->head(n_) = C_[k].row(j).cwiseProduct(sx_.transpose()) / bs;
+  row->tail(2) = D_[k].row(j).cwiseProduct(su_.transpose()) / bs;
+  *g0 = (yo_(j, k) - bounds_[j].max) / bs;
+}
+
 double OcpProblem::Objective(const double* z) const {
   const OcpOptions& o = options_;
   double J = 0;

@@ -37,6 +37,8 @@
 
 namespace fowtccd {
 
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 struct OutputBound {
   std::string name;  // an output of the LPV model
   double max = 0;    // SI
@@ -119,6 +121,12 @@ class OcpProblem {
 
   // Scaled defect of interval k (n values; S_x^-1 c_k).
   void Defect(const double* z, int k, double* c) const;
+  // The same defect as an affine map of the scaled node vectors:
+  // S_x^-1 c_k = M0 z_k + M1 z_{k+1} + c0, M0 and M1 of size n x (n+2).
+  void DefectBlocks(int k, RowMajorMatrix* M0, RowMajorMatrix* M1, Eigen::VectorXd* c0) const;
+  // Bounded output j at node k, scaled by its bound: (y - max) / |max| =
+  // g0 + row . z_k (row of size n+2). <= 0 when satisfied.
+  void ScaledOutputBound(int j, int k, Eigen::RowVectorXd* row, double* g0) const;
   // The objective J (paper's integral, not divided by tf).
   double Objective(const double* z) const;
   // Mean generator power over the horizon (trapezoid), W.

@@ -26,23 +26,11 @@ struct AlState {
 // the node vectors z_k = [x~_k, v~_k] and z_{k+1} (n + 2 each).
 class DefectCost : public ceres::CostFunction {
  public:
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   DefectCost(const OcpProblem& p, int k, AlState* al)
       : k_(k), n_(p.num_states()), nz_(p.vars_per_node()), al_(al) {
     set_num_residuals(n_);
     mutable_parameter_block_sizes()->assign({nz_, nz_});
-    const auto& sx = p.state_scale();
-    const auto& su = p.control_scale();
-    const double h = p.h();
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n_, n_);
-    const Eigen::MatrixXd sxi = sx.cwiseInverse().asDiagonal();
-    M0_.resize(n_, nz_);
-    M1_.resize(n_, nz_);
-    M0_.leftCols(n_) = sxi * (-I - 0.5 * h * p.A(k)) * sx.asDiagonal();
-    M0_.rightCols(2) = sxi * (-0.5 * h * p.Bu(k)) * su.asDiagonal();
-    M1_.leftCols(n_) = sxi * (I - 0.5 * h * p.A(k + 1)) * sx.asDiagonal();
-    M1_.rightCols(2) = sxi * (-0.5 * h * p.Bu(k + 1)) * su.asDiagonal();
-    c0_ = sxi * (0.5 * h * (p.d(k) + p.d(k + 1)));
+    p.DefectBlocks(k, &M0_, &M1_, &c0_);
   }
   bool Evaluate(double const* const* x, double* r, double** J) const override {
     const double s = std::sqrt(al_->mu_defect);
@@ -66,7 +54,7 @@ class DefectCost : public ceres::CostFunction {
  private:
   int k_, n_, nz_;
   AlState* al_;
-  RowMajor M0_, M1_;
+  RowMajorMatrix M0_, M1_;
   Eigen::VectorXd c0_;
 };
 
@@ -94,10 +82,12 @@ class NodeCost : public ceres::CostFunction {
     hi_.resize(n_ + 2);
     p.VariableBounds(k, lo_.data(), hi_.data());
     for (int j = 0; j < nb_; ++j) {
-      const double bs = std::max(std::abs(p.output_bounds()[j].max), 1e-9);
-      cy_.push_back(p.Cx(j, k).cwiseProduct(p.state_scale().transpose()) / bs);
-      dy_.push_back(p.Dv(j, k).cwiseProduct(p.control_scale().transpose()) / bs);
-      gy_.push_back((p.yo(j, k) - p.output_bounds()[j].max) / bs);
+      Eigen::RowVectorXd row;
+      double g0;
+      p.ScaledOutputBound(j, k, &row, &g0);
+      cy_.push_back(row.head(n_));
+      dy_.push_back(row.tail(2));
+      gy_.push_back(g0);
     }
   }
 

@@ -1,0 +1,246 @@
+// Residual blocks of the Ceres KKT backend (internal; exposed for tests).
+//
+// Problem (OC) after transcription is a quadratic objective (with the
+// bilinear power term) under linear defects, simple bounds and linear output
+// bounds. Its first-order (KKT) conditions, with the bounds written through
+// the projection (natural-residual) and min complementarity functions, are a
+// square, piecewise-linear system F(z, lambda, nu) = 0. Ceres minimizes
+// 1/2 |F|^2; Gauss-Newton on a square system is (semismooth) Newton, the
+// primal-dual active-set method, and its exact solution is a KKT point of
+// (OC). Unknowns: node vectors z_k (scaled, as everywhere), defect
+// multipliers lambda_k (one per defect row), output-bound multipliers nu_k.
+//
+// Lagrangian: L = f(z) + sum_k lambda_k' c_k(z) + sum_k nu_k' g_k(z), with
+// f = sum_k w_k (a_tau tau^2 + a_beta beta^2 + a_theta theta^2 - k eta tau
+// omega), w_k the trapezoid weight / h (f = J / h), c_k the scaled defects and
+// g_k <= 0 the scaled output bounds.
+#ifndef FOWTCCD_CORE_OCP_INTERNAL_KKT_COSTS_H_
+#define FOWTCCD_CORE_OCP_INTERNAL_KKT_COSTS_H_
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "core/ocp/ocp_problem.h"
+
+namespace fowtccd::internal {
+
+// The constant pieces of the transcription in scaled variables, shared by
+// the residual blocks.
+struct KktData {
+  explicit KktData(const OcpProblem& p);
+  int N, n, nz, nb;
+  // Defect k = M0[k] z_k + M1[k] z_{k+1} + c0[k] (n rows).
+  std::vector<RowMajorMatrix> M0, M1;
+  std::vector<Eigen::VectorXd> c0;
+  // Output bound j at node k: g = gy[k](j) + G[k].row(j) z_k (scaled, <= 0).
+  std::vector<RowMajorMatrix> G;
+  std::vector<Eigen::VectorXd> gy;
+  // Objective: f_k = w_k (q' diag(hd) q / 2 + hx q_tau q_omega + lin' q) on
+  // the node vector, as its gradient H_k z_k + l_k.
+  std::vector<RowMajorMatrix> H;
+  std::vector<Eigen::VectorXd> l;
+  // Simple bounds (scaled; +-inf when none).
+  std::vector<Eigen::VectorXd> lo, hi;
+};
+
+inline KktData::KktData(const OcpProblem& p)
+    : N(p.nodes()), n(p.num_states()), nz(p.vars_per_node()), nb(p.num_outputs_bounded()) {
+  const auto& sx = p.state_scale();
+  const auto& su = p.control_scale();
+  const OcpOptions& o = p.options();
+  const double h = p.h();
+  const int iw = p.omega_index(), it = p.theta_index();
+  M0.resize(N - 1), M1.resize(N - 1), c0.resize(N - 1);
+  for (int k = 0; k + 1 < N; ++k) p.DefectBlocks(k, &M0[k], &M1[k], &c0[k]);
+  G.resize(N), gy.resize(N), H.resize(N), l.resize(N), lo.resize(N), hi.resize(N);
+  const double ke = o.power_weight * o.gen_efficiency;
+  for (int k = 0; k < N; ++k) {
+    G[k].setZero(nb, nz);
+    gy[k].setZero(nb);
+    for (int j = 0; j < nb; ++j) {
+      Eigen::RowVectorXd row;
+      p.ScaledOutputBound(j, k, &row, &gy[k](j));
+      G[k].row(j) = row;
+    }
+    // Absolute quantities q = q_o + s q~: tau, beta, theta, omega.
+    const double w = p.Weight(k) / h;
+    const double tau0 = p.uo(k)(0), beta0 = p.uo(k)(1);
+    const double om0 = p.xo(k)(iw), th0 = p.xo(k)(it);
+    const int jt = n, jb = n + 1;
+    H[k].setZero(nz, nz);
+    l[k].setZero(nz);
+    H[k](jt, jt) = 2 * w * o.torque_penalty * su(0) * su(0);
+    H[k](jb, jb) = 2 * w * o.pitch_penalty * su(1) * su(1);
+    H[k](it, it) += 2 * w * o.platform_pitch_penalty * sx(it) * sx(it);
+    H[k](jt, iw) = H[k](iw, jt) = -w * ke * su(0) * sx(iw);
+    l[k](jt) = w * (2 * o.torque_penalty * tau0 - ke * om0) * su(0);
+    l[k](jb) = w * 2 * o.pitch_penalty * beta0 * su(1);
+    l[k](it) += w * 2 * o.platform_pitch_penalty * th0 * sx(it);
+    l[k](iw) += -w * ke * tau0 * sx(iw);
+    lo[k].resize(nz);
+    hi[k].resize(nz);
+    p.VariableBounds(k, lo[k].data(), hi[k].data());
+  }
+}
+
+// Stationarity of node k, projected on the simple bounds:
+//   s = H_k z_k + l_k + M1[k-1]' lambda_{k-1} + M0[k]' lambda_k + G_k' nu_k
+//   r_i = z_i - clamp(z_i - c s_i, lo_i, hi_i)     (r_i = c s_i when free)
+// Rows of node 0's fixed states are zero. Parameter blocks, in order: z_k,
+// then lambda_{k-1} (k > 0), lambda_k (k < N-1), nu_k (nb > 0).
+class StationarityCost : public ceres::CostFunction {
+ public:
+  static constexpr int kMaxNodeVars = 64;
+  StationarityCost(const KktData& d, int k, double c) : d_(d), k_(k), c_(c) {
+    if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
+    set_num_residuals(d.nz);
+    auto* sizes = mutable_parameter_block_sizes();
+    sizes->push_back(d.nz);
+    if (k > 0) sizes->push_back(d.n);
+    if (k + 1 < d.N) sizes->push_back(d.n);
+    if (d.nb > 0) sizes->push_back(d.nb);
+  }
+
+  // s, the gradient of the Lagrangian without the simple-bound terms. At a
+  // solution, -s_i is the multiplier of an active upper bound of z_i, s_i
+  // that of an active lower bound.
+  void Gradient(double const* const* x, double* s) const {
+    const int nz = d_.nz, n = d_.n, nb = d_.nb, k = k_;
+    const double* z = x[0];
+    int b = 1;
+    const double* lp = k > 0 ? x[b++] : nullptr;
+    const double* ln = k + 1 < d_.N ? x[b++] : nullptr;
+    const double* nu = nb > 0 ? x[b++] : nullptr;
+    for (int i = 0; i < nz; ++i) {
+      double v = d_.l[k](i);
+      for (int j = 0; j < nz; ++j) v += d_.H[k](i, j) * z[j];
+      if (lp) for (int j = 0; j < n; ++j) v += d_.M1[k - 1](j, i) * lp[j];
+      if (ln) for (int j = 0; j < n; ++j) v += d_.M0[k](j, i) * ln[j];
+      if (nu) for (int j = 0; j < nb; ++j) v += d_.G[k](j, i) * nu[j];
+      s[i] = v;
+    }
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    const int nz = d_.nz, n = d_.n, nb = d_.nb, k = k_;
+    const double* z = x[0];
+    const bool lp = k > 0, ln = k + 1 < d_.N, nu = nb > 0;
+    const int b = 1 + lp + ln + nu;
+    double s[kMaxNodeVars];
+    Gradient(x, s);
+    if (J) {
+      for (int q = 0; q < b; ++q) {
+        if (J[q]) std::fill(J[q], J[q] + nz * parameter_block_sizes()[q], 0.0);
+      }
+    }
+    for (int i = 0; i < nz; ++i) {
+      if (k == 0 && i < n) {  // fixed initial state
+        r[i] = 0;
+        continue;
+      }
+      const double t = z[i] - c_ * s[i];
+      const double lo = d_.lo[k](i), hi = d_.hi[k](i);
+      if (t < lo || t > hi) {
+        const double bound = t < lo ? lo : hi;
+        r[i] = z[i] - bound;
+        if (J && J[0]) J[0][i * nz + i] = 1;
+        continue;
+      }
+      r[i] = c_ * s[i];
+      if (!J) continue;
+      int q = 0;
+      if (J[q]) for (int j = 0; j < nz; ++j) J[q][i * nz + j] = c_ * d_.H[k](i, j);
+      ++q;
+      if (lp) {
+        if (J[q]) for (int j = 0; j < n; ++j) J[q][i * n + j] = c_ * d_.M1[k - 1](j, i);
+        ++q;
+      }
+      if (ln) {
+        if (J[q]) for (int j = 0; j < n; ++j) J[q][i * n + j] = c_ * d_.M0[k](j, i);
+        ++q;
+      }
+      if (nu) {
+        if (J[q]) for (int j = 0; j < nb; ++j) J[q][i * nb + j] = c_ * d_.G[k](j, i);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const KktData& d_;
+  int k_;
+  double c_;
+};
+
+// Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
+class KktDefectCost : public ceres::CostFunction {
+ public:
+  KktDefectCost(const KktData& d, int k, double wd) : d_(d), k_(k), wd_(wd) {
+    set_num_residuals(d.n);
+    mutable_parameter_block_sizes()->assign({d.nz, d.nz});
+  }
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    const int n = d_.n, nz = d_.nz;
+    const RowMajorMatrix& A = d_.M0[k_];
+    const RowMajorMatrix& B = d_.M1[k_];
+    for (int i = 0; i < n; ++i) {
+      double v = d_.c0[k_](i);
+      for (int j = 0; j < nz; ++j) v += A(i, j) * x[0][j] + B(i, j) * x[1][j];
+      r[i] = wd_ * v;
+    }
+    if (J) {
+      if (J[0]) for (int i = 0; i < n * nz; ++i) J[0][i] = wd_ * A.data()[i];
+      if (J[1]) for (int i = 0; i < n * nz; ++i) J[1][i] = wd_ * B.data()[i];
+    }
+    return true;
+  }
+
+ private:
+  const KktData& d_;
+  int k_;
+  double wd_;
+};
+
+// Complementarity of the output bounds at node k: r_j = min(nu_j, -c g_j)
+// where the bounds apply, r_j = nu_j elsewhere. Blocks nu_k, z_k.
+class ComplementarityCost : public ceres::CostFunction {
+ public:
+  ComplementarityCost(const KktData& d, int k, bool active, double c)
+      : d_(d), k_(k), active_(active), c_(c) {
+    set_num_residuals(d.nb);
+    mutable_parameter_block_sizes()->assign({d.nb, d.nz});
+  }
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    const int nb = d_.nb, nz = d_.nz;
+    if (J) {
+      if (J[0]) std::fill(J[0], J[0] + nb * nb, 0.0);
+      if (J[1]) std::fill(J[1], J[1] + nb * nz, 0.0);
+    }
+    for (int j = 0; j < nb; ++j) {
+      double g = d_.gy[k_](j);
+      for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
+      if (!active_ || x[0][j] <= -c_ * g) {
+        r[j] = x[0][j];
+        if (J && J[0]) J[0][j * nb + j] = 1;
+      } else {
+        r[j] = -c_ * g;
+        if (J && J[1]) for (int i = 0; i < nz; ++i) J[1][j * nz + i] = -c_ * d_.G[k_](j, i);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const KktData& d_;
+  int k_;
+  bool active_;
+  double c_;
+};
+
+}  // namespace fowtccd::internal
+
+#endif  // FOWTCCD_CORE_OCP_INTERNAL_KKT_COSTS_H_
