@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "core/io/matlab_lpv.h"
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/internal/ceres_costs.h"
@@ -281,6 +282,36 @@ TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
       EXPECT_LE(b.summary.max_defect, 1e-8);
       EXPECT_LE(a.summary.max_violation, 1e-6);
       EXPECT_LE(b.summary.max_violation, 1e-6);
+    }
+  }
+}
+
+TEST(Solvers, CeresMatchesIpoptOnSs2py) {
+  // The WEIS/DTQP export (8 states) on 120 s of cases 2, 5, 7 and 10, with
+  // the side-to-side moment bound off: its operating point is already above
+  // 32,000 kN m in the rated region (docs/validation.md).
+  FOWTCCD_REQUIRE_SHARED(path, "weis-lpv/SS2py.mat");
+  const LpvModel lpv = LpvModel::Build(ReadWeisMat(path));
+  for (int c : {2, 5, 7, 10}) {
+    for (double theta : {4.0, 6.0}) {
+      OcpOptions o = Options(theta);
+      std::vector<OutputBound> kept;
+      for (const OutputBound& b : o.output_bounds) {
+        if (b.name == "twr_bs_fxt_N") kept.push_back(b);
+      }
+      ASSERT_EQ(kept.size(), 1u);
+      o.output_bounds = kept;
+      const OcpProblem p(lpv, ShortCase(c, 120, 481), o);
+      const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
+      ASSERT_EQ(a.summary.status, b.summary.status)
+          << c << " " << theta << ": " << a.summary.message << " / " << b.summary.message;
+      if (b.summary.status != OcpStatus::kOptimal) continue;
+      EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W,
+                  1e-3 * b.summary.avg_power_W) << c << " " << theta;
+      EXPECT_NEAR(a.summary.objective, b.summary.objective,
+                  1e-4 * std::abs(b.summary.objective)) << c << " " << theta;
+      EXPECT_LE(a.summary.max_defect, 1e-8);
+      EXPECT_LE(a.summary.max_violation, 1e-6);
     }
   }
 }
