@@ -256,12 +256,17 @@ OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const Oc
   // is not converging (|F|^2 not down by 1e4 after newton_patience
   // iterations: the active set is far from right, or the KKT matrix is
   // singular where speed, torque and pitch bounds are active together).
+  // A Newton step that fails at once (its first two steps both rejected)
+  // means the same: the full step flips many projections at the same time.
   struct StopWhenSolved : ceres::IterationCallback {
     double cost = 0, first = -1;
     int patience = 0;
+    bool any_success = false;
     ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
       if (first < 0) first = s.cost;
+      any_success |= s.iteration > 0 && s.step_is_successful;
       if (s.cost <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
       if (s.iteration >= patience && s.cost > 1e-4 * first) return ceres::SOLVER_ABORT;
       return ceres::SOLVER_CONTINUE;
     }
