@@ -268,12 +268,14 @@ TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
 }
 
 TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
-  for (int c : {2, 5, 7}) {
+  for (int c : {2, 5, 7, 10}) {
     for (double theta : {4.0, 6.0}) {
       const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), Options(theta));
       const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
-      ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-      ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+      if (c != 10) ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+      ASSERT_EQ(a.summary.status, b.summary.status)
+          << c << " " << theta << ": " << a.summary.message << " / " << b.summary.message;
+      if (b.summary.status != OcpStatus::kOptimal) continue;
       EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W,
                   1e-3 * b.summary.avg_power_W) << c << " " << theta;
       EXPECT_NEAR(a.summary.objective, b.summary.objective,

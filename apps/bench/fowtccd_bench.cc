@@ -31,6 +31,7 @@ DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
 DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe or all");
 DEFINE_bool(trace, false, "probe and warm suites: print the Ceres iterations to stderr");
+DEFINE_int32(case, 5, "warm and probe suites: wind case");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
 DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
 
@@ -99,7 +100,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   // Warm start after a small plant change (plant-interpolated ROM LPV).
   const ModelDatabase db = BuildModelDatabase(config, rotor);
   const PlantGridModels grid = PlantGridModels::FromDatabase(db, "rom");
-  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, 5));
+  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
   const WindOnMesh mesh = ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s);
   const OcpProblem p0(LpvModel::Build(grid.At(57.0, 15.0, PlantInterpolation::kLinear)), mesh, opt);
   const OcpProblem p1(LpvModel::Build(grid.At(57.5, 15.2, PlantInterpolation::kLinear)), mesh, opt);
@@ -114,7 +115,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   ao.warm_newton = false;
   const OcpResult warm_al = SolveWithCeres(p1, ao, r0);
   std::cout << nlohmann::json{{"bench", "ocp_warm_start"},
-                              {"case", 5},
+                              {"case", FLAGS_case},
                               {"cold_s", cold.summary.solve_time_s},
                               {"warm_s", warm.summary.solve_time_s},
                               {"warm_status", OcpStatusName(warm.summary.status)},
@@ -130,9 +131,8 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
             << std::endl;
 }
 
-// Probe: case FLAGS_probe_case cold, then the same problem re-solved from its
+// Probe: case FLAGS_case cold, then the same problem re-solved from its
 // own solution and multipliers (the end-game cost of the method).
-DEFINE_int32(probe_case, 5, "probe suite: wind case");
 void ProbeOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
   const auto rotor = LoadRotorPerformance(config);
@@ -141,14 +141,14 @@ void ProbeOcp(const fowtccd::StudyConfig& config) {
                   config.platform.nominal_column_diameter_m),
       "rom"));
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
-  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_probe_case));
+  const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
   const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
   CeresOcpOptions co;
   if (FLAGS_trace) co.trace = &std::cerr;
   const OcpResult a = SolveWithCeres(p, co);
   const OcpResult b = SolveWithCeres(p, co, a);
   std::cout << nlohmann::json{{"bench", "ocp_probe"},
-                              {"case", FLAGS_probe_case},
+                              {"case", FLAGS_case},
                               {"cold_status", OcpStatusName(a.summary.status)},
                               {"cold_s", a.summary.solve_time_s},
                               {"cold_iterations", a.summary.iterations},
