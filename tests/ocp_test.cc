@@ -272,7 +272,9 @@ TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
     for (double theta : {4.0, 6.0}) {
       const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), Options(theta));
       const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
-      if (c != 10) ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+      if (c != 10) {
+        ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+      }
       ASSERT_EQ(a.summary.status, b.summary.status)
           << c << " " << theta << ": " << a.summary.message << " / " << b.summary.message;
       if (b.summary.status != OcpStatus::kOptimal) continue;

@@ -254,8 +254,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const Oc
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
   // is not converging (|F|^2 not down by 1e4 after newton_patience
-  // iterations: the active set is far from right, or the KKT matrix is
-  // singular where speed, torque and pitch bounds are active together).
+  // iterations: the active set is far from right, or, on arcs where a
+  // state bound is active, the KKT matrix is singular (docs/ocp.md)).
   // A Newton step that fails at once (its first two steps both rejected)
   // means the same: the full step flips many projections at the same time.
   struct StopWhenSolved : ceres::IterationCallback {
