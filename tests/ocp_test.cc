@@ -267,25 +267,31 @@ TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
               1e-6 * std::abs(cold.summary.objective));
 }
 
+// Ceres against Ipopt on one problem: the same status; when optimal, power
+// within 0.1 %, objective within 1e-4, both feasible to the limits.
+void ExpectBackendsAgree(const OcpProblem& p, const std::string& what) {
+  const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
+  ASSERT_EQ(a.summary.status, b.summary.status)
+      << what << ": " << a.summary.message << " / " << b.summary.message;
+  if (b.summary.status != OcpStatus::kOptimal) return;
+  EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W, 1e-3 * b.summary.avg_power_W)
+      << what;
+  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-4 * std::abs(b.summary.objective))
+      << what;
+  EXPECT_LE(a.summary.max_defect, 1e-8) << what;
+  EXPECT_LE(b.summary.max_defect, 1e-8) << what;
+  EXPECT_LE(a.summary.max_violation, 1e-6) << what;
+  EXPECT_LE(b.summary.max_violation, 1e-6) << what;
+}
+
 TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
   for (int c : {2, 5, 7, 10}) {
     for (double theta : {4.0, 6.0}) {
       const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), Options(theta));
-      const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
-      if (c != 10) {
-        ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+      if (c != 10) {  // case 10 may be infeasible: then both must say so
+        ASSERT_EQ(SolveWithIpopt(p).summary.status, OcpStatus::kOptimal) << c << " " << theta;
       }
-      ASSERT_EQ(a.summary.status, b.summary.status)
-          << c << " " << theta << ": " << a.summary.message << " / " << b.summary.message;
-      if (b.summary.status != OcpStatus::kOptimal) continue;
-      EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W,
-                  1e-3 * b.summary.avg_power_W) << c << " " << theta;
-      EXPECT_NEAR(a.summary.objective, b.summary.objective,
-                  1e-4 * std::abs(b.summary.objective)) << c << " " << theta;
-      EXPECT_LE(a.summary.max_defect, 1e-8);
-      EXPECT_LE(b.summary.max_defect, 1e-8);
-      EXPECT_LE(a.summary.max_violation, 1e-6);
-      EXPECT_LE(b.summary.max_violation, 1e-6);
+      ExpectBackendsAgree(p, "case " + std::to_string(c) + ", " + std::to_string(theta) + " deg");
     }
   }
 }
@@ -306,16 +312,7 @@ TEST(Solvers, CeresMatchesIpoptOnSs2py) {
       ASSERT_EQ(kept.size(), 1u);
       o.output_bounds = kept;
       const OcpProblem p(lpv, ShortCase(c, 120, 481), o);
-      const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
-      ASSERT_EQ(a.summary.status, b.summary.status)
-          << c << " " << theta << ": " << a.summary.message << " / " << b.summary.message;
-      if (b.summary.status != OcpStatus::kOptimal) continue;
-      EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W,
-                  1e-3 * b.summary.avg_power_W) << c << " " << theta;
-      EXPECT_NEAR(a.summary.objective, b.summary.objective,
-                  1e-4 * std::abs(b.summary.objective)) << c << " " << theta;
-      EXPECT_LE(a.summary.max_defect, 1e-8);
-      EXPECT_LE(a.summary.max_violation, 1e-6);
+      ExpectBackendsAgree(p, "case " + std::to_string(c) + ", " + std::to_string(theta) + " deg");
     }
   }
 }

@@ -56,14 +56,20 @@ double Median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV.
-void BenchOcp(const fowtccd::StudyConfig& config) {
+// The ROM LPV of the nominal plant.
+fowtccd::LpvModel NominalRomLpv(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
   const auto rotor = LoadRotorPerformance(config);
-  const LpvModel lpv = LpvModel::Build(*DesignModelSet(
+  return LpvModel::Build(*DesignModelSet(
       BuildDesign(config, rotor, config.platform.nominal_column_spacing_m,
                   config.platform.nominal_column_diameter_m),
       "rom"));
+}
+
+// Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV.
+void BenchOcp(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const LpvModel lpv = NominalRomLpv(config);
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
   std::vector<double> tc, ti;
   const long rss0 = PeakRssKb();
@@ -98,7 +104,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                    .dump()
             << std::endl;
   // Warm start after a small plant change (plant-interpolated ROM LPV).
-  const ModelDatabase db = BuildModelDatabase(config, rotor);
+  const ModelDatabase db = BuildModelDatabase(config, LoadRotorPerformance(config));
   const PlantGridModels grid = PlantGridModels::FromDatabase(db, "rom");
   const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
   const WindOnMesh mesh = ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s);
@@ -135,11 +141,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
 // own solution and multipliers (the end-game cost of the method).
 void ProbeOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
-  const auto rotor = LoadRotorPerformance(config);
-  const LpvModel lpv = LpvModel::Build(*DesignModelSet(
-      BuildDesign(config, rotor, config.platform.nominal_column_spacing_m,
-                  config.platform.nominal_column_diameter_m),
-      "rom"));
+  const LpvModel lpv = NominalRomLpv(config);
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
   const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
   const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
