@@ -296,6 +296,37 @@ TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
   }
 }
 
+TEST(Solvers, CeresMatchesIpoptWithAnActiveTowerLoadBound) {
+  // Case 3 (8 m/s) peaks at ~4.5 MN tower-base shear: a 3.5 MN bound is active
+  // in the gusts, which exercises the output-bound multipliers of both
+  // Ceres formulations (hinges and the KKT complementarity).
+  OcpOptions o = Options(6);
+  for (OutputBound& b : o.output_bounds) {
+    if (b.name == "twr_bs_fxt_N") b.max = 3.5e6;
+  }
+  const OcpProblem p(RomLpv(), ShortCase(3, 120, 481), o);
+  ExpectBackendsAgree(p, "case 3, F_s <= 3.5 MN");
+  const OcpResult a = SolveWithCeres(p);
+  bool active = false;
+  for (const std::string& c : a.summary.active_constraints) {
+    active |= c.find("twr_bs_fxt_N") != std::string::npos;
+  }
+  EXPECT_TRUE(active) << "the shear bound should be active";
+  // Below rated the Newton polish finishes the solve, active bound included.
+  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos) << a.summary.message;
+  // A warm start from this solution on a slightly tighter bound goes
+  // through Newton with active output bounds.
+  for (OutputBound& b : o.output_bounds) {
+    if (b.name == "twr_bs_fxt_N") b.max = 3.45e6;
+  }
+  const OcpProblem q(RomLpv(), ShortCase(3, 120, 481), o);
+  const OcpResult cold = SolveWithCeres(q), warm = SolveWithCeres(q, CeresOcpOptions{}, a);
+  ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
+}
+
 TEST(Solvers, CeresMatchesIpoptOnSs2py) {
   // The WEIS/DTQP export (8 states) on 120 s of cases 2, 5, 7 and 10, with
   // the side-to-side moment bound off: its operating point is already above
