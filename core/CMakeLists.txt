@@ -26,6 +26,7 @@ add_library(fowtccd_core
   ocp/ocp_solution.cc
   ocp/ipopt_solver.cc
   ocp/ceres_solver.cc
+  ocp/kkt_newton.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core

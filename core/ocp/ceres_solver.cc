@@ -3,7 +3,7 @@
 #include <ceres/ceres.h>
 
 #include "core/ocp/internal/ceres_costs.h"
-#include "core/ocp/internal/kkt_costs.h"
+#include "core/ocp/internal/kkt_newton.h"
 
 #include <chrono>
 #include <cmath>
@@ -15,13 +15,12 @@ using internal::AlState;
 using internal::DefectCost;
 using internal::NodeCost;
 
-
 namespace {
+
+using internal::SolveKktFrom;
 
 // The augmented-Lagrangian loop from a start z and multiplier state al (both
 // updated in place).
-OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start);
-
 OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt,
                                  std::vector<double> z_start, AlState* al_state) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -202,136 +201,6 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   return result;
 }
 
-
-// Newton's method on the KKT conditions (internal/kkt_costs.h) from a
-// previous result's z and multipliers, as one Ceres solve of the square
-// piecewise-linear system F = 0.
-OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const internal::KktData d(p);
-  const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
-  const int H = 7 + nb;  // AL hinges per node (ceres_costs.h order)
-  OcpResult result;
-  result.summary.backend = "ceres";
-  std::vector<double>& z = result.z;
-  z = start.z;
-  for (int i = 0; i < n; ++i) z[i] = 0;
-  std::vector<double> lam = start.lambda_defect;
-  std::vector<double> nu(std::max(1, N * nb), 0.0);
-  for (int k = 0; k < N; ++k) {
-    for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + 7 + j];
-  }
-  ceres::Problem problem;
-  for (int k = 0; k < N; ++k) problem.AddParameterBlock(z.data() + k * nz, nz);
-  for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
-  if (nb > 0) {
-    for (int k = 0; k < N; ++k) problem.AddParameterBlock(nu.data() + k * nb, nb);
-  }
-  std::vector<int> fixed_states(n);
-  for (int i = 0; i < n; ++i) fixed_states[i] = i;
-  problem.SetManifold(z.data(), new ceres::SubsetManifold(nz, fixed_states));
-  std::vector<const internal::StationarityCost*> stationarity;
-  std::vector<std::vector<double*>> stationarity_blocks;
-  const double c = 1.0;  // projection constant (scaled units)
-  for (int k = 0; k < N; ++k) {
-    std::vector<double*> blocks{z.data() + k * nz};
-    if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
-    if (k + 1 < N) blocks.push_back(lam.data() + k * n);
-    if (nb > 0) blocks.push_back(nu.data() + k * nb);
-    auto* sc = new internal::StationarityCost(d, k, c);
-    stationarity.push_back(sc);
-    stationarity_blocks.push_back(blocks);
-    problem.AddResidualBlock(sc, nullptr, blocks);
-    if (k + 1 < N) {
-      problem.AddResidualBlock(new internal::KktDefectCost(d, k, 1.0), nullptr,
-                               z.data() + k * nz, z.data() + (k + 1) * nz);
-    }
-    if (nb > 0) {
-      problem.AddResidualBlock(new internal::ComplementarityCost(d, k, p.StateBoundsAt(k), c),
-                               nullptr, nu.data() + k * nb, z.data() + k * nz);
-    }
-  }
-  // Stop as soon as F is solved (Ceres' own tolerances are relative and
-  // would keep iterating at rounding level), and give up early when Newton
-  // is not converging (|F|^2 not down by 1e4 after newton_patience
-  // iterations: the active set is far from right, or, on arcs where a
-  // state bound is active, the KKT matrix is singular (docs/ocp.md)).
-  // A Newton step that fails at once (its first two steps both rejected)
-  // means the same: the full step flips many projections at the same time.
-  struct StopWhenSolved : ceres::IterationCallback {
-    double cost = 0, first = -1;
-    int patience = 0;
-    bool any_success = false;
-    ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-      if (first < 0) first = s.cost;
-      any_success |= s.iteration > 0 && s.step_is_successful;
-      if (s.cost <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-      if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
-      if (s.iteration >= patience && s.cost > 1e-4 * first) return ceres::SOLVER_ABORT;
-      return ceres::SOLVER_CONTINUE;
-    }
-  } stop;
-  stop.patience = opt.newton_patience;
-  stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
-  ceres::Solver::Options so;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  so.num_threads = 1;
-  so.use_nonmonotonic_steps = true;
-  so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
-  so.max_num_iterations = opt.newton_max_iterations;
-  so.function_tolerance = 1e-30;
-  so.gradient_tolerance = 1e-30;
-  so.parameter_tolerance = 1e-30;
-  so.logging_type = ceres::SILENT;
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  result.summary.iterations = static_cast<int>(sum.iterations.size());
-  result.summary.outer_iterations = 0;
-  result.summary.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool solved = sum.termination_type == ceres::USER_SUCCESS;
-  const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
-  if (opt.trace) {
-    *opt.trace << "Newton on the KKT conditions: " << sum.iterations.size()
-               << " LM iterations, |F|^2/2 " << sum.final_cost << ", max defect " << dmax
-               << ", max violation " << vmax << ", " << sum.total_time_in_seconds << " s\n";
-  }
-  if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
-    result.summary.status = OcpStatus::kOptimal;
-    result.summary.message = "Newton on the KKT conditions converged from the warm start";
-  } else {
-    result.summary.status = OcpStatus::kFailed;
-    result.summary.message = "Newton on the KKT conditions did not converge: " + sum.message;
-  }
-  FinishSummary(p, z, &result.summary);
-  // Multipliers in the augmented-Lagrangian layout, for the next warm start.
-  result.lambda_defect = lam;
-  result.lambda_hinge.assign(static_cast<size_t>(N) * H, 0.0);
-  std::vector<double> s(nz);
-  const int iw = p.omega_index(), it = p.theta_index(), jt = n, jb = n + 1;
-  for (int k = 0; k < N; ++k) {
-    stationarity[k]->Gradient(stationarity_blocks[k].data(), s.data());
-    double* lh = result.lambda_hinge.data() + k * H;
-    const double* zk = z.data() + k * nz;
-    auto at = [&](int i, double bound) { return std::abs(zk[i] - bound) <= 1e-9; };
-    if (p.StateBoundsAt(k)) {
-      if (at(iw, d.lo[k](iw))) lh[0] = std::max(0.0, s[iw]);
-      if (at(iw, d.hi[k](iw))) lh[1] = std::max(0.0, -s[iw]);
-      if (at(it, d.hi[k](it))) lh[2] = std::max(0.0, -s[it]);
-    }
-    if (at(jt, d.lo[k](jt))) lh[3] = std::max(0.0, s[jt]);
-    if (at(jt, d.hi[k](jt))) lh[4] = std::max(0.0, -s[jt]);
-    if (at(jb, d.lo[k](jb))) lh[5] = std::max(0.0, s[jb]);
-    if (at(jb, d.hi[k](jb))) lh[6] = std::max(0.0, -s[jb]);
-    for (int j = 0; j < nb; ++j) lh[7 + j] = std::max(0.0, nu[k * nb + j]);
-  }
-  result.mu_defect = opt.warm_penalty;
-  result.mu_hinge = opt.warm_penalty;
-  return result;
-}
 
 AlState InitialState(const OcpProblem& p, const CeresOcpOptions& opt) {
   AlState al;

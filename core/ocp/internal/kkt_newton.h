@@ -1,0 +1,19 @@
+// Newton's method on the KKT conditions of the transcription, as one Ceres
+// solve (internal; used by the Ceres backend for polish and warm starts).
+#ifndef FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
+#define FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
+
+#include "core/ocp/ceres_solver.h"
+
+namespace fowtccd::internal {
+
+// From start's z and multipliers (augmented-Lagrangian layout: defect
+// multipliers, hinge multipliers with the output bounds at 7 + j). Status
+// optimal when |F| <= options.newton_tolerance and the defects and
+// violations are within tolerance, failed otherwise; the result carries
+// multipliers in the same layout, for the next warm start.
+OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start);
+
+}  // namespace fowtccd::internal
+
+#endif  // FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
