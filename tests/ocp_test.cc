@@ -143,6 +143,7 @@ TEST(Solvers, ClosedFormStaticOptimum) {
 
 TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
+  const internal::ScaledTranscription t(p);
   internal::AlState al;
   al.hinges_per_node = 7 + p.num_outputs_bounded();
   al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.01);
@@ -154,16 +155,16 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   z0[n] = 0.4, z0[n + 1] = -0.3;
   z1[n] = -0.2, z1[n + 1] = 0.5;
   for (int k : {0, 3, 60, 119}) {
-    ExpectJacobianMatchesDifferences(internal::DefectCost(p, k, &al), {z0.data(), z1.data()});
+    ExpectJacobianMatchesDifferences(internal::DefectCost(t, k, &al), {z0.data(), z1.data()});
   }
   for (int k : {0, 10, 80, 120}) {
-    ExpectJacobianMatchesDifferences(internal::NodeCost(p, k, &al, 0.6), {z0.data()});
+    ExpectJacobianMatchesDifferences(internal::NodeCost(p, t, k, &al, 0.6), {z0.data()});
   }
 }
 
 TEST(KktCosts, AnalyticJacobiansMatchCentralDifferences) {
   const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
-  const internal::KktData d(p);
+  const internal::ScaledTranscription d(p);
   const int n = d.n, nz = d.nz, nb = d.nb;
   ASSERT_EQ(nb, 2);
   // Node vectors with some components beyond their bounds (torque above its
@@ -195,7 +196,7 @@ TEST(KktCosts, StationarityIsTheLagrangianGradient) {
   // s = grad f + M' lambda + G' nu at node k, checked against differences of
   // the Lagrangian assembled from the OcpProblem itself.
   const OcpProblem p(RomLpv(), ShortCase(7, 30, 61), Options(6));
-  const internal::KktData d(p);
+  const internal::ScaledTranscription d(p);
   const int n = d.n, nz = d.nz, nb = d.nb, N = d.N, k = 20;
   std::vector<double> z(p.num_vars()), lam((N - 1) * n), nu(N * nb);
   for (size_t i = 0; i < z.size(); ++i) z[i] = 0.1 * std::sin(0.37 * i);

@@ -40,53 +40,43 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   const double shift = o.torque_penalty > 0
                            ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
                            : 3 * ke * o.torque_max_Nm * om_ref;
+  const internal::ScaledTranscription t(p);
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   std::vector<std::unique_ptr<DefectCost>> defects;
   std::vector<std::unique_ptr<NodeCost>> nodes;
-  // One parameter block per node, z_k = [x~_k, v~_k].
   auto Z = [&](int k) { return z.data() + k * nz; };
-  for (int k = 0; k < N; ++k) problem.AddParameterBlock(Z(k), nz);
-  // x_0 = 0: node 0's states are held, its controls are free.
-  std::vector<int> fixed_states(n);
-  for (int i = 0; i < n; ++i) fixed_states[i] = i;
-  problem.SetManifold(Z(0), new ceres::SubsetManifold(nz, fixed_states));
+  internal::AddNodeBlocks(t, z.data(), &problem);
   for (int k = 0; k + 1 < N; ++k) {
-    defects.push_back(std::make_unique<DefectCost>(p, k, &al));
+    defects.push_back(std::make_unique<DefectCost>(t, k, &al));
     problem.AddResidualBlock(defects.back().get(), nullptr, Z(k), Z(k + 1));
   }
   for (int k = 0; k < N; ++k) {
-    nodes.push_back(std::make_unique<NodeCost>(p, k, &al, shift));
+    nodes.push_back(std::make_unique<NodeCost>(p, t, k, &al, shift));
     problem.AddResidualBlock(nodes.back().get(), nullptr, Z(k));
   }
 
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  so.num_threads = 1;
-  so.use_nonmonotonic_steps = true;
+  ceres::Solver::Options so = internal::LevenbergMarquardtOptions();
   so.max_num_iterations = opt.max_inner_iterations;
   so.function_tolerance = 1e-15;
-  so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
 
-  so.minimizer_progress_to_stdout = false;
-
+  // Defects and hinge values at the current z, once per outer iteration:
+  // their maxima decide convergence, and they update the multipliers.
+  const int H = al.hinges_per_node;
+  std::vector<double> c((N - 1) * n), g(N * H);
   auto measure = [&](double* dmax, double* vmax) {
     *dmax = 0, *vmax = 0;
-    std::vector<double> g(al.hinges_per_node);
     for (int k = 0; k + 1 < N; ++k) {
       const double* blocks[2] = {Z(k), Z(k + 1)};
-      for (int i = 0; i < n; ++i) *dmax = std::max(*dmax, std::abs(defects[k]->Raw(blocks, i)));
+      for (int i = 0; i < n; ++i) {
+        c[k * n + i] = defects[k]->Raw(blocks, i);
+        *dmax = std::max(*dmax, std::abs(c[k * n + i]));
+      }
     }
-    for (int k = 0; k < N; ++k) {
-      nodes[k]->Hinges(Z(k), g.data());
-      for (double v : g) *vmax = std::max(*vmax, v);
-    }
+    for (int k = 0; k < N; ++k) nodes[k]->Hinges(Z(k), g.data() + k * H);
+    for (double v : g) *vmax = std::max(*vmax, v);
   };
   double prev_viol = 1e300;
   int inner_total = 0, outer = 0;
@@ -117,19 +107,9 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
                  << ceres::TerminationTypeToString(sum.termination_type) << "\n";
     }
     // Multiplier updates (first-order).
-    for (int k = 0; k + 1 < N; ++k) {
-      const double* blocks[2] = {Z(k), Z(k + 1)};
-      for (int i = 0; i < n; ++i) {
-        al.lambda_defect[k * n + i] += al.mu_defect * defects[k]->Raw(blocks, i);
-      }
-    }
-    std::vector<double> g(al.hinges_per_node);
-    for (int k = 0; k < N; ++k) {
-      nodes[k]->Hinges(Z(k), g.data());
-      for (int h = 0; h < al.hinges_per_node; ++h) {
-        double& l = al.lambda_hinge[k * al.hinges_per_node + h];
-        l = std::max(0.0, l + al.mu_hinge * g[h]);
-      }
+    for (size_t i = 0; i < c.size(); ++i) al.lambda_defect[i] += al.mu_defect * c[i];
+    for (size_t i = 0; i < g.size(); ++i) {
+      al.lambda_hinge[i] = std::max(0.0, al.lambda_hinge[i] + al.mu_hinge * g[i]);
     }
     if (opt.newton_polish && viol < polish_at && polish_attempts < opt.max_polish_attempts) {
       polish_at = viol * opt.polish_violation_factor;
@@ -138,7 +118,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
       start.z = z;
       start.lambda_defect = al.lambda_defect;
       start.lambda_hinge = al.lambda_hinge;
-      OcpResult rk = SolveKktFrom(p, opt, start);
+      OcpResult rk = SolveKktFrom(p, t, opt, start);
       if (rk.summary.status == OcpStatus::kOptimal) {
         rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
         rk.summary.iterations += inner_total;
@@ -206,7 +186,7 @@ AlState InitialState(const OcpProblem& p, const CeresOcpOptions& opt) {
   AlState al;
   al.mu_defect = opt.initial_defect_penalty;
   al.mu_hinge = opt.initial_hinge_penalty;
-  al.hinges_per_node = 7 + p.num_outputs_bounded();
+  al.hinges_per_node = NodeCost::kSimpleHinges + p.num_outputs_bounded();
   al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
   al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.0);
   return al;
@@ -289,7 +269,7 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   double newton_time = 0;
   int newton_iterations = 0;
   if (opt.warm_newton) {
-    OcpResult r = SolveKktFrom(p, opt, prev);
+    OcpResult r = SolveKktFrom(p, internal::ScaledTranscription(p), opt, prev);
     if (r.summary.status == OcpStatus::kOptimal) return r;
     newton_time = r.summary.solve_time_s;
     newton_iterations = r.summary.iterations;

@@ -12,11 +12,11 @@ namespace fowtccd::internal {
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
 // previous result's z and multipliers, as one Ceres solve of the square
 // piecewise-linear system F = 0.
-OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start) {
+OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
+                       const CeresOcpOptions& opt, const OcpResult& start) {
   const auto t0 = std::chrono::steady_clock::now();
-  const KktData d(p);
   const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
-  const int H = 7 + nb;  // AL hinges per node (ceres_costs.h order)
+  const int H = 7 + nb;  // hinges per node in the augmented-Lagrangian layout
   OcpResult result;
   result.summary.backend = "ceres";
   std::vector<double>& z = result.z;
@@ -28,14 +28,11 @@ OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const Oc
     for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + 7 + j];
   }
   ceres::Problem problem;
-  for (int k = 0; k < N; ++k) problem.AddParameterBlock(z.data() + k * nz, nz);
+  AddNodeBlocks(d, z.data(), &problem);
   for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
   if (nb > 0) {
     for (int k = 0; k < N; ++k) problem.AddParameterBlock(nu.data() + k * nb, nb);
   }
-  std::vector<int> fixed_states(n);
-  for (int i = 0; i < n; ++i) fixed_states[i] = i;
-  problem.SetManifold(z.data(), new ceres::SubsetManifold(nz, fixed_states));
   std::vector<const StationarityCost*> stationarity;
   std::vector<std::vector<double*>> stationarity_blocks;
   const double c = 1.0;  // projection constant (scaled units)
@@ -79,18 +76,12 @@ OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const Oc
   } stop;
   stop.patience = opt.newton_patience;
   stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
-  ceres::Solver::Options so;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  so.num_threads = 1;
-  so.use_nonmonotonic_steps = true;
+  ceres::Solver::Options so = LevenbergMarquardtOptions();
   so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
   so.max_num_iterations = opt.newton_max_iterations;
   so.function_tolerance = 1e-30;
   so.gradient_tolerance = 1e-30;
   so.parameter_tolerance = 1e-30;
-  so.logging_type = ceres::SILENT;
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);

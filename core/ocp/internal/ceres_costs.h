@@ -5,9 +5,10 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
-#include "core/ocp/ocp_problem.h"
+#include "core/ocp/internal/scaled_transcription.h"
 
 namespace fowtccd::internal {
 
@@ -21,16 +22,15 @@ struct AlState {
   int hinges_per_node = 0;
 };
 
-// Trapezoidal defect of interval k as sqrt(mu) (c + lambda / mu), with the
-// constant Jacobian blocks precomputed in scaled variables. Parameter blocks:
+// Trapezoidal defect of interval k as sqrt(mu) (c + lambda / mu), from the
+// constant Jacobian blocks of the scaled transcription. Parameter blocks:
 // the node vectors z_k = [x~_k, v~_k] and z_{k+1} (n + 2 each).
 class DefectCost : public ceres::CostFunction {
  public:
-  DefectCost(const OcpProblem& p, int k, AlState* al)
-      : k_(k), n_(p.num_states()), nz_(p.vars_per_node()), al_(al) {
+  DefectCost(const ScaledTranscription& t, int k, AlState* al)
+      : M0_(t.M0[k]), M1_(t.M1[k]), c0_(t.c0[k]), k_(k), n_(t.n), nz_(t.nz), al_(al) {
     set_num_residuals(n_);
     mutable_parameter_block_sizes()->assign({nz_, nz_});
-    p.DefectBlocks(k, &M0_, &M1_, &c0_);
   }
   bool Evaluate(double const* const* x, double* r, double** J) const override {
     const double s = std::sqrt(al_->mu_defect);
@@ -52,10 +52,11 @@ class DefectCost : public ceres::CostFunction {
   }
 
  private:
+  const RowMajorMatrix& M0_;
+  const RowMajorMatrix& M1_;
+  const Eigen::VectorXd& c0_;
   int k_, n_, nz_;
   AlState* al_;
-  RowMajorMatrix M0_, M1_;
-  Eigen::VectorXd c0_;
 };
 
 // Objective terms and PHR hinges of node k (one parameter block, the node
@@ -69,26 +70,17 @@ class DefectCost : public ceres::CostFunction {
 //   residuals 2, 3: sqrt(2 w a) * (beta, theta)
 //   then hinges g <= 0 as sqrt(mu) max(0, g + lambda/mu):
 //   omega >= 0, omega <= max, theta <= max, tau >= 0, tau <= max,
-//   beta >= 0, beta <= max, outputs <= max  (state/output hinges off at k=0)
+//   beta >= 0, beta <= max, outputs <= max  (state/output hinges off where
+//   StateBoundsAt(k) is false)
 class NodeCost : public ceres::CostFunction {
  public:
-  NodeCost(const OcpProblem& p, int k, AlState* al, double shift)
-      : p_(p), k_(k), n_(p.num_states()), nb_(p.num_outputs_bounded()), al_(al),
-        shift_(shift) {
-    set_num_residuals(4 + 7 + nb_);
-    mutable_parameter_block_sizes()->assign({n_ + 2});
-    w_ = p.Weight(k) / p.h();
-    lo_.resize(n_ + 2);
-    hi_.resize(n_ + 2);
-    p.VariableBounds(k, lo_.data(), hi_.data());
-    for (int j = 0; j < nb_; ++j) {
-      Eigen::RowVectorXd row;
-      double g0;
-      p.ScaledOutputBound(j, k, &row, &g0);
-      cy_.push_back(row.head(n_));
-      dy_.push_back(row.tail(2));
-      gy_.push_back(g0);
-    }
+  static constexpr int kSimpleHinges = 7;
+  NodeCost(const OcpProblem& p, const ScaledTranscription& t, int k, AlState* al, double shift)
+      : p_(p), t_(t), k_(k), n_(t.n), nb_(t.nb), al_(al), shift_(shift),
+        w_(p.Weight(k) / p.h()) {
+    if (nb_ > kMaxOutputs) throw std::invalid_argument("NodeCost: too many bounded outputs");
+    set_num_residuals(4 + kSimpleHinges + nb_);
+    mutable_parameter_block_sizes()->assign({t.nz});
   }
 
   bool Evaluate(double const* const* x, double* r, double** J) const override {
@@ -103,7 +95,7 @@ class NodeCost : public ceres::CostFunction {
     const double om = p_.xo(k_)(iw) + sx(iw) * xs[iw];
     const double th = p_.xo(k_)(it) + sx(it) * xs[it];
     const double ke = o.power_weight * o.gen_efficiency;
-    const int nz = n_ + 2;
+    const int nz = t_.nz;
     if (J && J[0]) std::fill(J[0], J[0] + num_residuals() * nz, 0.0);
     auto jx = [&](int row, int col, double v) {
       if (J && J[0]) J[0][row * nz + col] = v;
@@ -138,78 +130,58 @@ class NodeCost : public ceres::CostFunction {
     ju(2, 1, qb * su(1));
     r[3] = qh * th;
     jx(3, it, qh * sx(it));
-    // Hinges.
+    // Hinges: sqrt(mu) max(0, g + lambda/mu), each g linear in z_k with the
+    // gradient dg/dz below (a signed unit vector for the simple bounds).
     const double mu = al_->mu_hinge, s = std::sqrt(mu);
     const double* lam = al_->lambda_hinge.data() + k_ * al_->hinges_per_node;
-    int row = 4, h = 0;
-    auto hinge = [&](double g, auto grad) {
-      const double a = g + lam[h] / mu;
-      if (a > 0) {
-        r[row] = s * a;
-        grad(row, s);
+    double g[kSimpleHinges + kMaxOutputs];
+    Hinges(x[0], g);
+    const int var[kSimpleHinges] = {iw, iw, it, n_, n_, n_ + 1, n_ + 1};
+    const double sign[kSimpleHinges] = {-1, 1, 1, -1, 1, -1, 1};
+    for (int h = 0; h < kSimpleHinges + nb_; ++h) {
+      const int row = 4 + h;
+      const double a = g[h] + lam[h] / mu;
+      r[row] = a > 0 ? s * a : 0;
+      if (a <= 0 || !J || !J[0]) continue;
+      if (h < kSimpleHinges) {
+        J[0][row * nz + var[h]] = s * sign[h];
       } else {
-        r[row] = 0;
+        for (int i = 0; i < nz; ++i) J[0][row * nz + i] = s * t_.G[k_](h - kSimpleHinges, i);
       }
-      ++row, ++h;
-    };
-    const bool states = p_.StateBoundsAt(k_);
-    const int n = n_;
-    hinge(states ? lo_[iw] - xs[iw] : -1e30, [&](int rw, double c) { jx(rw, iw, -c); });
-    hinge(states ? xs[iw] - hi_[iw] : -1e30, [&](int rw, double c) { jx(rw, iw, c); });
-    hinge(states ? xs[it] - hi_[it] : -1e30, [&](int rw, double c) { jx(rw, it, c); });
-    hinge(lo_[n] - us[0], [&](int rw, double c) { ju(rw, 0, -c); });
-    hinge(us[0] - hi_[n], [&](int rw, double c) { ju(rw, 0, c); });
-    hinge(lo_[n + 1] - us[1], [&](int rw, double c) { ju(rw, 1, -c); });
-    hinge(us[1] - hi_[n + 1], [&](int rw, double c) { ju(rw, 1, c); });
-    for (int j = 0; j < nb_; ++j) {
-      double g = states ? gy_[j] : -1e30;
-      if (states) {
-        for (int i = 0; i < n; ++i) g += cy_[j](i) * xs[i];
-        g += dy_[j](0) * us[0] + dy_[j](1) * us[1];
-      }
-      hinge(g, [&](int rw, double c) {
-        for (int i = 0; i < n; ++i) jx(rw, i, c * cy_[j](i));
-        ju(rw, 0, c * dy_[j](0));
-        ju(rw, 1, c * dy_[j](1));
-      });
     }
     return true;
   }
 
-  // The raw hinge values g (<= 0 when satisfied), for multiplier updates.
+  // The raw hinge values g (<= 0 when satisfied; -1e30 where a bound does
+  // not apply), in residual order.
   void Hinges(const double* zk, double* g) const {
-    const double* xs = zk;
-    const double* us = zk + n_;
     const int iw = p_.omega_index(), it = p_.theta_index(), n = n_;
+    const auto& lo = t_.lo[k_];
+    const auto& hi = t_.hi[k_];
     const bool states = p_.StateBoundsAt(k_);
-    g[0] = states ? lo_[iw] - xs[iw] : -1e30;
-    g[1] = states ? xs[iw] - hi_[iw] : -1e30;
-    g[2] = states ? xs[it] - hi_[it] : -1e30;
-    g[3] = lo_[n] - us[0];
-    g[4] = us[0] - hi_[n];
-    g[5] = lo_[n + 1] - us[1];
-    g[6] = us[1] - hi_[n + 1];
+    g[0] = states ? lo(iw) - zk[iw] : -1e30;
+    g[1] = states ? zk[iw] - hi(iw) : -1e30;
+    g[2] = states ? zk[it] - hi(it) : -1e30;
+    g[3] = lo(n) - zk[n];
+    g[4] = zk[n] - hi(n);
+    g[5] = lo(n + 1) - zk[n + 1];
+    g[6] = zk[n + 1] - hi(n + 1);
     for (int j = 0; j < nb_; ++j) {
-      double v = states ? gy_[j] : -1e30;
-      if (states) {
-        for (int i = 0; i < n; ++i) v += cy_[j](i) * xs[i];
-        v += dy_[j](0) * us[0] + dy_[j](1) * us[1];
-      }
-      g[7 + j] = v;
+      g[kSimpleHinges + j] = states ? t_.gy[k_](j) + t_.G[k_].row(j).dot(
+                                          Eigen::Map<const Eigen::VectorXd>(zk, t_.nz))
+                                    : -1e30;
     }
   }
 
+  static constexpr int kMaxOutputs = 16;
+
  private:
   const OcpProblem& p_;
+  const ScaledTranscription& t_;
   int k_, n_, nb_;
   AlState* al_;
   double shift_, w_;
-  std::vector<double> lo_, hi_;
-  std::vector<Eigen::RowVectorXd> cy_;
-  std::vector<Eigen::RowVector2d> dy_;
-  std::vector<double> gy_;
 };
-
 
 }  // namespace fowtccd::internal
 

@@ -24,68 +24,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/ocp/ocp_problem.h"
+#include "core/ocp/internal/scaled_transcription.h"
 
 namespace fowtccd::internal {
-
-// The constant pieces of the transcription in scaled variables, shared by
-// the residual blocks.
-struct KktData {
-  explicit KktData(const OcpProblem& p);
-  int N, n, nz, nb;
-  // Defect k = M0[k] z_k + M1[k] z_{k+1} + c0[k] (n rows).
-  std::vector<RowMajorMatrix> M0, M1;
-  std::vector<Eigen::VectorXd> c0;
-  // Output bound j at node k: g = gy[k](j) + G[k].row(j) z_k (scaled, <= 0).
-  std::vector<RowMajorMatrix> G;
-  std::vector<Eigen::VectorXd> gy;
-  // Objective: f_k = w_k (q' diag(hd) q / 2 + hx q_tau q_omega + lin' q) on
-  // the node vector, as its gradient H_k z_k + l_k.
-  std::vector<RowMajorMatrix> H;
-  std::vector<Eigen::VectorXd> l;
-  // Simple bounds (scaled; +-inf when none).
-  std::vector<Eigen::VectorXd> lo, hi;
-};
-
-inline KktData::KktData(const OcpProblem& p)
-    : N(p.nodes()), n(p.num_states()), nz(p.vars_per_node()), nb(p.num_outputs_bounded()) {
-  const auto& sx = p.state_scale();
-  const auto& su = p.control_scale();
-  const OcpOptions& o = p.options();
-  const double h = p.h();
-  const int iw = p.omega_index(), it = p.theta_index();
-  M0.resize(N - 1), M1.resize(N - 1), c0.resize(N - 1);
-  for (int k = 0; k + 1 < N; ++k) p.DefectBlocks(k, &M0[k], &M1[k], &c0[k]);
-  G.resize(N), gy.resize(N), H.resize(N), l.resize(N), lo.resize(N), hi.resize(N);
-  const double ke = o.power_weight * o.gen_efficiency;
-  for (int k = 0; k < N; ++k) {
-    G[k].setZero(nb, nz);
-    gy[k].setZero(nb);
-    for (int j = 0; j < nb; ++j) {
-      Eigen::RowVectorXd row;
-      p.ScaledOutputBound(j, k, &row, &gy[k](j));
-      G[k].row(j) = row;
-    }
-    // Absolute quantities q = q_o + s q~: tau, beta, theta, omega.
-    const double w = p.Weight(k) / h;
-    const double tau0 = p.uo(k)(0), beta0 = p.uo(k)(1);
-    const double om0 = p.xo(k)(iw), th0 = p.xo(k)(it);
-    const int jt = n, jb = n + 1;
-    H[k].setZero(nz, nz);
-    l[k].setZero(nz);
-    H[k](jt, jt) = 2 * w * o.torque_penalty * su(0) * su(0);
-    H[k](jb, jb) = 2 * w * o.pitch_penalty * su(1) * su(1);
-    H[k](it, it) += 2 * w * o.platform_pitch_penalty * sx(it) * sx(it);
-    H[k](jt, iw) = H[k](iw, jt) = -w * ke * su(0) * sx(iw);
-    l[k](jt) = w * (2 * o.torque_penalty * tau0 - ke * om0) * su(0);
-    l[k](jb) = w * 2 * o.pitch_penalty * beta0 * su(1);
-    l[k](it) += w * 2 * o.platform_pitch_penalty * th0 * sx(it);
-    l[k](iw) += -w * ke * tau0 * sx(iw);
-    lo[k].resize(nz);
-    hi[k].resize(nz);
-    p.VariableBounds(k, lo[k].data(), hi[k].data());
-  }
-}
 
 // Stationarity of node k, projected on the simple bounds:
 //   s = H_k z_k + l_k + M1[k-1]' lambda_{k-1} + M0[k]' lambda_k + G_k' nu_k
@@ -95,7 +36,7 @@ inline KktData::KktData(const OcpProblem& p)
 class StationarityCost : public ceres::CostFunction {
  public:
   static constexpr int kMaxNodeVars = 64;
-  StationarityCost(const KktData& d, int k, double c) : d_(d), k_(k), c_(c) {
+  StationarityCost(const ScaledTranscription& d, int k, double c) : d_(d), k_(k), c_(c) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
     auto* sizes = mutable_parameter_block_sizes();
@@ -171,7 +112,7 @@ class StationarityCost : public ceres::CostFunction {
   }
 
  private:
-  const KktData& d_;
+  const ScaledTranscription& d_;
   int k_;
   double c_;
 };
@@ -179,7 +120,7 @@ class StationarityCost : public ceres::CostFunction {
 // Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
 class KktDefectCost : public ceres::CostFunction {
  public:
-  KktDefectCost(const KktData& d, int k, double wd) : d_(d), k_(k), wd_(wd) {
+  KktDefectCost(const ScaledTranscription& d, int k, double wd) : d_(d), k_(k), wd_(wd) {
     set_num_residuals(d.n);
     mutable_parameter_block_sizes()->assign({d.nz, d.nz});
   }
@@ -200,7 +141,7 @@ class KktDefectCost : public ceres::CostFunction {
   }
 
  private:
-  const KktData& d_;
+  const ScaledTranscription& d_;
   int k_;
   double wd_;
 };
@@ -209,7 +150,7 @@ class KktDefectCost : public ceres::CostFunction {
 // where the bounds apply, r_j = nu_j elsewhere. Blocks nu_k, z_k.
 class ComplementarityCost : public ceres::CostFunction {
  public:
-  ComplementarityCost(const KktData& d, int k, bool active, double c)
+  ComplementarityCost(const ScaledTranscription& d, int k, bool active, double c)
       : d_(d), k_(k), active_(active), c_(c) {
     set_num_residuals(d.nb);
     mutable_parameter_block_sizes()->assign({d.nb, d.nz});
@@ -235,7 +176,7 @@ class ComplementarityCost : public ceres::CostFunction {
   }
 
  private:
-  const KktData& d_;
+  const ScaledTranscription& d_;
   int k_;
   bool active_;
   double c_;

@@ -4,6 +4,7 @@
 #define FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
 
 #include "core/ocp/ceres_solver.h"
+#include "core/ocp/internal/scaled_transcription.h"
 
 namespace fowtccd::internal {
 
@@ -12,7 +13,9 @@ namespace fowtccd::internal {
 // optimal when |F| <= options.newton_tolerance and the defects and
 // violations are within tolerance, failed otherwise; the result carries
 // multipliers in the same layout, for the next warm start.
-OcpResult SolveKktFrom(const OcpProblem& p, const CeresOcpOptions& opt, const OcpResult& start);
+// t is p's scaled transcription (built by the caller, who may already have it).
+OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& t,
+                       const CeresOcpOptions& opt, const OcpResult& start);
 
 }  // namespace fowtccd::internal
 
