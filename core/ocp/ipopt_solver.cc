@@ -43,7 +43,7 @@ class OcpTnlp : public Ipopt::TNLP {
     for (int k = 1; k < N_; ++k) {
       for (int j = 0; j < nb_; ++j, ++r) {
         gl[r] = -2e19;
-        gu[r] = p_.StateBoundsAt(k) ? p_.output_bounds()[j].max / Scale(j) : 2e19;
+        gu[r] = p_.StateBoundsAt(k) ? p_.output_bounds()[j].max / p_.bound_scale(j) : 2e19;
       }
     }
     (void)m;
@@ -93,7 +93,7 @@ class OcpTnlp : public Ipopt::TNLP {
     for (int k = 1; k < N_; ++k) {
       p_.Unscale(z, k, &x, &v);
       for (int j = 0; j < nb_; ++j, ++r) {
-        g[r] = (p_.yo(j, k) + p_.Cx(j, k).dot(x) + p_.Dv(j, k).dot(v)) / Scale(j);
+        g[r] = p_.Output(j, k, x, v) / p_.bound_scale(j);
       }
     }
     return true;
@@ -101,29 +101,23 @@ class OcpTnlp : public Ipopt::TNLP {
 
   bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* irow,
                   Index* jcol, Number* val) override {
-    const auto& sx = p_.state_scale();
-    const auto& su = p_.control_scale();
-    const double h = p_.h();
+    // Constant: the defects' affine blocks and the scaled output rows.
+    RowMajorMatrix M[2];
+    Eigen::VectorXd c0;
+    Eigen::RowVectorXd row;
+    double g0;
     int e = 0;
     for (int k = 0; k + 1 < N_; ++k) {
+      if (!irow) p_.DefectBlocks(k, &M[0], &M[1], &c0);
       for (int i = 0; i < n_; ++i) {
-        const int row = k * n_ + i;
         for (int side = 0; side < 2; ++side) {
-          const int node = k + side;
-          const double sign = side ? 1.0 : -1.0;
           for (int c = 0; c < nz_; ++c, ++e) {
             if (irow) {
-              irow[e] = row;
-              jcol[e] = node * nz_ + c;
-              continue;
-            }
-            double d;
-            if (c < n_) {
-              d = (sign * (i == c ? 1.0 : 0.0) - 0.5 * h * p_.A(node)(i, c)) * sx(c);
+              irow[e] = k * n_ + i;
+              jcol[e] = (k + side) * nz_ + c;
             } else {
-              d = -0.5 * h * p_.Bu(node)(i, c - n_) * su(c - n_);
+              val[e] = M[side](i, c);
             }
-            val[e] = d / sx(i);
           }
         }
       }
@@ -131,15 +125,14 @@ class OcpTnlp : public Ipopt::TNLP {
     const int base = (N_ - 1) * n_;
     for (int k = 1; k < N_; ++k) {
       for (int j = 0; j < nb_; ++j) {
-        const int row = base + (k - 1) * nb_ + j;
+        if (!irow) p_.ScaledOutputBound(j, k, &row, &g0);
         for (int c = 0; c < nz_; ++c, ++e) {
           if (irow) {
-            irow[e] = row;
+            irow[e] = base + (k - 1) * nb_ + j;
             jcol[e] = k * nz_ + c;
-            continue;
+          } else {
+            val[e] = row(c);
           }
-          val[e] = (c < n_ ? p_.Cx(j, k)(c) * sx(c) : p_.Dv(j, k)(c - n_) * su(c - n_)) /
-                   Scale(j);
         }
       }
     }
@@ -184,9 +177,6 @@ class OcpTnlp : public Ipopt::TNLP {
   std::vector<double> z_;
 
  private:
-  double Scale(int j) const {
-    return std::max(std::abs(p_.output_bounds()[j].max), 1e-9);
-  }
   const OcpProblem& p_;
   const std::vector<double>* warm_;
   const int n_, nz_, N_, nb_;

@@ -191,14 +191,21 @@ void OcpProblem::Unscale(const double* z, int k, Eigen::VectorXd* x,
 }
 
 void OcpProblem::Defect(const double* z, int k, double* c) const {
-  Eigen::VectorXd x0, x1;
-  Eigen::Vector2d v0, v1;
-  Unscale(z, k, &x0, &v0);
-  Unscale(z, k + 1, &x1, &v1);
-  const Eigen::VectorXd f0 = A_[k] * x0 + B_[k] * v0 - d_.col(k);
-  const Eigen::VectorXd f1 = A_[k + 1] * x1 + B_[k + 1] * v1 - d_.col(k + 1);
-  Eigen::Map<Eigen::VectorXd>(c, n_) =
-      (x1 - x0 - 0.5 * h_ * (f0 + f1)).cwiseQuotient(sx_);
+  // c = (x1 - x0 - h/2 (f0 + f1)) / sx, f = A x + B v - d, with x = sx z~ and
+  // v = su v~; written out to stay free of temporaries (Ipopt evaluates it
+  // for every interval at every iterate).
+  const double* z0 = z + k * (n_ + 2);
+  const double* z1 = z0 + n_ + 2;
+  for (int i = 0; i < n_; ++i) {
+    double f = -d_(i, k) - d_(i, k + 1);
+    for (int j = 0; j < n_; ++j) {
+      f += A_[k](i, j) * sx_(j) * z0[j] + A_[k + 1](i, j) * sx_(j) * z1[j];
+    }
+    for (int j = 0; j < 2; ++j) {
+      f += B_[k](i, j) * su_(j) * z0[n_ + j] + B_[k + 1](i, j) * su_(j) * z1[n_ + j];
+    }
+    c[i] = (sx_(i) * (z1[i] - z0[i]) - 0.5 * h_ * f) / sx_(i);
+  }
 }
 
 void OcpProblem::DefectBlocks(int k, RowMajorMatrix* M0, RowMajorMatrix* M1,
@@ -294,8 +301,7 @@ double OcpProblem::MaxViolation(const double* z) const {
     if (!StateBoundsAt(k)) continue;
     Unscale(z, k, &x, &v);
     for (size_t j = 0; j < bounds_.size(); ++j) {
-      const double y = yo_(j, k) + C_[k].row(j).dot(x) + D_[k].row(j).dot(v);
-      m = std::max(m, (y - bounds_[j].max) / bound_scale_[j]);
+      m = std::max(m, (Output(j, k, x, v) - bounds_[j].max) / bound_scale_[j]);
     }
   }
   return std::max(0.0, m);
@@ -320,11 +326,9 @@ std::vector<std::string> OcpProblem::ActiveConstraints(const double* z,
     q_hi |= hi[n_] - zk[n_] < tol;
     b_lo |= zk[n_ + 1] - lo[n_ + 1] < tol;
     b_hi |= hi[n_ + 1] - zk[n_ + 1] < tol;
-    if (!StateBoundsAt(k)) continue;
     Unscale(z, k, &x, &v);
     for (size_t j = 0; j < bounds_.size(); ++j) {
-      const double y = yo_(j, k) + C_[k].row(j).dot(x) + D_[k].row(j).dot(v);
-      if ((bounds_[j].max - y) / bound_scale_[j] < tol) out[j] = true;
+      if ((bounds_[j].max - Output(j, k, x, v)) / bound_scale_[j] < tol) out[j] = true;
     }
   }
   std::vector<std::string> a;

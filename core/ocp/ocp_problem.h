@@ -107,11 +107,14 @@ class OcpProblem {
   Eigen::MatrixXd::ConstColXpr xo(int k) const { return xo_.col(k); }
   Eigen::MatrixXd::ConstColXpr uo(int k) const { return uo_.col(k); }
   double wind(int k) const { return wind_(k); }
-  // Bounded output j at node k: value = yo + Cx x + Dv v.
-  double yo(int j, int k) const { return yo_(j, k); }
-  Eigen::MatrixXd::ConstRowXpr Cx(int j, int k) const { return C_[k].row(j); }
-  Eigen::MatrixXd::ConstRowXpr Dv(int j, int k) const { return D_[k].row(j); }
   const std::vector<OutputBound>& output_bounds() const { return bounds_; }
+  // Bounded output j at node k (SI) for the unscaled deviations x, v.
+  double Output(int j, int k, const Eigen::VectorXd& x, const Eigen::Vector2d& v) const {
+    return yo_(j, k) + C_[k].row(j).dot(x) + D_[k].row(j).dot(v);
+  }
+  // The scale of output bound j (|max|, at least 1e-9): violations and the
+  // solvers' constraint rows are in these units.
+  double bound_scale(int j) const { return bound_scale_[j]; }
 
   // Trapezoid weight of node k (h/2 at the ends, h inside).
   double Weight(int k) const { return (k == 0 || k == N_ - 1) ? 0.5 * h_ : h_; }

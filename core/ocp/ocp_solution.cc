@@ -51,7 +51,7 @@ std::string TrajectoryCsv(const OcpProblem& p,
     o << "," << num(ua(0)) << "," << num(ua(1)) << ","
       << num(p.options().gen_efficiency * ua(0) * xa(p.omega_index()));
     for (int j = 0; j < p.num_outputs_bounded(); ++j) {
-      o << "," << num(p.yo(j, k) + p.Cx(j, k).dot(x) + p.Dv(j, k).dot(v));
+      o << "," << num(p.Output(j, k, x, v));
     }
     o << "\n";
   }
