@@ -6,25 +6,16 @@
 #include <cmath>
 #include <memory>
 
+#include "core/io/matio_util.h"
 #include "core/io/openfast_units.h"
+#include "core/model/fowt_model.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
 
 namespace {
 
-struct MatCloser {
-  void operator()(mat_t* m) const { Mat_Close(m); }
-};
-struct VarFree {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
-};
-
-size_t NumElements(const matvar_t* v) {
-  size_t n = 1;
-  for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
-  return n;
-}
+using matio::NumElements;
 
 std::string CharData(const matvar_t* v) {
   if (v == nullptr || v->class_type != MAT_C_CHAR || v->data == nullptr) return "";
@@ -78,12 +69,12 @@ class Reader {
 }  // namespace
 
 LinearModelSet ReadWeisMat(const std::string& path, const MatLayout& layout) {
-  std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  matio::File mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(path + ": cannot open as a MATLAB file");
   const Reader r(path);
-  std::unique_ptr<matvar_t, VarFree> chan(Mat_VarRead(mat.get(), "Chan"));
+  matio::Var chan(Mat_VarRead(mat.get(), "Chan"));
   if (!chan) r.Fail("Chan", "variable not found (expected the WEIS LPV export)");
-  std::unique_ptr<matvar_t, VarFree> outname(Mat_VarRead(mat.get(), "OutName"));
+  matio::Var outname(Mat_VarRead(mat.get(), "OutName"));
   if (!outname) r.Fail("OutName", "variable not found");
   if (outname->class_type != MAT_C_CELL) r.Fail("OutName", "expected a cell array");
   std::vector<std::string> names;
@@ -123,10 +114,8 @@ LinearModelSet ReadWeisMat(const std::string& path, const MatLayout& layout) {
     out_scale.push_back(f);
     set.output_names.push_back(ch.fowtccd);
   }
-  const std::vector<std::string> paper = {"platform_pitch_rate_radps",
-                                          "platform_pitch_rad", "tower_vel_mps",
-                                          "tower_defl_m", "gen_speed_radps"};
-  set.input_names = {"wind_mps", "gen_torque_Nm", "blade_pitch_rad"};
+  const std::vector<std::string> paper(StateNames().begin(), StateNames().end());
+  set.input_names.assign(InputNames().begin(), InputNames().end());
   if (layout.num_inputs != 3) throw InputError(path + ": layout needs 3 inputs");
 
   for (size_t k = 0; k < entries.size(); ++k) {

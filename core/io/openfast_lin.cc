@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "core/io/openfast_units.h"
+#include "core/model/fowt_model.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
@@ -670,12 +671,11 @@ LinSelection LinSelection::PaperDefault() {
       "ED 1st tower fore-aft bending mode DOF",
       "ED First time derivative of Variable speed generator DOF",
   };
-  s.state_names = {"platform_pitch_rate_radps", "platform_pitch_rad",
-                   "tower_vel_mps", "tower_defl_m", "gen_speed_radps"};
+  s.state_names.assign(StateNames().begin(), StateNames().end());
   s.input_prefixes = {"IfW Extended input: horizontal wind speed",
                       "ED Generator torque",
                       "ED Extended input: collective blade-pitch command"};
-  s.input_names = {"wind_mps", "gen_torque_Nm", "blade_pitch_rad"};
+  s.input_names.assign(InputNames().begin(), InputNames().end());
   for (const OpenFastChannel& ch : PaperOutputChannels()) {
     s.output_prefixes.push_back(ch.openfast);
     s.output_names.push_back(ch.fowtccd);

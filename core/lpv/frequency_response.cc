@@ -28,9 +28,9 @@ HinfResult HinfDistance(const Eigen::MatrixXd& A1, const Eigen::MatrixXd& B1,
   std::vector<double> ws(o.points);
   for (int k = 0; k < o.points; ++k) {
     ws[k] = std::exp(l0 + (l1 - l0) * k / (o.points - 1));
-    const double d = diff(ws[k]);
-    r.reference = std::max(r.reference,
-                           std::abs(ChannelResponse(A1, B1, state, input, ws[k])));
+    const auto g1 = ChannelResponse(A1, B1, state, input, ws[k]);
+    const double d = std::abs(g1 - ChannelResponse(A2, B2, state, input, ws[k]));
+    r.reference = std::max(r.reference, std::abs(g1));
     if (d > r.norm || k == 0) {
       r.norm = d;
       best = k;

@@ -56,13 +56,9 @@ LpvModel LpvModel::Build(LinearModelSet set, const LpvOptions& options) {
         ++m.sparsity_.entries;
         if (nonzero > 0) {
           ++m.sparsity_.nonzero_union;
-          ++m.sparsity_.per_matrix_union[which];
           m.slots_.push_back({which, i, j});
         }
         if (nonzero == static_cast<int>(nw)) ++m.sparsity_.nonzero_all;
-        if (nonzero > 0 && nonzero < static_cast<int>(nw)) {
-          ++m.sparsity_.per_matrix_mismatch[which];
-        }
       }
     }
   }
@@ -126,10 +122,11 @@ void LpvModel::Scatter(const Eigen::Ref<const Eigen::VectorXd>& ch, double wind,
 
 LinearPoint LpvModel::Evaluate(double wind, Eigen::VectorXd* dxop_dw) const {
   Eigen::VectorXd ch(pchip_.num_channels()), d;
-  pchip_.Evaluate(wind, ch, dxop_dw ? &d : nullptr);
+  // Derivatives of the operating-point states only.
+  pchip_.Evaluate(wind, ch, dxop_dw ? &d : nullptr, xop_first_, set_.num_states());
   LinearPoint out;
   Scatter(ch, wind, &out);
-  if (dxop_dw) *dxop_dw = d.segment(xop_first_, set_.num_states());
+  if (dxop_dw) *dxop_dw = d;
   return out;
 }
 
@@ -139,10 +136,10 @@ void LpvModel::EvaluateBatch(const Eigen::VectorXd& winds, LpvBatch* out) const 
   out->winds = winds;
   out->values.resize(K, N);
   out->dxop_dw.resize(n, N);
-  Eigen::VectorXd d(K);
+  Eigen::VectorXd d(n);
   for (int k = 0; k < N; ++k) {
-    pchip_.Evaluate(winds(k), out->values.col(k), &d);
-    out->dxop_dw.col(k) = d.segment(xop_first_, n);
+    pchip_.Evaluate(winds(k), out->values.col(k), &d, xop_first_, n);
+    out->dxop_dw.col(k) = d;
   }
 }
 

@@ -37,8 +37,6 @@ struct SparsityReport {
   int nonzero_all = 0;    // nonzero at every wind
   // Entries nonzero at some winds and zero at others (union - all).
   int mismatch() const { return nonzero_union - nonzero_all; }
-  int per_matrix_union[4] = {0, 0, 0, 0};     // A, B, C, D
-  int per_matrix_mismatch[4] = {0, 0, 0, 0};
 };
 
 // Channels of every node of a horizon: values is K x N, dxop is n x N.

@@ -85,8 +85,9 @@ Pchip::Pchip(std::vector<double> x, Eigen::MatrixXd y,
 }
 
 void Pchip::Evaluate(double xq, Eigen::Ref<Eigen::VectorXd> value,
-                     Eigen::VectorXd* derivative) const {
+                     Eigen::VectorXd* derivative, int d_first, int d_count) const {
   const int n = static_cast<int>(x_.size());
+  const int dc = d_count < 0 ? static_cast<int>(y_.cols()) - d_first : d_count;
   if (!std::isfinite(xq)) throw InputError("PCHIP query is not finite");
   const bool below = xq < x_.front(), above = xq > x_.back();
   if ((below || above) && extrapolation_ != Extrapolation::kPolynomial) {
@@ -99,10 +100,10 @@ void Pchip::Evaluate(double xq, Eigen::Ref<Eigen::VectorXd> value,
     const double dx = xq - x_[k];
     if (extrapolation_ == Extrapolation::kClamp) {
       value = y_.row(k).transpose();
-      if (derivative) derivative->setZero(y_.cols());
+      if (derivative) derivative->setZero(dc);
     } else {  // linear
       value = y_.row(k).transpose() + dx * d_.row(k).transpose();
-      if (derivative) *derivative = d_.row(k).transpose();
+      if (derivative) *derivative = d_.row(k).segment(d_first, dc).transpose();
     }
     return;
   }
@@ -124,9 +125,10 @@ void Pchip::Evaluate(double xq, Eigen::Ref<Eigen::VectorXd> value,
   if (derivative) {
     const double g00 = (6 * t2 - 6 * t) / h, g10 = 3 * t2 - 4 * t + 1;
     const double g01 = (-6 * t2 + 6 * t) / h, g11 = 3 * t2 - 2 * t;
-    *derivative = g00 * y_.row(i).transpose() + g10 * d_.row(i).transpose() +
-                  g01 * y_.row(i + 1).transpose() +
-                  g11 * d_.row(i + 1).transpose();
+    *derivative = g00 * y_.row(i).segment(d_first, dc).transpose() +
+                  g10 * d_.row(i).segment(d_first, dc).transpose() +
+                  g01 * y_.row(i + 1).segment(d_first, dc).transpose() +
+                  g11 * d_.row(i + 1).segment(d_first, dc).transpose();
   }
 }
 

@@ -45,9 +45,11 @@ class Pchip {
   Pchip(std::vector<double> x, Eigen::MatrixXd y,
         Extrapolation extrapolation = Extrapolation::kLinear);
 
-  // Values (and optionally d/dx) of every channel at xq, as a K-vector.
+  // Values of every channel at xq, as a K-vector, and optionally d/dx of
+  // the channels [d_first, d_first + d_count) (d_count < 0: all).
   void Evaluate(double xq, Eigen::Ref<Eigen::VectorXd> value,
-                Eigen::VectorXd* derivative = nullptr) const;
+                Eigen::VectorXd* derivative = nullptr, int d_first = 0,
+                int d_count = -1) const;
   Eigen::VectorXd operator()(double xq) const;
 
   int num_channels() const { return static_cast<int>(y_.cols()); }

@@ -155,11 +155,10 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
   for (double l : levels) sum += l;
   r.w_avg_mps = sum / 6;
   const LinearPoint lti = lpv.Evaluate(r.w_avg_mps);
-  // Inputs: the schedule at the current wind plus small sinusoids.
-  auto inputs = [&](double t, double w, double* u) {
-    const LinearPoint p = lpv.Evaluate(w);
-    u[0] = p.uop(1) * (1 + 0.02 * std::sin(2 * M_PI * t / 50));
-    u[1] = p.uop(2) + 0.5 * M_PI / 180 * std::sin(2 * M_PI * t / 37);
+  // Inputs: the schedule uop at the current wind plus small sinusoids.
+  auto inputs = [&](double t, const Eigen::VectorXd& uop, double* u) {
+    u[0] = uop(1) * (1 + 0.02 * std::sin(2 * M_PI * t / 50));
+    u[1] = uop(2) + 0.5 * M_PI / 180 * std::sin(2 * M_PI * t / 37);
   };
   using Vec = Eigen::Matrix<double, kNumStates, 1>;
   double rate;
@@ -170,7 +169,7 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
     double rt;
     const double w = wind(t, &rt);
     double u[2];
-    inputs(t, w, u);
+    inputs(t, lpv.Evaluate(w).uop, u);
     Vec xd;
     model.Evaluate(x.data(), u, w, xd.data(), static_cast<double*>(nullptr));
     return xd;
@@ -181,7 +180,7 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
     Eigen::VectorXd dx;
     const LinearPoint p = lpv.Evaluate(w, &dx);
     double u[2];
-    inputs(t, w, u);
+    inputs(t, p.uop, u);
     Eigen::Vector3d du(0.0, u[0] - p.uop(1), u[1] - p.uop(2));
     return Vec(p.A * d + p.B * du - dx * rt);
   };
@@ -189,7 +188,7 @@ TimeDomainResult TimeDomainCheck(const FowtModel& model, const LpvModel& lpv,
     double rt;
     const double w = wind(t, &rt);
     double u[2];
-    inputs(t, w, u);
+    inputs(t, lpv.Evaluate(w).uop, u);
     Eigen::Vector3d du(w - r.w_avg_mps, u[0] - lti.uop(1), u[1] - lti.uop(2));
     return Vec(lti.A * d + lti.B * du);
   };

@@ -79,8 +79,6 @@ struct ValidationReport {
   double max_hinf_err_db = -1e300;  // over left-out winds and channels
   double worst_wind_mps = 0;
   std::string worst_channel;
-  std::optional<TimeDomainResult> time_domain;
-  std::vector<PlantCheckRow> plant;
 };
 
 // P1-P5 on `set`; P3 uses `nonlinear` when given (its plant must be the

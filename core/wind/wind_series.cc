@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "core/io/matio_util.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
@@ -93,15 +94,9 @@ WindSeries ReadWndFile(const std::string& path) {
 }
 
 WindSeries ReadWeisWindMat(const std::string& path) {
-  struct Closer {
-    void operator()(mat_t* m) const { Mat_Close(m); }
-  };
-  struct Freer {
-    void operator()(matvar_t* v) const { Mat_VarFree(v); }
-  };
-  std::unique_ptr<mat_t, Closer> mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  matio::File mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(path + ": cannot open as a MATLAB file");
-  std::unique_ptr<matvar_t, Freer> chan(Mat_VarRead(mat.get(), "Chan"));
+  matio::Var chan(Mat_VarRead(mat.get(), "Chan"));
   if (!chan || chan->class_type != MAT_C_STRUCT) {
     throw InputError(path + ": Chan: expected a struct with tt and RtVAvgxh");
   }
@@ -110,8 +105,7 @@ WindSeries ReadWeisWindMat(const std::string& path) {
     if (!f || f->class_type != MAT_C_DOUBLE || f->isComplex || !f->data) {
       throw InputError(path + ": Chan." + name + ": expected a real double vector");
     }
-    size_t n = 1;
-    for (int i = 0; i < f->rank; ++i) n *= f->dims[i];
+    const size_t n = matio::NumElements(f);
     const double* d = static_cast<const double*>(f->data);
     return std::vector<double>(d, d + n);
   };
