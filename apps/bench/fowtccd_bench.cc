@@ -59,11 +59,7 @@ double Median(std::vector<double> v) {
 // The ROM LPV of the nominal plant.
 fowtccd::LpvModel NominalRomLpv(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
-  const auto rotor = LoadRotorPerformance(config);
-  return LpvModel::Build(*DesignModelSet(
-      BuildDesign(config, rotor, config.platform.nominal_column_spacing_m,
-                  config.platform.nominal_column_diameter_m),
-      "rom"));
+  return LpvModel::Build(LoadModelSet(LpvSource{}, config, SourceOptions{}));
 }
 
 // Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV.

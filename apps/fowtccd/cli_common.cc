@@ -22,6 +22,12 @@ DEFINE_string(reduction, "truncate",
 
 namespace fowtccd::cli {
 
+LpvOptions LpvOptionsFromFlags() {
+  LpvOptions lo;
+  lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
+  return lo;
+}
+
 StudyConfig LoadConfigFromFlags() {
   return LoadStudyConfig(FLAGS_config.empty() ? DefaultConfigPath()
                                               : FLAGS_config);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/config/study_config.h"
+#include "core/lpv/lpv_model.h"
 #include "core/lpv/lpv_source.h"
 
 DECLARE_string(config);
@@ -31,6 +32,9 @@ void PlantFromFlags(const StudyConfig& config, double* cs, double* cd);
 
 // --cs/--cd (optional plant), --plant-interp and --reduction.
 SourceOptions SourceOptionsFromFlags(const StudyConfig& config);
+
+// --extrapolation.
+LpvOptions LpvOptionsFromFlags();
 
 // --out, required.
 std::string OutFromFlags();

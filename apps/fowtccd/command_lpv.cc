@@ -42,8 +42,7 @@ int RunLpvEval() {
     throw InputError("--wind: expected a positive speed in m/s, got " + Num(FLAGS_wind));
   }
   const SourceOptions so = SourceOptionsFromFlags(config);
-  LpvOptions lo;
-  lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
+  const LpvOptions lo = LpvOptionsFromFlags();
   const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
   Eigen::VectorXd dxop;
   const LinearPoint p = lpv.Evaluate(FLAGS_wind, &dxop);
@@ -85,7 +84,7 @@ int RunValidateLpv() {
                      "(the plant direction is checked at 12 m/s for rom)");
   }
   ValidationOptions vo;
-  vo.lpv.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
+  vo.lpv = LpvOptionsFromFlags();
   const LinearModelSet set = LoadModelSet(src, config, so);
   std::unique_ptr<FowtModel> rom;
   if (src.kind == LpvSource::Kind::kRom) {

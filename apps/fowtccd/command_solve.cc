@@ -40,8 +40,7 @@ int RunSolve() {
   StagedOutput out(OutFromFlags());
   const LpvSource src = ParseLpvSource(FLAGS_source);
   const SourceOptions so = SourceOptionsFromFlags(config);
-  LpvOptions lo;
-  lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
+  const LpvOptions lo = LpvOptionsFromFlags();
   const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
 
   WindSeries wind;

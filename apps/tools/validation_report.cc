@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "core/io/matlab_lpv.h"
+#include "core/lpv/lpv_source.h"
 #include "core/io/openfast_lin.h"
 #include "core/linear/linearize.h"
 #include "core/lpv/validation.h"
@@ -87,9 +88,7 @@ int DoMain() {
   const auto rotor = LoadRotorPerformance(config);
   const FowtModel rom(config, rotor, config.platform.nominal_column_spacing_m,
                       config.platform.nominal_column_diameter_m);
-  const LinearModelSet rom_set = *DesignModelSet(
-      BuildDesign(config, rotor, rom.column_spacing_m(), rom.column_diameter_m()),
-      "rom");
+  const LinearModelSet rom_set = LoadModelSet(LpvSource{}, config, SourceOptions{});
   const LinearModelSet mat = ReadWeisMat(shared + "/weis-lpv/SS2py.mat");
   const LinearModelSet lin = ReadLinFolder(shared + "/openfast-lin/iea15-umainesemi",
                                            LinSelection::PaperDefault());
