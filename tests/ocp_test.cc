@@ -192,6 +192,78 @@ TEST(KktCosts, AnalyticJacobiansMatchCentralDifferences) {
   }
 }
 
+TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
+  // In primal-dual active-set mode the projections are decided where Ceres
+  // asks for Jacobians and frozen for the next candidate: there F must be
+  // exactly affine, r(x + dx) = r(x) + J dx, even where the semismooth
+  // residual would switch branches; at the deciding point both modes agree.
+  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
+  const internal::ScaledTranscription d(p);
+  const int n = d.n, nz = d.nz, nb = d.nb, k = 60;
+  std::vector<double> z(nz), lp(n), ln(n), nu(nb);
+  for (int i = 0; i < nz; ++i) z[i] = 0.37 * std::sin(1.3 * i + 0.2);
+  z[n] = d.hi[k](n) + 0.05;  // torque beyond its maximum: that projection is active
+  for (int i = 0; i < n; ++i) lp[i] = 0.3 * std::cos(2.1 * i), ln[i] = -0.2 + 0.15 * i;
+  nu = {0.4, -0.3};
+  std::vector<double*> blocks{z.data(), lp.data(), ln.data(), nu.data()};
+  internal::ActiveSetSweep sweep;
+  const internal::StationarityCost frozen(d, k, 1.0, &sweep), semismooth(d, k, 1.0);
+  const internal::ComplementarityCost cfrozen(d, k, true, 1.0, &sweep), csemi(d, k, true, 1.0);
+  std::vector<double*> cblocks{nu.data(), z.data()};
+  auto evaluate = [](const ceres::CostFunction& f, std::vector<double*>& b, bool jac,
+                     std::vector<double>* r, std::vector<std::vector<double>>* J) {
+    r->assign(f.num_residuals(), 0.0);
+    J->resize(b.size());
+    std::vector<double*> Jp;
+    for (size_t q = 0; q < b.size(); ++q) {
+      (*J)[q].assign(f.num_residuals() * f.parameter_block_sizes()[q], 0.0);
+      Jp.push_back((*J)[q].data());
+    }
+    ASSERT_TRUE(f.Evaluate(b.data(), r->data(), jac ? Jp.data() : nullptr));
+  };
+  // dx: a step large enough to switch a semismooth branch.
+  auto check = [&](const ceres::CostFunction& fr, const ceres::CostFunction& se,
+                   std::vector<double*>& bl, const std::vector<std::vector<double>>& dx) {
+    std::vector<double> r0, rs, r1, rs1;
+    std::vector<std::vector<double>> J0, Js, unused;
+    sweep.PrepareForEvaluation(true, true);
+    evaluate(fr, bl, true, &r0, &J0);
+    evaluate(se, bl, true, &rs, &Js);
+    for (size_t i = 0; i < r0.size(); ++i) EXPECT_DOUBLE_EQ(r0[i], rs[i]) << i;
+    for (size_t q = 0; q < bl.size(); ++q) {
+      for (size_t c = 0; c < dx[q].size(); ++c) bl[q][c] += dx[q][c];
+    }
+    sweep.PrepareForEvaluation(false, true);
+    evaluate(fr, bl, false, &r1, &unused);
+    evaluate(se, bl, false, &rs1, &unused);
+    double differs = 0;
+    for (size_t i = 0; i < r0.size(); ++i) {
+      double lin = r0[i];
+      for (size_t q = 0; q < bl.size(); ++q) {
+        for (size_t c = 0; c < dx[q].size(); ++c) lin += J0[q][i * dx[q].size() + c] * dx[q][c];
+      }
+      EXPECT_NEAR(r1[i], lin, 1e-12 * std::max(1.0, std::abs(lin))) << i;
+      differs = std::max(differs, std::abs(rs1[i] - r1[i]));
+    }
+    EXPECT_GT(differs, 1e-3) << "the step should have switched a semismooth branch";
+    for (size_t q = 0; q < bl.size(); ++q) {
+      for (size_t c = 0; c < dx[q].size(); ++c) bl[q][c] -= dx[q][c];
+    }
+  };
+  // Stationarity: the torque moves back inside its bounds.
+  std::vector<std::vector<double>> dx;
+  for (double* b : blocks) {
+    const size_t m = b == z.data() ? nz : b == nu.data() ? nb : n;
+    dx.emplace_back(m);
+    for (size_t c = 0; c < m; ++c) dx.back()[c] = 0.3 * std::cos(0.9 * c + dx.size());
+  }
+  dx[0][n] = -0.4;
+  check(frozen, semismooth, blocks, dx);
+  // Complementarity: the output multipliers change sign.
+  dx = {{-0.9, 0.8}, std::vector<double>(nz, 0.01)};
+  check(cfrozen, csemi, cblocks, dx);
+}
+
 TEST(KktCosts, StationarityIsTheLagrangianGradient) {
   // s = grad f + M' lambda + G' nu at node k, checked against differences of
   // the Lagrangian assembled from the OcpProblem itself.
@@ -247,6 +319,26 @@ TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
   const OcpResult c = SolveWithCeres(p, CeresOcpOptions{}, b);
   ASSERT_EQ(c.summary.status, OcpStatus::kOptimal);
   EXPECT_LE(c.summary.iterations, 3);
+}
+
+TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
+  // Rated wind, speed and pitch bounds active on long arcs: the active-set
+  // sweep polishes the augmented-Lagrangian iterate to an exact KKT point,
+  // the same optimum as Ipopt's and as the augmented Lagrangian's alone.
+  const OcpProblem p(RomLpv(), ShortCase(7, 120, 481), Options(6));
+  const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
+  CeresOcpOptions al_only;
+  al_only.newton_polish = false;
+  const OcpResult c = SolveWithCeres(p, al_only);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  ASSERT_EQ(c.summary.status, OcpStatus::kOptimal) << c.summary.message;
+  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos) << a.summary.message;
+  EXPECT_LE(a.summary.max_defect, 1e-12);
+  EXPECT_LE(a.summary.max_violation, 1e-12);
+  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-6 * std::abs(b.summary.objective));
+  EXPECT_NEAR(a.summary.objective, c.summary.objective, 1e-6 * std::abs(c.summary.objective));
+  EXPECT_LT(a.summary.iterations, c.summary.iterations);
 }
 
 TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {

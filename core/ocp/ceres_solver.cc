@@ -112,13 +112,15 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
       al.lambda_hinge[i] = std::max(0.0, al.lambda_hinge[i] + al.mu_hinge * g[i]);
     }
     if (opt.newton_polish && viol < polish_at && polish_attempts < opt.max_polish_attempts) {
-      polish_at = viol * opt.polish_violation_factor;
       ++polish_attempts;
       OcpResult start;
       start.z = z;
       start.lambda_defect = al.lambda_defect;
       start.lambda_hinge = al.lambda_hinge;
-      OcpResult rk = SolveKktFrom(p, t, opt, start);
+      bool cycled = false;
+      OcpResult rk = SolveKktFrom(p, t, opt, start, &cycled);
+      // After a cycling active-set sweep, wait for a 100x better start.
+      polish_at = viol * (cycled ? 1e-2 : opt.polish_violation_factor);
       if (rk.summary.status == OcpStatus::kOptimal) {
         rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
         rk.summary.iterations += inner_total;

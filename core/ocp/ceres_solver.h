@@ -36,14 +36,19 @@ struct CeresOcpOptions {
   // Newton gives up when |F|^2 has not fallen by 1e4 after this many
   // iterations.
   int newton_patience = 5;
+  // Newton as the primal-dual active-set method (every step taken, the
+  // active set re-decided at each iterate; internal/kkt_costs.h) instead of
+  // the monotone semismooth Newton.
+  bool newton_active_set = true;
   // Newton polish of cold solves: once the augmented-Lagrangian violation is
   // below polish_start_violation, and again each time it has fallen by
-  // polish_violation_factor since the last attempt, Newton on the KKT
-  // conditions is tried from the current point and multipliers.
+  // polish_violation_factor since the last attempt (by 1e-2 after an
+  // active-set sweep that cycled), Newton on the KKT conditions is tried
+  // from the current point and multipliers.
   bool newton_polish = true;
   double polish_start_violation = 1e-2;
-  double polish_violation_factor = 1e-3;
-  int max_polish_attempts = 2;
+  double polish_violation_factor = 0.1;
+  int max_polish_attempts = 4;
   int min_coarse_intervals = 50;
   // Inexact inner solves: the first inner problem is solved to this gradient
   // max-norm, each following one to `inner_tolerance_factor` times the

@@ -9,11 +9,16 @@
 
 namespace fowtccd::internal {
 
+namespace {
+// An active-set sweep that has not converged after this many steps cycles.
+constexpr int kMaxActiveSetSteps = 15;
+}  // namespace
+
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
 // previous result's z and multipliers, as one Ceres solve of the square
 // piecewise-linear system F = 0.
 OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
-                       const CeresOcpOptions& opt, const OcpResult& start) {
+                       const CeresOcpOptions& opt, const OcpResult& start, bool* cycled) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
   const int H = 7 + nb;  // hinges per node in the augmented-Lagrangian layout
@@ -27,7 +32,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   for (int k = 0; k < N; ++k) {
     for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + 7 + j];
   }
-  ceres::Problem problem;
+  // Primal-dual active-set mode (internal/kkt_costs.h).
+  const bool pdas = opt.newton_active_set;
+  ActiveSetSweep sweep;
+  ActiveSetSweep* sw = pdas ? &sweep : nullptr;
+  ceres::Problem::Options po;
+  if (pdas) po.evaluation_callback = &sweep;
+  ceres::Problem problem(po);
   AddNodeBlocks(d, z.data(), &problem);
   for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
   if (nb > 0) {
@@ -41,18 +52,22 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
     if (k + 1 < N) blocks.push_back(lam.data() + k * n);
     if (nb > 0) blocks.push_back(nu.data() + k * nb);
-    auto* sc = new StationarityCost(d, k, c);
+    auto* sc = new StationarityCost(d, k, c, sw);
     stationarity.push_back(sc);
     stationarity_blocks.push_back(blocks);
     problem.AddResidualBlock(sc, nullptr, blocks);
     if (k + 1 < N) {
-      problem.AddResidualBlock(new KktDefectCost(d, k, 1.0), nullptr,
+      problem.AddResidualBlock(new KktDefectCost(d, k, 1.0, sw), nullptr,
                                z.data() + k * nz, z.data() + (k + 1) * nz);
     }
     if (nb > 0) {
-      problem.AddResidualBlock(new ComplementarityCost(d, k, p.StateBoundsAt(k), c),
+      problem.AddResidualBlock(new ComplementarityCost(d, k, p.StateBoundsAt(k), c, sw),
                                nullptr, nu.data() + k * nb, z.data() + k * nz);
     }
+  }
+  if (pdas) {
+    // Far above any |F|^2 a converging sweep sees; falls 30 % an iteration.
+    problem.AddResidualBlock(new AcceptanceCost(sweep, n, 1e12, 0.7), nullptr, lam.data());
   }
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
@@ -61,30 +76,64 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // state bound is active, the KKT matrix is singular (docs/ocp.md)).
   // A Newton step that fails at once (its first two steps both rejected)
   // means the same: the full step flips many projections at the same time.
+  // In PDAS mode every step is taken and |F| may rise for a few steps while
+  // the active set settles; it gives up when |F|^2 has grown by 1e4 beyond
+  // 1e2 (the sweep diverges from a start too far from the solution), when
+  // it is not down by 1e4 after 2 newton_patience steps, or after
+  // kMaxActiveSetSteps (it cycles).
   struct StopWhenSolved : ceres::IterationCallback {
-    double cost = 0, first = -1;
+    double cost = 0, first = -1, optimality = 0;
     int patience = 0;
     bool any_success = false;
+    ActiveSetSweep* sweep = nullptr;
+    std::ostream* trace = nullptr;
     ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-      if (first < 0) first = s.cost;
+      const double f = sweep ? sweep->cost : s.cost;
+      if (trace) {
+        *trace << "  Newton iteration " << s.iteration << ": |F|^2/2 " << f;
+        if (sweep) *trace << ", " << sweep->changes << " active-set changes";
+        *trace << "\n";
+      }
+      if (first < 0) first = f;
       any_success |= s.iteration > 0 && s.step_is_successful;
-      if (s.cost <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      if (f <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      if (sweep) {
+        // After a step (defects then solved exactly): as optimal as the
+        // augmented Lagrangian's own stopping test.
+        if (s.iteration >= 1 && sweep->max_abs <= optimality) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+        if (f > 1e4 * first && f > 1e2) return ceres::SOLVER_ABORT;
+        if (s.iteration >= 2 * patience && f > 1e-4 * first) return ceres::SOLVER_ABORT;
+        return ceres::SOLVER_CONTINUE;
+      }
       if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
-      if (s.iteration >= patience && s.cost > 1e-4 * first) return ceres::SOLVER_ABORT;
+      if (s.iteration >= patience && f > 1e-4 * first) return ceres::SOLVER_ABORT;
       return ceres::SOLVER_CONTINUE;
     }
   } stop;
+  stop.sweep = sw;
+  stop.optimality = opt.optimality_tolerance;
+  stop.trace = opt.trace;
   stop.patience = opt.newton_patience;
   stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
   ceres::Solver::Options so = LevenbergMarquardtOptions();
   so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
   so.max_num_iterations = opt.newton_max_iterations;
+  if (pdas) {
+    so.use_nonmonotonic_steps = false;
+    so.max_num_iterations = std::min(so.max_num_iterations, kMaxActiveSetSteps);
+  }
   so.function_tolerance = 1e-30;
   so.gradient_tolerance = 1e-30;
   so.parameter_tolerance = 1e-30;
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
+  // Stopped close to the end (few active-set changes left) but not solved:
+  // the sweep cycles among a few near-degenerate bounds.
+  if (cycled) {
+    *cycled = pdas && sum.termination_type != ceres::USER_SUCCESS && sweep.changes <= 10 &&
+              sum.iterations.size() > 6;
+  }
   result.summary.iterations = static_cast<int>(sum.iterations.size());
   result.summary.outer_iterations = 0;
   result.summary.solve_time_s =
@@ -92,8 +141,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   const bool solved = sum.termination_type == ceres::USER_SUCCESS;
   const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
   if (opt.trace) {
-    *opt.trace << "Newton on the KKT conditions: " << sum.iterations.size()
-               << " LM iterations, |F|^2/2 " << sum.final_cost << ", max defect " << dmax
+    *opt.trace << "Newton on the KKT conditions" << (pdas ? " (active-set steps)" : "") << ": "
+               << sum.iterations.size() << " LM iterations, |F|^2/2 "
+               << (pdas ? sweep.cost : sum.final_cost) << ", max defect " << dmax
                << ", max violation " << vmax << ", " << sum.total_time_in_seconds << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {

@@ -28,6 +28,64 @@
 
 namespace fowtccd::internal {
 
+// Primal-dual active-set (PDAS) mode. With an ActiveSetSweep the two bound-
+// handling residuals below decide their projections (which bounds are
+// active) only when Ceres evaluates Jacobians, i.e. at the start and at each
+// accepted point, and keep those decisions for the evaluation of the next
+// candidate. Within one Levenberg-Marquardt iteration F is then linear and
+// its Gauss-Newton model exact: each iteration is one step of the primal-dual
+// active-set method (semismooth Newton without a line search), which, unlike
+// the monotone semismooth Newton, does not stall on the near-degenerate
+// bounds of the rated region (docs/ocp.md). Ceres compares a candidate's cost
+// with the previous candidate's, both under their own frozen decisions; so
+// that it takes every step, AcceptanceCost adds a constant-Jacobian
+// bookkeeping term that falls by a fixed ratio at each accepted point. The
+// sweep records the true 1/2 |F|^2 at the last accepted point (without that
+// term), for the caller's stopping test.
+struct ActiveSetSweep : public ceres::EvaluationCallback {
+  bool jacobians = false;  // this evaluation is at an accepted point
+  int evaluations = 0;     // Jacobian evaluations so far
+  int changes = 0;         // decisions changed at the last accepted point
+  double cost = 0;         // 1/2 |F|^2 there
+  double max_abs = 0;      // |F|_inf there
+  void PrepareForEvaluation(bool evaluate_jacobians, bool /*new_point*/) override {
+    jacobians = evaluate_jacobians;
+    if (jacobians) ++evaluations, changes = 0, cost = 0, max_abs = 0;
+  }
+  void Add(const double* r, int m) {
+    if (!jacobians) return;
+    for (int i = 0; i < m; ++i) {
+      cost += 0.5 * r[i] * r[i];
+      max_abs = std::max(max_abs, std::abs(r[i]));
+    }
+  }
+  void Changed(int n) {
+    if (jacobians) changes += n;
+  }
+};
+
+// The bookkeeping residual of PDAS mode: sqrt(2 a rate^e) with e the number
+// of the current (or, for a candidate, the next) accepted point; its
+// Jacobian is zero. Parameter block: any (its size given).
+class AcceptanceCost : public ceres::CostFunction {
+ public:
+  AcceptanceCost(const ActiveSetSweep& sweep, int block_size, double a, double rate)
+      : sweep_(sweep), a_(a), rate_(rate) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->assign({block_size});
+  }
+  bool Evaluate(double const* const*, double* r, double** J) const override {
+    const int e = sweep_.evaluations + (sweep_.jacobians ? 0 : 1);
+    r[0] = std::sqrt(2 * a_ * std::pow(rate_, e));
+    if (J && J[0]) std::fill(J[0], J[0] + parameter_block_sizes()[0], 0.0);
+    return true;
+  }
+
+ private:
+  const ActiveSetSweep& sweep_;
+  double a_, rate_;
+};
+
 // Stationarity of node k, projected on the simple bounds:
 //   s = H_k z_k + l_k + M1[k-1]' lambda_{k-1} + M0[k]' lambda_k + G_k' nu_k
 //   r_i = z_i - clamp(z_i - c s_i, lo_i, hi_i)     (r_i = c s_i when free)
@@ -36,7 +94,9 @@ namespace fowtccd::internal {
 class StationarityCost : public ceres::CostFunction {
  public:
   static constexpr int kMaxNodeVars = 64;
-  StationarityCost(const ScaledTranscription& d, int k, double c) : d_(d), k_(k), c_(c) {
+  // sweep: PDAS mode (see above), or null for the semismooth residual.
+  StationarityCost(const ScaledTranscription& d, int k, double c, ActiveSetSweep* sweep = nullptr)
+      : d_(d), k_(k), c_(c), sweep_(sweep), mask_(sweep ? d.nz : 0, 0) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
     auto* sizes = mutable_parameter_block_sizes();
@@ -73,6 +133,7 @@ class StationarityCost : public ceres::CostFunction {
     const int b = 1 + lp + ln + nu;
     double s[kMaxNodeVars];
     Gradient(x, s);
+    if (sweep_ && sweep_->jacobians) sweep_->Changed(Decide(z, s));
     if (J) {
       for (int q = 0; q < b; ++q) {
         if (J[q]) std::fill(J[q], J[q] + nz * parameter_block_sizes()[q], 0.0);
@@ -83,10 +144,10 @@ class StationarityCost : public ceres::CostFunction {
         r[i] = 0;
         continue;
       }
-      const double t = z[i] - c_ * s[i];
       const double lo = d_.lo[k](i), hi = d_.hi[k](i);
-      if (t < lo || t > hi) {
-        const double bound = t < lo ? lo : hi;
+      const int side = sweep_ ? mask_[i] : Side(z[i] - c_ * s[i], lo, hi);
+      if (side != 0) {
+        const double bound = side < 0 ? lo : hi;
         r[i] = z[i] - bound;
         if (J && J[0]) J[0][i * nz + i] = 1;
         continue;
@@ -108,19 +169,42 @@ class StationarityCost : public ceres::CostFunction {
         if (J[q]) for (int j = 0; j < nb; ++j) J[q][i * nb + j] = c_ * d_.G[k](j, i);
       }
     }
+    if (sweep_) sweep_->Add(r, nz);
     return true;
   }
 
+  // Re-decides the projections (PDAS mode) at the parameter blocks x, as
+  // Evaluate would; returns how many changed. Used before a solve starts.
+  int Decide(double const* const* x) {
+    double s[kMaxNodeVars];
+    Gradient(x, s);
+    return Decide(x[0], s);
+  }
+
  private:
+  static int Side(double t, double lo, double hi) { return t < lo ? -1 : t > hi ? 1 : 0; }
+  int Decide(const double* z, const double* s) const {
+    int changes = 0;
+    for (int i = 0; i < d_.nz; ++i) {
+      const signed char m =
+          (k_ == 0 && i < d_.n) ? 0 : static_cast<signed char>(Side(z[i] - c_ * s[i], d_.lo[k_](i), d_.hi[k_](i)));
+      changes += m != mask_[i];
+      mask_[i] = m;
+    }
+    return changes;
+  }
   const ScaledTranscription& d_;
   int k_;
   double c_;
+  ActiveSetSweep* sweep_;
+  mutable std::vector<signed char> mask_;
 };
 
 // Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
 class KktDefectCost : public ceres::CostFunction {
  public:
-  KktDefectCost(const ScaledTranscription& d, int k, double wd) : d_(d), k_(k), wd_(wd) {
+  KktDefectCost(const ScaledTranscription& d, int k, double wd, ActiveSetSweep* sweep = nullptr)
+      : d_(d), k_(k), wd_(wd), sweep_(sweep) {
     set_num_residuals(d.n);
     mutable_parameter_block_sizes()->assign({d.nz, d.nz});
   }
@@ -137,6 +221,7 @@ class KktDefectCost : public ceres::CostFunction {
       if (J[0]) for (int i = 0; i < n * nz; ++i) J[0][i] = wd_ * A.data()[i];
       if (J[1]) for (int i = 0; i < n * nz; ++i) J[1][i] = wd_ * B.data()[i];
     }
+    if (sweep_) sweep_->Add(r, n);
     return true;
   }
 
@@ -144,14 +229,16 @@ class KktDefectCost : public ceres::CostFunction {
   const ScaledTranscription& d_;
   int k_;
   double wd_;
+  ActiveSetSweep* sweep_;
 };
 
 // Complementarity of the output bounds at node k: r_j = min(nu_j, -c g_j)
 // where the bounds apply, r_j = nu_j elsewhere. Blocks nu_k, z_k.
 class ComplementarityCost : public ceres::CostFunction {
  public:
-  ComplementarityCost(const ScaledTranscription& d, int k, bool active, double c)
-      : d_(d), k_(k), active_(active), c_(c) {
+  ComplementarityCost(const ScaledTranscription& d, int k, bool active, double c,
+                      ActiveSetSweep* sweep = nullptr)
+      : d_(d), k_(k), active_(active), c_(c), sweep_(sweep), mask_(sweep ? d.nb : 0, 0) {
     set_num_residuals(d.nb);
     mutable_parameter_block_sizes()->assign({d.nb, d.nz});
   }
@@ -164,7 +251,12 @@ class ComplementarityCost : public ceres::CostFunction {
     for (int j = 0; j < nb; ++j) {
       double g = d_.gy[k_](j);
       for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
-      if (!active_ || x[0][j] <= -c_ * g) {
+      const signed char active_now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
+      if (sweep_ && sweep_->jacobians) {
+        sweep_->Changed(active_now != mask_[j]);
+        mask_[j] = active_now;
+      }
+      if ((sweep_ ? mask_[j] : active_now) == 0) {
         r[j] = x[0][j];
         if (J && J[0]) J[0][j * nb + j] = 1;
       } else {
@@ -172,7 +264,21 @@ class ComplementarityCost : public ceres::CostFunction {
         if (J && J[1]) for (int i = 0; i < nz; ++i) J[1][j * nz + i] = -c_ * d_.G[k_](j, i);
       }
     }
+    if (sweep_) sweep_->Add(r, nb);
     return true;
+  }
+
+  // As StationarityCost::Decide.
+  int Decide(double const* const* x) {
+    int changes = 0;
+    for (int j = 0; j < d_.nb; ++j) {
+      double g = d_.gy[k_](j);
+      for (int i = 0; i < d_.nz; ++i) g += d_.G[k_](j, i) * x[1][i];
+      const signed char m = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
+      changes += m != mask_[j];
+      mask_[j] = m;
+    }
+    return changes;
   }
 
  private:
@@ -180,6 +286,8 @@ class ComplementarityCost : public ceres::CostFunction {
   int k_;
   bool active_;
   double c_;
+  ActiveSetSweep* sweep_;
+  mutable std::vector<signed char> mask_;
 };
 
 }  // namespace fowtccd::internal

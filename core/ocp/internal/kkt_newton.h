@@ -14,8 +14,11 @@ namespace fowtccd::internal {
 // violations are within tolerance, failed otherwise; the result carries
 // multipliers in the same layout, for the next warm start.
 // t is p's scaled transcription (built by the caller, who may already have it).
+// cycled (optional): set when the active-set iteration was stopped because
+// it cycled (options.newton_active_set).
 OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& t,
-                       const CeresOcpOptions& opt, const OcpResult& start);
+                       const CeresOcpOptions& opt, const OcpResult& start,
+                       bool* cycled = nullptr);
 
 }  // namespace fowtccd::internal
 
