@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "core/io/matlab_lpv.h"
@@ -104,6 +105,41 @@ TEST(Transcription, DefectsVanishForATrapezoidalTrajectory) {
   EXPECT_NEAR(after[kPitch] - before[kPitch], 1e-6, 1e-15);
   p.Defect(z.data(), 50, after.data());
   EXPECT_NEAR(after[kPitch], -1e-6, 1e-12);
+}
+
+TEST(Transcription, ActiveConstraintsNameEveryBoundThatIsMet) {
+  // Control bounds hold from t = 0, state bounds from bounds_start_s: a
+  // torque at its maximum only at node 1 (t = 0.5 s) is an active
+  // constraint, a speed at its maximum only there is not (not yet bounded).
+  const OcpProblem p(RomLpv(), ShortCase(7, 60, 121), Options(6));
+  ASSERT_GT(p.options().bounds_start_s, p.h());
+  const int n = p.num_states(), nz = n + 2;
+  std::vector<double> z(p.num_vars(), 0.0), lo(nz), hi(nz);
+  for (int k = 0; k < p.nodes(); ++k) {
+    p.VariableBounds(k, lo.data(), hi.data());
+    // Every bounded component strictly inside.
+    for (int i = 0; i < nz; ++i) {
+      if (std::isfinite(lo[i]) && std::isfinite(hi[i]) && lo[i] < hi[i]) {
+        z[k * nz + i] = 0.5 * (lo[i] + hi[i]);
+      } else if (std::isfinite(hi[i]) && lo[i] < hi[i]) {
+        z[k * nz + i] = hi[i] - 1;
+      }
+    }
+  }
+  const auto names = [&] { return p.ActiveConstraints(z.data(), 1e-6); };
+  const auto has = [](const std::vector<std::string>& a, const std::string& s) {
+    return std::find(a.begin(), a.end(), s) != a.end();
+  };
+  EXPECT_FALSE(has(names(), "gen_torque_max"));
+  p.VariableBounds(1, lo.data(), hi.data());
+  z[1 * nz + n] = hi[n];
+  z[1 * nz + p.omega_index()] = 1e3;  // far beyond omega_max, but not bounded at t = 0.5 s
+  EXPECT_TRUE(has(names(), "gen_torque_max"));
+  EXPECT_FALSE(has(names(), "gen_speed_max"));
+  const int k = p.nodes() - 1;
+  p.VariableBounds(k, lo.data(), hi.data());
+  z[k * nz + p.omega_index()] = hi[p.omega_index()];
+  EXPECT_TRUE(has(names(), "gen_speed_max"));
 }
 
 // With the dynamics switched off (A = B = 0, d = 0) the problem decouples by

@@ -315,17 +315,19 @@ std::vector<std::string> OcpProblem::ActiveConstraints(const double* z,
   std::vector<double> lo(n_ + 2), hi(n_ + 2);
   Eigen::VectorXd x;
   Eigen::Vector2d v;
-  for (int k = 1; k < N_; ++k) {
+  for (int k = 0; k < N_; ++k) {
     VariableBounds(k, lo.data(), hi.data());
     const double* zk = z + k * (n_ + 2);
-    if (!StateBoundsAt(k)) continue;
-    w_lo |= zk[iw_] - lo[iw_] < tol;
-    w_hi |= hi[iw_] - zk[iw_] < tol;
-    t_hi |= hi[it_] - zk[it_] < tol;
+    // Control bounds hold at every node, the state and output bounds from
+    // bounds_start_s on.
     q_lo |= zk[n_] - lo[n_] < tol;
     q_hi |= hi[n_] - zk[n_] < tol;
     b_lo |= zk[n_ + 1] - lo[n_ + 1] < tol;
     b_hi |= hi[n_ + 1] - zk[n_ + 1] < tol;
+    if (!StateBoundsAt(k)) continue;
+    w_lo |= zk[iw_] - lo[iw_] < tol;
+    w_hi |= hi[iw_] - zk[iw_] < tol;
+    t_hi |= hi[it_] - zk[it_] < tol;
     Unscale(z, k, &x, &v);
     for (size_t j = 0; j < bounds_.size(); ++j) {
       if ((bounds_[j].max - Output(j, k, x, v)) / bound_scale_[j] < tol) out[j] = true;
