@@ -43,8 +43,12 @@ double KaimalSpectrum(double f, double sigma, double L, double v) {
   return sigma * sigma * 4 * L / v / std::pow(1 + 6 * f * L / v, 5.0 / 3.0);
 }
 
-double RotorAdmittance(double f, double v, double R, double lc, int rings,
-                       int sectors) {
+namespace {
+
+// The distances (m) between all ordered pairs of the disk's quadrature
+// points: `rings` rings of equal area, `sectors` points each, alternate
+// rings staggered by half a sector.
+std::vector<double> DiskPairDistances(double R, int rings, int sectors) {
   std::vector<double> x, y;
   for (int i = 0; i < rings; ++i) {
     const double r = R * std::sqrt((i + 0.5) / rings);
@@ -54,15 +58,27 @@ double RotorAdmittance(double f, double v, double R, double lc, int rings,
       y.push_back(r * std::sin(a));
     }
   }
-  const size_t n = x.size();
-  double sum = 0;
-  for (size_t a = 0; a < n; ++a) {
-    for (size_t b = 0; b < n; ++b) {
-      const double d = std::hypot(x[a] - x[b], y[a] - y[b]);
-      sum += std::exp(-12 * std::sqrt(std::pow(f * d / v, 2) + std::pow(0.12 * d / lc, 2)));
-    }
+  std::vector<double> d;
+  d.reserve(x.size() * x.size());
+  for (size_t a = 0; a < x.size(); ++a) {
+    for (size_t b = 0; b < x.size(); ++b) d.push_back(std::hypot(x[a] - x[b], y[a] - y[b]));
   }
-  return sum / (double(n) * n);
+  return d;
+}
+
+double AdmittanceFromDistances(const std::vector<double>& d, double f, double v, double lc) {
+  double sum = 0;
+  for (double di : d) {
+    sum += std::exp(-12 * std::sqrt(std::pow(f * di / v, 2) + std::pow(0.12 * di / lc, 2)));
+  }
+  return sum / static_cast<double>(d.size());
+}
+
+}  // namespace
+
+double RotorAdmittance(double f, double v, double R, double lc, int rings,
+                       int sectors) {
+  return AdmittanceFromDistances(DiskPairDistances(R, rings, sectors), f, v, lc);
 }
 
 WindSeries GenerateRotorEffectiveWind(const TurbulenceOptions& o) {
@@ -77,10 +93,10 @@ WindSeries GenerateRotorEffectiveWind(const TurbulenceOptions& o) {
   const int nf = 120;
   const double f0 = df, f1 = 0.5 / o.time_step_s;
   std::vector<double> lf(nf), chi(nf);
+  const std::vector<double> pairs = DiskPairDistances(o.rotor_radius_m, o.disk_rings, o.disk_sectors);
   for (int k = 0; k < nf; ++k) {
     lf[k] = std::log(f0) + (std::log(f1) - std::log(f0)) * k / (nf - 1);
-    chi[k] = RotorAdmittance(std::exp(lf[k]), o.mean_speed_mps, o.rotor_radius_m, L,
-                             o.disk_rings, o.disk_sectors);
+    chi[k] = AdmittanceFromDistances(pairs, std::exp(lf[k]), o.mean_speed_mps, L);
   }
   auto admittance = [&](double f) {
     const double q = std::log(f);
