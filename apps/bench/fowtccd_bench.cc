@@ -176,13 +176,13 @@ int DoMain() {
   }
   const auto rotor = fowtccd::LoadRotorPerformance(config);
   const int hw = std::max(1u, std::thread::hardware_concurrency());
+  fowtccd::ModelDatabase db;  // the last one built, for the figures below
   for (int threads : {1, hw}) {
     double best = 1e300;
     int models = 0;
     for (int r = 0; r < FLAGS_repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      const fowtccd::ModelDatabase db =
-          fowtccd::BuildModelDatabase(config, rotor, {threads});
+      db = fowtccd::BuildModelDatabase(config, rotor, {threads});
       best = std::min(best, Seconds(t0));
       models = db.CountModels();
     }
@@ -199,8 +199,6 @@ int DoMain() {
   }
   // Writing and reading the database file (JSON), which dominates the
   // `fowtccd linearize` command's wall time.
-  const fowtccd::ModelDatabase db =
-      fowtccd::BuildModelDatabase(config, rotor, {hw});
   auto t0 = std::chrono::steady_clock::now();
   const std::string text = fowtccd::ModelDatabaseToJson(db);
   const double write_s = Seconds(t0);
