@@ -2,6 +2,7 @@ add_library(fowtccd_core
   util/error.cc
   util/staged_output.cc
   util/paths.cc
+  util/text.cc
   config/yaml_section.cc
   config/study_config.cc
   model/rotor_performance.cc

@@ -3,6 +3,7 @@ include(GoogleTest)
 set(FOWTCCD_TESTS
   config_test
   staged_output_test
+  text_test
   rotor_performance_test
   platform_test
   fowt_model_test

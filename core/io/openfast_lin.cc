@@ -14,6 +14,7 @@
 #include "core/io/openfast_units.h"
 #include "core/model/fowt_model.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 
 namespace fowtccd {
 
@@ -33,12 +34,7 @@ constexpr double kWindTolerance = 1e-6;
 // time), always deleted.
 constexpr char kAzimuthPrefix[] = "ED Variable speed generator DOF";
 
-std::string_view Trim(std::string_view s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
+std::string_view Trim(std::string_view s) { return TrimBlanks(s); }
 
 bool StartsWith(std::string_view s, std::string_view prefix) {
   return s.substr(0, prefix.size()) == prefix;

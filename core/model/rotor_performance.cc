@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/util/error.h"
+#include "core/util/text.h"
 
 namespace fowtccd {
 
@@ -17,31 +18,19 @@ struct Line {
   std::string text;
 };
 
-bool IsBlank(const std::string& s) {
-  return s.find_first_not_of(" \t\r") == std::string::npos;
-}
-
-std::string Trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const size_t e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
+std::string Trim(const std::string& s) { return std::string(TrimBlanks(s)); }
 
 std::vector<double> ParseNumbers(const std::string& path, const Line& line) {
   std::vector<double> out;
   std::istringstream in(line.text);
   std::string tok;
   while (in >> tok) {
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') {
-      throw InputError(Located(path, line.number,
-                               "expected a number, got '" + tok + "'"));
+    double v = 0;
+    if (!ParseDouble(tok, &v)) {
+      throw InputError(Located(path, line.number, "expected a number, got '" + tok + "'"));
     }
     if (!std::isfinite(v)) {
-      throw InputError(Located(path, line.number,
-                               "non-finite value '" + tok + "'"));
+      throw InputError(Located(path, line.number, "non-finite value '" + tok + "'"));
     }
     out.push_back(v);
   }

@@ -10,6 +10,7 @@
 
 #include "core/io/matio_util.h"
 #include "core/util/error.h"
+#include "core/util/text.h"
 
 namespace fowtccd {
 
@@ -76,11 +77,8 @@ WindSeries ReadWndFile(const std::string& path) {
     std::istringstream ss(line);
     std::string a, c;
     ss >> a >> c;
-    char* e1 = nullptr;
-    char* e2 = nullptr;
-    const double t = std::strtod(a.c_str(), &e1);
-    const double v = std::strtod(c.c_str(), &e2);
-    if (c.empty() || *e1 != '\0' || *e2 != '\0') {
+    double t = 0, v = 0;
+    if (!ParseDouble(a, &t) || !ParseDouble(c, &v)) {
       throw InputError(Located(path, n, "expected 'time speed ...' numbers, got '" +
                                             line.substr(b, 60) + "'"));
     }

@@ -1,0 +1,31 @@
+#include "core/util/text.h"
+
+#include <cstdlib>
+#include <string>
+
+namespace fowtccd {
+
+namespace {
+constexpr char kBlanks[] = " \t\r";
+}  // namespace
+
+std::string_view TrimBlanks(std::string_view s) {
+  const size_t b = s.find_first_not_of(kBlanks);
+  if (b == std::string_view::npos) return {};
+  const size_t e = s.find_last_not_of(kBlanks);
+  return s.substr(b, e - b + 1);
+}
+
+bool IsBlank(std::string_view s) { return s.find_first_not_of(kBlanks) == std::string_view::npos; }
+
+bool ParseDouble(std::string_view token, double* value) {
+  if (token.empty() || token.find_first_of(" \t\r\n\f\v") != std::string_view::npos) return false;
+  const std::string t(token);  // strtod needs a terminated string
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size()) return false;
+  *value = v;
+  return true;
+}
+
+}  // namespace fowtccd
