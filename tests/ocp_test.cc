@@ -355,6 +355,15 @@ TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
   const OcpResult c = SolveWithCeres(p, CeresOcpOptions{}, b);
   ASSERT_EQ(c.summary.status, OcpStatus::kOptimal);
   EXPECT_LE(c.summary.iterations, 3);
+  // The monotone semismooth Newton (the alternative to the active-set
+  // sweep) converges from the solution too, to the same point.
+  CeresOcpOptions monotone;
+  monotone.newton_active_set = false;
+  const OcpResult m = SolveWithCeres(p, monotone, a);
+  ASSERT_EQ(m.summary.status, OcpStatus::kOptimal) << m.summary.message;
+  EXPECT_NE(m.summary.message.find("Newton"), std::string::npos) << m.summary.message;
+  EXPECT_LE(m.summary.iterations, 8);
+  EXPECT_NEAR(m.summary.objective, b.summary.objective, 1e-9 * std::abs(b.summary.objective));
 }
 
 TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
