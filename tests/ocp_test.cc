@@ -131,6 +131,12 @@ TEST(Transcription, ActiveConstraintsNameEveryBoundThatIsMet) {
     return std::find(a.begin(), a.end(), s) != a.end();
   };
   EXPECT_FALSE(has(names(), "gen_torque_max"));
+  // At node 0 (t = 0) too.
+  p.VariableBounds(0, lo.data(), hi.data());
+  z[n] = hi[n];
+  EXPECT_TRUE(has(names(), "gen_torque_max"));
+  z[n] = 0.5 * (lo[n] + hi[n]);
+  EXPECT_FALSE(has(names(), "gen_torque_max"));
   p.VariableBounds(1, lo.data(), hi.data());
   z[1 * nz + n] = hi[n];
   z[1 * nz + p.omega_index()] = 1e3;  // far beyond omega_max, but not bounded at t = 0.5 s
@@ -300,6 +306,63 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
   check(cfrozen, csemi, cblocks, dx);
 }
 
+// What the active-set mode relies on in Ceres (internal/active_set_sweep.h):
+// Jacobians are evaluated at the start and then only at the candidate just
+// accepted, and the parameters after the solve are the last such point.
+TEST(KktCosts, CeresEvaluatesJacobiansOnlyAtAcceptedPoints) {
+  struct Record {
+    bool jacobians;
+    double x0, x1;
+  };
+  struct Rosenbrock : ceres::CostFunction {
+    std::vector<Record>* log;
+    explicit Rosenbrock(std::vector<Record>* l) : log(l) {
+      set_num_residuals(2);
+      mutable_parameter_block_sizes()->assign({2});
+    }
+    bool Evaluate(double const* const* x, double* r, double** J) const override {
+      log->push_back({J != nullptr && J[0] != nullptr, x[0][0], x[0][1]});
+      r[0] = 10 * (x[0][1] - x[0][0] * x[0][0]);
+      r[1] = 1 - x[0][0];
+      if (J && J[0]) {
+        J[0][0] = -20 * x[0][0], J[0][1] = 10;
+        J[0][2] = -1, J[0][3] = 0;
+      }
+      return true;
+    }
+  };
+  std::vector<Record> log;
+  double x[2] = {-1.2, 1.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Rosenbrock(&log), nullptr, x);
+  ceres::Solver::Options so = internal::LevenbergMarquardtOptions();
+  so.use_nonmonotonic_steps = false;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  ASSERT_EQ(sum.termination_type, ceres::CONVERGENCE) << sum.message;
+  ASSERT_GE(log.size(), 3u);
+  int rejected = 0;
+  EXPECT_TRUE(log[0].jacobians) << "the start is evaluated with Jacobians";
+  for (size_t i = 1; i < log.size(); ++i) {
+    if (!log[i].jacobians) continue;
+    // A Jacobian evaluation repeats the candidate evaluated just before it.
+    ASSERT_FALSE(log[i - 1].jacobians) << i;
+    EXPECT_EQ(log[i].x0, log[i - 1].x0) << i;
+    EXPECT_EQ(log[i].x1, log[i - 1].x1) << i;
+  }
+  for (size_t i = 1; i + 1 < log.size(); ++i) {
+    rejected += !log[i].jacobians && !log[i + 1].jacobians;
+  }
+  EXPECT_GT(rejected, 0) << "Rosenbrock from (-1.2, 1) should reject some steps";
+  // The result is the last point evaluated with Jacobians.
+  const Record* last = nullptr;
+  for (const Record& r : log) {
+    if (r.jacobians) last = &r;
+  }
+  EXPECT_EQ(x[0], last->x0);
+  EXPECT_EQ(x[1], last->x1);
+}
+
 TEST(KktCosts, StationarityIsTheLagrangianGradient) {
   // s = grad f + M' lambda + G' nu at node k, checked against differences of
   // the Lagrangian assembled from the OcpProblem itself.
@@ -356,14 +419,20 @@ TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
   ASSERT_EQ(c.summary.status, OcpStatus::kOptimal);
   EXPECT_LE(c.summary.iterations, 3);
   // The monotone semismooth Newton (the alternative to the active-set
-  // sweep) converges from the solution too, to the same point.
-  CeresOcpOptions monotone;
+  // sweep) converges too, from the augmented Lagrangian's own end point (not
+  // an exact KKT point: it needs steps), to the same optimum.
+  CeresOcpOptions al_only, monotone;
+  al_only.newton_polish = false;
   monotone.newton_active_set = false;
-  const OcpResult m = SolveWithCeres(p, monotone, a);
+  const OcpResult q = SolveWithCeres(p, al_only);
+  ASSERT_EQ(q.summary.status, OcpStatus::kOptimal) << q.summary.message;
+  const OcpResult m = SolveWithCeres(p, monotone, q);
   ASSERT_EQ(m.summary.status, OcpStatus::kOptimal) << m.summary.message;
   EXPECT_NE(m.summary.message.find("Newton"), std::string::npos) << m.summary.message;
-  EXPECT_LE(m.summary.iterations, 8);
-  EXPECT_NEAR(m.summary.objective, b.summary.objective, 1e-9 * std::abs(b.summary.objective));
+  EXPECT_GE(m.summary.iterations, 2);
+  EXPECT_LE(m.summary.iterations, 12);
+  EXPECT_LE(m.summary.max_defect, 1e-11);
+  EXPECT_NEAR(m.summary.objective, b.summary.objective, 1e-7 * std::abs(b.summary.objective));
 }
 
 TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {

@@ -34,8 +34,6 @@ constexpr double kWindTolerance = 1e-6;
 // time), always deleted.
 constexpr char kAzimuthPrefix[] = "ED Variable speed generator DOF";
 
-std::string_view Trim(std::string_view s) { return TrimBlanks(s); }
-
 bool StartsWith(std::string_view s, std::string_view prefix) {
   return s.substr(0, prefix.size()) == prefix;
 }
@@ -75,7 +73,7 @@ class Tokenizer {
 
   std::string_view Rest() {
     SkipSpace();
-    return Trim(s_.substr(pos_));
+    return TrimBlanks(s_.substr(pos_));
   }
 
  private:
@@ -159,7 +157,7 @@ bool IsBlockHeader(std::string_view t, std::string* name, int* rows,
       r.size() > 9 || c.size() > 9) {
     return false;
   }
-  *name = std::string(Trim(t.substr(0, colon)));
+  *name = std::string(TrimBlanks(t.substr(0, colon)));
   *rows = std::stoi(std::string(r));
   *cols = std::stoi(std::string(c));
   return true;
@@ -210,7 +208,7 @@ class LinParser {
     file_.path = path_;
     size_t i = 0;
     while (i < lines_.size()) {
-      const std::string_view t = Trim(lines_[i]);
+      const std::string_view t = TrimBlanks(lines_[i]);
       const int number = static_cast<int>(i) + 1;
       std::string name;
       int rows = 0, cols = 0;
@@ -384,7 +382,7 @@ class LinParser {
   LinEntry ParseRow(size_t li, bool has_order, int index,
                     const std::string& title, const std::string& expected) {
     const int number = static_cast<int>(li) + 1;
-    const std::string_view t = Trim(lines_[li]);
+    const std::string_view t = TrimBlanks(lines_[li]);
     const std::string row =
         "row " + std::to_string(index) + " of table '" + title + "'";
     Tokenizer tk(t);
@@ -485,7 +483,7 @@ class LinParser {
     for (int r = 0; out != nullptr && r < row_lines; ++r) {
       const size_t li = i + 1 + r;
       const int row_number = static_cast<int>(li) + 1;
-      const std::string_view t = Trim(lines_[li]);
+      const std::string_view t = TrimBlanks(lines_[li]);
       std::string dummy;
       int dr = 0, dc = 0;
       if (t.empty() || IsBlockHeader(t, &dummy, &dr, &dc)) {
@@ -648,12 +646,12 @@ LinFile ReadLinFile(const std::string& path) {
 }
 
 std::optional<double> LinOutputSiScale(const std::string& description) {
-  const std::string_view d = Trim(description);
+  const std::string_view d = TrimBlanks(description);
   if (d.empty() || d.back() != ')') return std::nullopt;
   const size_t open = d.rfind('(');
   if (open == std::string_view::npos) return std::nullopt;
   double scale = 0;
-  const std::string unit(Trim(d.substr(open + 1, d.size() - open - 2)));
+  const std::string unit(TrimBlanks(d.substr(open + 1, d.size() - open - 2)));
   if (!OpenFastUnitToSi(unit, &scale)) return std::nullopt;
   return scale;
 }

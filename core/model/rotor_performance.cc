@@ -18,8 +18,6 @@ struct Line {
   std::string text;
 };
 
-std::string Trim(const std::string& s) { return std::string(TrimBlanks(s)); }
-
 std::vector<double> ParseNumbers(const std::string& path, const Line& line) {
   std::vector<double> out;
   std::istringstream in(line.text);
@@ -108,7 +106,7 @@ RotorPerformance RotorPerformance::ReadRosco(const std::string& path) {
   // Finds the comment line containing `title`; returns its index.
   auto find = [&](const std::string& title) -> size_t {
     for (size_t i = 0; i < lines.size(); ++i) {
-      const std::string t = Trim(lines[i].text);
+      const std::string t(TrimBlanks(lines[i].text));
       if (!t.empty() && t[0] == '#' && t.find(title) != std::string::npos) {
         return i;
       }
@@ -118,13 +116,13 @@ RotorPerformance RotorPerformance::ReadRosco(const std::string& path) {
   // The next non-blank, non-comment line after index i.
   auto next_data = [&](size_t i) -> size_t {
     for (size_t j = i + 1; j < lines.size(); ++j) {
-      const std::string t = Trim(lines[j].text);
+      const std::string t(TrimBlanks(lines[j].text));
       if (t.empty()) continue;
       if (t[0] == '#') break;
       return j;
     }
     throw InputError(Located(path, lines[i].number,
-                             "section '" + Trim(lines[i].text) +
+                             "section '" + std::string(TrimBlanks(lines[i].text)) +
                                  "' has no data"));
   };
 
@@ -145,7 +143,7 @@ RotorPerformance RotorPerformance::ReadRosco(const std::string& path) {
     size_t j = next_data(h);
     for (size_t r = 0; r < tsr.size(); ++r, ++j) {
       if (j >= lines.size() || IsBlank(lines[j].text) ||
-          Trim(lines[j].text)[0] == '#') {
+          TrimBlanks(lines[j].text)[0] == '#') {
         throw InputError(Located(
             path, j < lines.size() ? lines[j].number : lines.back().number,
             title + " block: expected " + std::to_string(tsr.size()) +

@@ -120,7 +120,8 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
       bool cycled = false;
       OcpResult rk = SolveKktFrom(p, t, opt, start, &cycled);
       // After a cycling active-set sweep, wait for a 100x better start.
-      polish_at = viol * (cycled ? 1e-2 : opt.polish_violation_factor);
+      polish_at = viol * (cycled ? std::min(opt.polish_violation_factor, 1e-2)
+                                  : opt.polish_violation_factor);
       if (rk.summary.status == OcpStatus::kOptimal) {
         rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
         rk.summary.iterations += inner_total;

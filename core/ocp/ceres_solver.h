@@ -27,18 +27,23 @@ struct CeresOcpOptions {
   // result's multipliers (the augmented-Lagrangian warm start).
   double warm_penalty = 1e3;
   // Warm starts from a previous result first try Newton's method on the KKT
-  // conditions (internal/kkt_costs.h): converged when |F| <= newton_tolerance
-  // within newton_max_iterations; otherwise the augmented-Lagrangian warm
-  // start takes over from the same previous result.
+  // conditions (internal/kkt_costs.h); if it does not converge, the
+  // augmented-Lagrangian warm start takes over from the same previous result.
+  // Newton converges when |F| <= newton_tolerance, or, in active-set mode
+  // after a step, when |F|_inf <= optimality_tolerance (and the defects and
+  // violations meet their tolerances); it runs at most newton_max_iterations
+  // (in active-set mode at most 15 steps).
   bool warm_newton = true;
   int newton_max_iterations = 40;
   double newton_tolerance = 1e-10;
   // Newton gives up when |F|^2 has not fallen by 1e4 after this many
-  // iterations.
+  // iterations (in active-set mode after twice as many, and also when |F|^2
+  // has grown by 1e4 beyond 1e2: the sweep diverges).
   int newton_patience = 5;
   // Newton as the primal-dual active-set method (every step taken, the
-  // active set re-decided at each iterate; internal/kkt_costs.h) instead of
-  // the monotone semismooth Newton.
+  // active set re-decided at each iterate; internal/active_set_sweep.h)
+  // instead of the monotone semismooth Newton (steps that raise |F|
+  // rejected by the trust region).
   bool newton_active_set = true;
   // Newton polish of cold solves: once the augmented-Lagrangian violation is
   // below polish_start_violation, and again each time it has fallen by

@@ -10,8 +10,14 @@
 namespace fowtccd::internal {
 
 namespace {
-// An active-set sweep that has not converged after this many steps cycles.
+// An active-set sweep stops after this many steps.
 constexpr int kMaxActiveSetSteps = 15;
+// A sweep that stopped unsolved after more than kCycleMinSteps steps with at
+// most kCycleMaxChanges decisions still changing cycles among a few near-
+// degenerate bounds (case 9 of the bench does so from every start but the
+// last): the caller waits for a much better start before the next one.
+constexpr int kCycleMinSteps = 6;
+constexpr int kCycleMaxChanges = 10;
 }  // namespace
 
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
@@ -65,10 +71,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                                nullptr, nu.data() + k * nb, z.data() + k * nz);
     }
   }
-  if (pdas) {
-    // Far above any |F|^2 a converging sweep sees; falls 30 % an iteration.
-    problem.AddResidualBlock(new AcceptanceCost(sweep, n, 1e12, 0.7), nullptr, lam.data());
-  }
+  if (pdas) problem.AddResidualBlock(new AcceptanceCost(sweep, nz), nullptr, z.data());
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
   // is not converging (|F|^2 not down by 1e4 after newton_patience
@@ -85,13 +88,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     double cost = 0, first = -1, optimality = 0;
     int patience = 0;
     bool any_success = false;
-    ActiveSetSweep* sweep = nullptr;
+    const ActiveSetSweep* sweep = nullptr;
     std::ostream* trace = nullptr;
     ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-      const double f = sweep ? sweep->cost : s.cost;
+      const double f = sweep ? sweep->cost() : s.cost;
       if (trace) {
         *trace << "  Newton iteration " << s.iteration << ": |F|^2/2 " << f;
-        if (sweep) *trace << ", " << sweep->changes << " active-set changes";
+        if (sweep) *trace << ", " << sweep->changes() << " active-set changes";
         *trace << "\n";
       }
       if (first < 0) first = f;
@@ -100,8 +103,12 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       if (sweep) {
         // After a step (defects then solved exactly): as optimal as the
         // augmented Lagrangian's own stopping test.
-        if (s.iteration >= 1 && sweep->max_abs <= optimality) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-        if (f > 1e4 * first && f > 1e2) return ceres::SOLVER_ABORT;
+        if (s.iteration >= 1 && s.step_is_successful && sweep->max_abs() <= optimality) {
+          return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+        }
+        if (f > 1e4 * first && f > 1e2) return ceres::SOLVER_ABORT;  // diverging
+        // Beyond this Ceres could reject the next step (active_set_sweep.h).
+        if (f > AcceptanceHeadroom(sweep->accepted_points())) return ceres::SOLVER_ABORT;
         if (s.iteration >= 2 * patience && f > 1e-4 * first) return ceres::SOLVER_ABORT;
         return ceres::SOLVER_CONTINUE;
       }
@@ -118,8 +125,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   ceres::Solver::Options so = LevenbergMarquardtOptions();
   so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
   so.max_num_iterations = opt.newton_max_iterations;
-  if (pdas) {
+  if (pdas) {  // the preconditions of active_set_sweep.h
     so.use_nonmonotonic_steps = false;
+    so.num_threads = 1;
     so.max_num_iterations = std::min(so.max_num_iterations, kMaxActiveSetSteps);
   }
   so.function_tolerance = 1e-30;
@@ -131,8 +139,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // Stopped close to the end (few active-set changes left) but not solved:
   // the sweep cycles among a few near-degenerate bounds.
   if (cycled) {
-    *cycled = pdas && sum.termination_type != ceres::USER_SUCCESS && sweep.changes <= 10 &&
-              sum.iterations.size() > 6;
+    *cycled = pdas && sum.termination_type != ceres::USER_SUCCESS &&
+              sweep.changes() <= kCycleMaxChanges &&
+              static_cast<int>(sum.iterations.size()) > kCycleMinSteps;
   }
   result.summary.iterations = static_cast<int>(sum.iterations.size());
   result.summary.outer_iterations = 0;
@@ -141,10 +150,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   const bool solved = sum.termination_type == ceres::USER_SUCCESS;
   const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
   if (opt.trace) {
+    // An aborted solve returns its start (Ceres keeps a failed solve's
+    // parameters unchanged); a sweep's |F| is that of its last iterate.
     *opt.trace << "Newton on the KKT conditions" << (pdas ? " (active-set steps)" : "") << ": "
-               << sum.iterations.size() << " LM iterations, |F|^2/2 "
-               << (pdas ? sweep.cost : sum.final_cost) << ", max defect " << dmax
-               << ", max violation " << vmax << ", " << sum.total_time_in_seconds << " s\n";
+               << sum.iterations.size() << " LM iterations, last |F|^2/2 "
+               << (pdas ? sweep.cost() : sum.final_cost) << "; at the returned point max defect "
+               << dmax << ", max violation " << vmax << ", " << sum.total_time_in_seconds
+               << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
     result.summary.status = OcpStatus::kOptimal;

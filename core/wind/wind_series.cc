@@ -72,15 +72,15 @@ WindSeries ReadWndFile(const std::string& path) {
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
-    const size_t b = line.find_first_not_of(" \t\r");
-    if (b == std::string::npos || line[b] == '!' || line[b] == '#') continue;
+    const std::string_view text = TrimBlanks(line);
+    if (text.empty() || text[0] == '!' || text[0] == '#') continue;
     std::istringstream ss(line);
     std::string a, c;
     ss >> a >> c;
     double t = 0, v = 0;
     if (!ParseDouble(a, &t) || !ParseDouble(c, &v)) {
       throw InputError(Located(path, n, "expected 'time speed ...' numbers, got '" +
-                                            line.substr(b, 60) + "'"));
+                                            std::string(text.substr(0, 60)) + "'"));
     }
     CheckSample(path + ":" + std::to_string(n), t, v,
                 w.t_s.empty() ? 0 : w.t_s.back(), w.t_s.empty());

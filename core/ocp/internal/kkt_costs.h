@@ -79,7 +79,7 @@ class StationarityCost : public ceres::CostFunction {
     const int b = 1 + lp + ln + nu;
     double s[kMaxNodeVars];
     Gradient(x, s);
-    if (sweep_ && sweep_->jacobians) sweep_->Changed(Decide(z, s));
+    if (sweep_ && sweep_->at_accepted_point()) sweep_->Changed(Decide(z, s));
     if (J) {
       for (int q = 0; q < b; ++q) {
         if (J[q]) std::fill(J[q], J[q] + nz * parameter_block_sizes()[q], 0.0);
@@ -119,13 +119,6 @@ class StationarityCost : public ceres::CostFunction {
     return true;
   }
 
-  // Re-decides the projections (PDAS mode) at the parameter blocks x, as
-  // Evaluate would; returns how many changed. Used before a solve starts.
-  int Decide(double const* const* x) {
-    double s[kMaxNodeVars];
-    Gradient(x, s);
-    return Decide(x[0], s);
-  }
 
  private:
   static int Side(double t, double lo, double hi) { return t < lo ? -1 : t > hi ? 1 : 0; }
@@ -198,7 +191,7 @@ class ComplementarityCost : public ceres::CostFunction {
       double g = d_.gy[k_](j);
       for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
       const signed char active_now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
-      if (sweep_ && sweep_->jacobians) {
+      if (sweep_ && sweep_->at_accepted_point()) {
         sweep_->Changed(active_now != mask_[j]);
         mask_[j] = active_now;
       }
@@ -214,18 +207,6 @@ class ComplementarityCost : public ceres::CostFunction {
     return true;
   }
 
-  // As StationarityCost::Decide.
-  int Decide(double const* const* x) {
-    int changes = 0;
-    for (int j = 0; j < d_.nb; ++j) {
-      double g = d_.gy[k_](j);
-      for (int i = 0; i < d_.nz; ++i) g += d_.G[k_](j, i) * x[1][i];
-      const signed char m = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
-      changes += m != mask_[j];
-      mask_[j] = m;
-    }
-    return changes;
-  }
 
  private:
   const ScaledTranscription& d_;
