@@ -139,7 +139,8 @@ TEST(Transcription, ActiveConstraintsNameEveryBoundThatIsMet) {
   EXPECT_FALSE(has(names(), "gen_torque_max"));
   p.VariableBounds(1, lo.data(), hi.data());
   z[1 * nz + n] = hi[n];
-  z[1 * nz + p.omega_index()] = 1e3;  // far beyond omega_max, but not bounded at t = 0.5 s
+  z[1 * nz + p.omega_index()] =
+      1e3;  // far beyond omega_max, but not bounded at t = 0.5 s
   EXPECT_TRUE(has(names(), "gen_torque_max"));
   EXPECT_FALSE(has(names(), "gen_speed_max"));
   const int k = p.nodes() - 1;
@@ -244,16 +245,21 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
   const int n = d.n, nz = d.nz, nb = d.nb, k = 60;
   std::vector<double> z(nz), lp(n), ln(n), nu(nb);
   for (int i = 0; i < nz; ++i) z[i] = 0.37 * std::sin(1.3 * i + 0.2);
-  z[n] = d.hi[k](n) + 0.05;  // torque beyond its maximum: that projection is active
-  for (int i = 0; i < n; ++i) lp[i] = 0.3 * std::cos(2.1 * i), ln[i] = -0.2 + 0.15 * i;
+  z[n] = d.hi[k](n) +
+         0.05;  // torque beyond its maximum: that projection is active
+  for (int i = 0; i < n; ++i)
+    lp[i] = 0.3 * std::cos(2.1 * i), ln[i] = -0.2 + 0.15 * i;
   nu = {0.4, -0.3};
   std::vector<double*> blocks{z.data(), lp.data(), ln.data(), nu.data()};
   internal::ActiveSetSweep sweep;
-  const internal::StationarityCost frozen(d, k, 1.0, &sweep), semismooth(d, k, 1.0);
-  const internal::ComplementarityCost cfrozen(d, k, true, 1.0, &sweep), csemi(d, k, true, 1.0);
+  const internal::StationarityCost frozen(d, k, 1.0, &sweep),
+      semismooth(d, k, 1.0);
+  const internal::ComplementarityCost cfrozen(d, k, true, 1.0, &sweep),
+      csemi(d, k, true, 1.0);
   std::vector<double*> cblocks{nu.data(), z.data()};
-  auto evaluate = [](const ceres::CostFunction& f, std::vector<double*>& b, bool jac,
-                     std::vector<double>* r, std::vector<std::vector<double>>* J) {
+  auto evaluate = [](const ceres::CostFunction& f, std::vector<double*>& b,
+                     bool jac, std::vector<double>* r,
+                     std::vector<std::vector<double>>* J) {
     r->assign(f.num_residuals(), 0.0);
     J->resize(b.size());
     std::vector<double*> Jp;
@@ -265,7 +271,8 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
   };
   // dx: a step large enough to switch a semismooth branch.
   auto check = [&](const ceres::CostFunction& fr, const ceres::CostFunction& se,
-                   std::vector<double*>& bl, const std::vector<std::vector<double>>& dx) {
+                   std::vector<double*>& bl,
+                   const std::vector<std::vector<double>>& dx) {
     std::vector<double> r0, rs, r1, rs1;
     std::vector<std::vector<double>> J0, Js, unused;
     sweep.PrepareForEvaluation(true, true);
@@ -282,12 +289,14 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
     for (size_t i = 0; i < r0.size(); ++i) {
       double lin = r0[i];
       for (size_t q = 0; q < bl.size(); ++q) {
-        for (size_t c = 0; c < dx[q].size(); ++c) lin += J0[q][i * dx[q].size() + c] * dx[q][c];
+        for (size_t c = 0; c < dx[q].size(); ++c)
+          lin += J0[q][i * dx[q].size() + c] * dx[q][c];
       }
       EXPECT_NEAR(r1[i], lin, 1e-12 * std::max(1.0, std::abs(lin))) << i;
       differs = std::max(differs, std::abs(rs1[i] - r1[i]));
     }
-    EXPECT_GT(differs, 1e-3) << "the step should have switched a semismooth branch";
+    EXPECT_GT(differs, 1e-3)
+        << "the step should have switched a semismooth branch";
     for (size_t q = 0; q < bl.size(); ++q) {
       for (size_t c = 0; c < dx[q].size(); ++c) bl[q][c] -= dx[q][c];
     }
@@ -297,7 +306,8 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
   for (double* b : blocks) {
     const size_t m = b == z.data() ? nz : b == nu.data() ? nb : n;
     dx.emplace_back(m);
-    for (size_t c = 0; c < m; ++c) dx.back()[c] = 0.3 * std::cos(0.9 * c + dx.size());
+    for (size_t c = 0; c < m; ++c)
+      dx.back()[c] = 0.3 * std::cos(0.9 * c + dx.size());
   }
   dx[0][n] = -0.4;
   check(frozen, semismooth, blocks, dx);
@@ -320,7 +330,8 @@ TEST(KktCosts, CeresEvaluatesJacobiansOnlyAtAcceptedPoints) {
       set_num_residuals(2);
       mutable_parameter_block_sizes()->assign({2});
     }
-    bool Evaluate(double const* const* x, double* r, double** J) const override {
+    bool Evaluate(double const* const* x, double* r,
+                  double** J) const override {
       log->push_back({J != nullptr && J[0] != nullptr, x[0][0], x[0][1]});
       r[0] = 10 * (x[0][1] - x[0][0] * x[0][0]);
       r[1] = 1 - x[0][0];
@@ -353,7 +364,8 @@ TEST(KktCosts, CeresEvaluatesJacobiansOnlyAtAcceptedPoints) {
   for (size_t i = 1; i + 1 < log.size(); ++i) {
     rejected += !log[i].jacobians && !log[i + 1].jacobians;
   }
-  EXPECT_GT(rejected, 0) << "Rosenbrock from (-1.2, 1) should reject some steps";
+  EXPECT_GT(rejected, 0)
+      << "Rosenbrock from (-1.2, 1) should reject some steps";
   // The result is the last point evaluated with Jacobians.
   const Record* last = nullptr;
   for (const Record& r : log) {
@@ -428,11 +440,13 @@ TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
   ASSERT_EQ(q.summary.status, OcpStatus::kOptimal) << q.summary.message;
   const OcpResult m = SolveWithCeres(p, monotone, q);
   ASSERT_EQ(m.summary.status, OcpStatus::kOptimal) << m.summary.message;
-  EXPECT_NE(m.summary.message.find("Newton"), std::string::npos) << m.summary.message;
+  EXPECT_NE(m.summary.message.find("Newton"), std::string::npos)
+      << m.summary.message;
   EXPECT_GE(m.summary.iterations, 2);
   EXPECT_LE(m.summary.iterations, 12);
   EXPECT_LE(m.summary.max_defect, 1e-11);
-  EXPECT_NEAR(m.summary.objective, b.summary.objective, 1e-7 * std::abs(b.summary.objective));
+  EXPECT_NEAR(m.summary.objective, b.summary.objective,
+              1e-7 * std::abs(b.summary.objective));
 }
 
 TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
@@ -447,11 +461,14 @@ TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
   ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
   ASSERT_EQ(c.summary.status, OcpStatus::kOptimal) << c.summary.message;
-  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos) << a.summary.message;
+  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos)
+      << a.summary.message;
   EXPECT_LE(a.summary.max_defect, 1e-12);
   EXPECT_LE(a.summary.max_violation, 1e-12);
-  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-6 * std::abs(b.summary.objective));
-  EXPECT_NEAR(a.summary.objective, c.summary.objective, 1e-6 * std::abs(c.summary.objective));
+  EXPECT_NEAR(a.summary.objective, b.summary.objective,
+              1e-6 * std::abs(b.summary.objective));
+  EXPECT_NEAR(a.summary.objective, c.summary.objective,
+              1e-6 * std::abs(c.summary.objective));
   EXPECT_LT(a.summary.iterations, c.summary.iterations);
 }
 

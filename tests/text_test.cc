@@ -1,9 +1,9 @@
 // The readers' shared text helpers.
+#include "core/util/text.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "core/util/text.h"
 
 namespace fowtccd {
 namespace {

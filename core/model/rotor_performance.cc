@@ -25,10 +25,12 @@ std::vector<double> ParseNumbers(const std::string& path, const Line& line) {
   while (in >> tok) {
     double v = 0;
     if (!ParseDouble(tok, &v)) {
-      throw InputError(Located(path, line.number, "expected a number, got '" + tok + "'"));
+      throw InputError(
+          Located(path, line.number, "expected a number, got '" + tok + "'"));
     }
     if (!std::isfinite(v)) {
-      throw InputError(Located(path, line.number, "non-finite value '" + tok + "'"));
+      throw InputError(
+          Located(path, line.number, "non-finite value '" + tok + "'"));
     }
     out.push_back(v);
   }
@@ -122,7 +124,8 @@ RotorPerformance RotorPerformance::ReadRosco(const std::string& path) {
       return j;
     }
     throw InputError(Located(path, lines[i].number,
-                             "section '" + std::string(TrimBlanks(lines[i].text)) +
+                             "section '" +
+                                 std::string(TrimBlanks(lines[i].text)) +
                                  "' has no data"));
   };
 

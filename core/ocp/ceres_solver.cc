@@ -111,7 +111,8 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
     for (size_t i = 0; i < g.size(); ++i) {
       al.lambda_hinge[i] = std::max(0.0, al.lambda_hinge[i] + al.mu_hinge * g[i]);
     }
-    if (opt.newton_polish && viol < polish_at && polish_attempts < opt.max_polish_attempts) {
+    if (opt.newton_polish && viol < polish_at &&
+        polish_attempts < opt.max_polish_attempts) {
       ++polish_attempts;
       OcpResult start;
       start.z = z;
@@ -121,7 +122,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
       OcpResult rk = SolveKktFrom(p, t, opt, start, &cycled);
       // After a cycling active-set sweep, wait for a 100x better start.
       polish_at = viol * (cycled ? std::min(opt.polish_violation_factor, 1e-2)
-                                  : opt.polish_violation_factor);
+                                 : opt.polish_violation_factor);
       if (rk.summary.status == OcpStatus::kOptimal) {
         rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
         rk.summary.iterations += inner_total;

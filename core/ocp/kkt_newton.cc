@@ -24,7 +24,8 @@ constexpr int kCycleMaxChanges = 10;
 // previous result's z and multipliers, as one Ceres solve of the square
 // piecewise-linear system F = 0.
 OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
-                       const CeresOcpOptions& opt, const OcpResult& start, bool* cycled) {
+                       const CeresOcpOptions& opt, const OcpResult& start,
+                       bool* cycled) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
   const int H = 7 + nb;  // hinges per node in the augmented-Lagrangian layout
@@ -67,11 +68,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                                z.data() + k * nz, z.data() + (k + 1) * nz);
     }
     if (nb > 0) {
-      problem.AddResidualBlock(new ComplementarityCost(d, k, p.StateBoundsAt(k), c, sw),
-                               nullptr, nu.data() + k * nb, z.data() + k * nz);
+      problem.AddResidualBlock(
+          new ComplementarityCost(d, k, p.StateBoundsAt(k), c, sw), nullptr,
+          nu.data() + k * nb, z.data() + k * nz);
     }
   }
-  if (pdas) problem.AddResidualBlock(new AcceptanceCost(sweep, nz), nullptr, z.data());
+  if (pdas)
+    problem.AddResidualBlock(new AcceptanceCost(sweep, nz), nullptr, z.data());
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
   // is not converging (|F|^2 not down by 1e4 after newton_patience
@@ -103,17 +106,22 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       if (sweep) {
         // After a step (defects then solved exactly): as optimal as the
         // augmented Lagrangian's own stopping test.
-        if (s.iteration >= 1 && s.step_is_successful && sweep->max_abs() <= optimality) {
+        if (s.iteration >= 1 && s.step_is_successful &&
+            sweep->max_abs() <= optimality) {
           return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
         }
-        if (f > 1e4 * first && f > 1e2) return ceres::SOLVER_ABORT;  // diverging
+        if (f > 1e4 * first && f > 1e2)
+          return ceres::SOLVER_ABORT;  // diverging
         // Beyond this Ceres could reject the next step (active_set_sweep.h).
-        if (f > AcceptanceHeadroom(sweep->accepted_points())) return ceres::SOLVER_ABORT;
-        if (s.iteration >= 2 * patience && f > 1e-4 * first) return ceres::SOLVER_ABORT;
+        if (f > AcceptanceHeadroom(sweep->accepted_points()))
+          return ceres::SOLVER_ABORT;
+        if (s.iteration >= 2 * patience && f > 1e-4 * first)
+          return ceres::SOLVER_ABORT;
         return ceres::SOLVER_CONTINUE;
       }
       if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
-      if (s.iteration >= patience && f > 1e-4 * first) return ceres::SOLVER_ABORT;
+      if (s.iteration >= patience && f > 1e-4 * first)
+        return ceres::SOLVER_ABORT;
       return ceres::SOLVER_CONTINUE;
     }
   } stop;
@@ -152,11 +160,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   if (opt.trace) {
     // An aborted solve returns its start (Ceres keeps a failed solve's
     // parameters unchanged); a sweep's |F| is that of its last iterate.
-    *opt.trace << "Newton on the KKT conditions" << (pdas ? " (active-set steps)" : "") << ": "
+    *opt.trace << "Newton on the KKT conditions"
+               << (pdas ? " (active-set steps)" : "") << ": "
                << sum.iterations.size() << " LM iterations, last |F|^2/2 "
-               << (pdas ? sweep.cost() : sum.final_cost) << "; at the returned point max defect "
-               << dmax << ", max violation " << vmax << ", " << sum.total_time_in_seconds
-               << " s\n";
+               << (pdas ? sweep.cost() : sum.final_cost)
+               << "; at the returned point max defect " << dmax
+               << ", max violation " << vmax << ", "
+               << sum.total_time_in_seconds << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
     result.summary.status = OcpStatus::kOptimal;

@@ -16,10 +16,14 @@ std::string_view TrimBlanks(std::string_view s) {
   return s.substr(b, e - b + 1);
 }
 
-bool IsBlank(std::string_view s) { return s.find_first_not_of(kBlanks) == std::string_view::npos; }
+bool IsBlank(std::string_view s) {
+  return s.find_first_not_of(kBlanks) == std::string_view::npos;
+}
 
 bool ParseDouble(std::string_view token, double* value) {
-  if (token.empty() || token.find_first_of(" \t\r\n\f\v") != std::string_view::npos) return false;
+  if (token.empty() ||
+      token.find_first_of(" \t\r\n\f\v") != std::string_view::npos)
+    return false;
   const std::string t(token);  // strtod needs a terminated string
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);

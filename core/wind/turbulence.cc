@@ -61,15 +61,18 @@ std::vector<double> DiskPairDistances(double R, int rings, int sectors) {
   std::vector<double> d;
   d.reserve(x.size() * x.size());
   for (size_t a = 0; a < x.size(); ++a) {
-    for (size_t b = 0; b < x.size(); ++b) d.push_back(std::hypot(x[a] - x[b], y[a] - y[b]));
+    for (size_t b = 0; b < x.size(); ++b)
+      d.push_back(std::hypot(x[a] - x[b], y[a] - y[b]));
   }
   return d;
 }
 
-double AdmittanceFromDistances(const std::vector<double>& d, double f, double v, double lc) {
+double AdmittanceFromDistances(const std::vector<double>& d, double f, double v,
+                               double lc) {
   double sum = 0;
   for (double di : d) {
-    sum += std::exp(-12 * std::sqrt(std::pow(f * di / v, 2) + std::pow(0.12 * di / lc, 2)));
+    sum += std::exp(
+        -12 * std::sqrt(std::pow(f * di / v, 2) + std::pow(0.12 * di / lc, 2)));
   }
   return sum / static_cast<double>(d.size());
 }
@@ -78,7 +81,8 @@ double AdmittanceFromDistances(const std::vector<double>& d, double f, double v,
 
 double RotorAdmittance(double f, double v, double R, double lc, int rings,
                        int sectors) {
-  return AdmittanceFromDistances(DiskPairDistances(R, rings, sectors), f, v, lc);
+  return AdmittanceFromDistances(DiskPairDistances(R, rings, sectors), f, v,
+                                 lc);
 }
 
 WindSeries GenerateRotorEffectiveWind(const TurbulenceOptions& o) {
@@ -93,10 +97,12 @@ WindSeries GenerateRotorEffectiveWind(const TurbulenceOptions& o) {
   const int nf = 120;
   const double f0 = df, f1 = 0.5 / o.time_step_s;
   std::vector<double> lf(nf), chi(nf);
-  const std::vector<double> pairs = DiskPairDistances(o.rotor_radius_m, o.disk_rings, o.disk_sectors);
+  const std::vector<double> pairs =
+      DiskPairDistances(o.rotor_radius_m, o.disk_rings, o.disk_sectors);
   for (int k = 0; k < nf; ++k) {
     lf[k] = std::log(f0) + (std::log(f1) - std::log(f0)) * k / (nf - 1);
-    chi[k] = AdmittanceFromDistances(pairs, std::exp(lf[k]), o.mean_speed_mps, L);
+    chi[k] =
+        AdmittanceFromDistances(pairs, std::exp(lf[k]), o.mean_speed_mps, L);
   }
   auto admittance = [&](double f) {
     const double q = std::log(f);

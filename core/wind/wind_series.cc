@@ -79,8 +79,9 @@ WindSeries ReadWndFile(const std::string& path) {
     ss >> a >> c;
     double t = 0, v = 0;
     if (!ParseDouble(a, &t) || !ParseDouble(c, &v)) {
-      throw InputError(Located(path, n, "expected 'time speed ...' numbers, got '" +
-                                            std::string(text.substr(0, 60)) + "'"));
+      throw InputError(Located(path, n,
+                               "expected 'time speed ...' numbers, got '" +
+                                   std::string(text.substr(0, 60)) + "'"));
     }
     CheckSample(path + ":" + std::to_string(n), t, v,
                 w.t_s.empty() ? 0 : w.t_s.back(), w.t_s.empty());

@@ -19,16 +19,17 @@
 // for the caller's stopping test.
 //
 // What this relies on in Ceres 2.1's trust-region minimizer (checked in its
-// source, and by the test KktCosts.CeresEvaluatesJacobiansOnlyAtAcceptedPoints):
-// Jacobians are evaluated at the start and at each accepted point only,
-// candidates without Jacobians; the user's parameters after the solve are the
-// point of least cost, which the falling bookkeeping term makes the last
-// accepted one. Hence the preconditions of a PDAS solve: Levenberg-Marquardt
-// or dogleg without parameter bounds (a bounded problem's line search
-// evaluates gradients elsewhere), no inner iterations, no gradient checking,
-// one thread (the sweep's counters and the residuals' decisions are shared
-// state), no Problem::Evaluate with Jacobians during the solve, and |F|^2
-// well below the bookkeeping term (AcceptanceHeadroom).
+// source, and by the test
+// KktCosts.CeresEvaluatesJacobiansOnlyAtAcceptedPoints): Jacobians are
+// evaluated at the start and at each accepted point only, candidates without
+// Jacobians; the user's parameters after the solve are the point of least cost,
+// which the falling bookkeeping term makes the last accepted one. Hence the
+// preconditions of a PDAS solve: Levenberg-Marquardt or dogleg without
+// parameter bounds (a bounded problem's line search evaluates gradients
+// elsewhere), no inner iterations, no gradient checking, one thread (the
+// sweep's counters and the residuals' decisions are shared state), no
+// Problem::Evaluate with Jacobians during the solve, and |F|^2 well below the
+// bookkeeping term (AcceptanceHeadroom).
 #ifndef FOWTCCD_CORE_OCP_INTERNAL_ACTIVE_SET_SWEEP_H_
 #define FOWTCCD_CORE_OCP_INTERNAL_ACTIVE_SET_SWEEP_H_
 
@@ -108,7 +109,8 @@ class AcceptanceCost : public ceres::CostFunction {
     mutable_parameter_block_sizes()->assign({block_size});
   }
   bool Evaluate(double const* const*, double* r, double** J) const override {
-    const int e = sweep_.accepted_points() + (sweep_.at_accepted_point() ? 0 : 1);
+    const int e =
+        sweep_.accepted_points() + (sweep_.at_accepted_point() ? 0 : 1);
     r[0] = std::sqrt(2 * kAcceptanceScale * std::pow(kAcceptanceRate, e));
     if (J && J[0]) std::fill(J[0], J[0] + parameter_block_sizes()[0], 0.0);
     return true;

@@ -41,7 +41,8 @@ class StationarityCost : public ceres::CostFunction {
  public:
   static constexpr int kMaxNodeVars = 64;
   // sweep: PDAS mode (see above), or null for the semismooth residual.
-  StationarityCost(const ScaledTranscription& d, int k, double c, ActiveSetSweep* sweep = nullptr)
+  StationarityCost(const ScaledTranscription& d, int k, double c,
+                   ActiveSetSweep* sweep = nullptr)
       : d_(d), k_(k), c_(c), sweep_(sweep), mask_(sweep ? d.nz : 0, 0) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
@@ -119,14 +120,18 @@ class StationarityCost : public ceres::CostFunction {
     return true;
   }
 
-
  private:
-  static int Side(double t, double lo, double hi) { return t < lo ? -1 : t > hi ? 1 : 0; }
+  static int Side(double t, double lo, double hi) {
+    return t < lo ? -1 : t > hi ? 1 : 0;
+  }
   int Decide(const double* z, const double* s) const {
     int changes = 0;
     for (int i = 0; i < d_.nz; ++i) {
       const signed char m =
-          (k_ == 0 && i < d_.n) ? 0 : static_cast<signed char>(Side(z[i] - c_ * s[i], d_.lo[k_](i), d_.hi[k_](i)));
+          (k_ == 0 && i < d_.n)
+              ? 0
+              : static_cast<signed char>(
+                    Side(z[i] - c_ * s[i], d_.lo[k_](i), d_.hi[k_](i)));
       changes += m != mask_[i];
       mask_[i] = m;
     }
@@ -142,7 +147,8 @@ class StationarityCost : public ceres::CostFunction {
 // Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
 class KktDefectCost : public ceres::CostFunction {
  public:
-  KktDefectCost(const ScaledTranscription& d, int k, double wd, ActiveSetSweep* sweep = nullptr)
+  KktDefectCost(const ScaledTranscription& d, int k, double wd,
+                ActiveSetSweep* sweep = nullptr)
       : d_(d), k_(k), wd_(wd), sweep_(sweep) {
     set_num_residuals(d.n);
     mutable_parameter_block_sizes()->assign({d.nz, d.nz});
@@ -175,9 +181,14 @@ class KktDefectCost : public ceres::CostFunction {
 // where the bounds apply, r_j = nu_j elsewhere. Blocks nu_k, z_k.
 class ComplementarityCost : public ceres::CostFunction {
  public:
-  ComplementarityCost(const ScaledTranscription& d, int k, bool active, double c,
-                      ActiveSetSweep* sweep = nullptr)
-      : d_(d), k_(k), active_(active), c_(c), sweep_(sweep), mask_(sweep ? d.nb : 0, 0) {
+  ComplementarityCost(const ScaledTranscription& d, int k, bool active,
+                      double c, ActiveSetSweep* sweep = nullptr)
+      : d_(d),
+        k_(k),
+        active_(active),
+        c_(c),
+        sweep_(sweep),
+        mask_(sweep ? d.nb : 0, 0) {
     set_num_residuals(d.nb);
     mutable_parameter_block_sizes()->assign({d.nb, d.nz});
   }
@@ -206,7 +217,6 @@ class ComplementarityCost : public ceres::CostFunction {
     if (sweep_) sweep_->Add(r, nb);
     return true;
   }
-
 
  private:
   const ScaledTranscription& d_;
