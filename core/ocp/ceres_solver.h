@@ -17,7 +17,12 @@ struct CeresOcpOptions {
   int max_inner_iterations = 200;
   double initial_defect_penalty = 300;
   double initial_hinge_penalty = 100;
-  double max_penalty = 1e6;
+  // The penalties' cap. A violation above 1e3 violation_tolerance that
+  // persists at the cap (no 4x fall over two outer iterations) is reported
+  // `infeasible`. 1e5: at it the feasible cases of the bench (11 winds, 3-7
+  // deg) are below 2e-7, and cases 10 and 11 are decided 1.5-2.5 s sooner
+  // than at 1e6, with the same verdicts (docs/performance.md).
+  double max_penalty = 1e5;
   // Mesh continuation: solve on every coarse_factor-th node first (1: off),
   // when that leaves at least min_coarse_intervals intervals. Off by
   // default: measured on the 11 cases it made the full-mesh augmented-
