@@ -73,8 +73,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
           nu.data() + k * nb, z.data() + k * nz);
     }
   }
-  if (pdas)
+  if (pdas) {
     problem.AddResidualBlock(new AcceptanceCost(sweep, nz), nullptr, z.data());
+  }
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
   // is not converging (|F|^2 not down by 1e4 after newton_patience
@@ -85,8 +86,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // In PDAS mode every step is taken and |F| may rise for a few steps while
   // the active set settles; it gives up when |F|^2 has grown by 1e4 beyond
   // 1e2 (the sweep diverges from a start too far from the solution), when
-  // it is not down by 1e4 after 2 newton_patience steps, or after
-  // kMaxActiveSetSteps (it cycles).
+  // it nears the bookkeeping term (AcceptanceHeadroom), when it is not down
+  // by 1e4 after 2 newton_patience steps, or after kMaxActiveSetSteps.
   struct StopWhenSolved : ceres::IterationCallback {
     double cost = 0, first = -1, optimality = 0;
     int patience = 0;
@@ -110,18 +111,17 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
             sweep->max_abs() <= optimality) {
           return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
         }
-        if (f > 1e4 * first && f > 1e2)
-          return ceres::SOLVER_ABORT;  // diverging
-        // Beyond this Ceres could reject the next step (active_set_sweep.h).
-        if (f > AcceptanceHeadroom(sweep->accepted_points()))
-          return ceres::SOLVER_ABORT;
-        if (s.iteration >= 2 * patience && f > 1e-4 * first)
-          return ceres::SOLVER_ABORT;
-        return ceres::SOLVER_CONTINUE;
+        const bool diverging = f > 1e4 * first && f > 1e2;
+        // Beyond the headroom Ceres could reject the next step.
+        const bool no_headroom = f > AcceptanceHeadroom(sweep->accepted_points());
+        const bool slow = s.iteration >= 2 * patience && f > 1e-4 * first;
+        return diverging || no_headroom || slow ? ceres::SOLVER_ABORT
+                                                : ceres::SOLVER_CONTINUE;
       }
       if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
-      if (s.iteration >= patience && f > 1e-4 * first)
+      if (s.iteration >= patience && f > 1e-4 * first) {
         return ceres::SOLVER_ABORT;
+      }
       return ceres::SOLVER_CONTINUE;
     }
   } stop;
