@@ -99,7 +99,13 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                               {"peak_rss_growth_kb", PeakRssKb() - rss0}}
                    .dump()
             << std::endl;
-  // Warm start after a small plant change (plant-interpolated ROM LPV).
+}
+
+// Warm starts after a small plant change (plant-interpolated ROM LPV), case
+// FLAGS_case.
+void BenchWarmStart(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
   const ModelDatabase db = BuildModelDatabase(config, LoadRotorPerformance(config));
   const PlantGridModels grid = PlantGridModels::FromDatabase(db, "rom");
   const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
@@ -163,6 +169,7 @@ int DoMain() {
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
   if (FLAGS_suite == "ocp") {
     BenchOcp(config);
+    BenchWarmStart(config);
     return 0;
   }
   if (FLAGS_suite == "probe") {
@@ -170,8 +177,7 @@ int DoMain() {
     return 0;
   }
   if (FLAGS_suite == "warm") {
-    FLAGS_cases = 0;
-    BenchOcp(config);
+    BenchWarmStart(config);
     return 0;
   }
   const auto rotor = fowtccd::LoadRotorPerformance(config);
@@ -261,7 +267,10 @@ int DoMain() {
                      .dump()
               << std::endl;
   }
-  if (FLAGS_suite == "all") BenchOcp(config);
+  if (FLAGS_suite == "all") {
+    BenchOcp(config);
+    BenchWarmStart(config);
+  }
   return 0;
 }
 

@@ -20,8 +20,10 @@ namespace {
 using internal::SolveKktFrom;
 
 // The augmented-Lagrangian loop from a start z and multiplier state al (both
-// updated in place).
-OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt,
+// updated in place); t is p's scaled transcription.
+OcpResult RunAugmentedLagrangian(const OcpProblem& p,
+                                 const internal::ScaledTranscription& t,
+                                 const CeresOcpOptions& opt,
                                  std::vector<double> z_start, AlState* al_state) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = p.nodes(), n = p.num_states(), nz = n + 2;
@@ -40,7 +42,6 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   const double shift = o.torque_penalty > 0
                            ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
                            : 3 * ke * o.torque_max_Nm * om_ref;
-  const internal::ScaledTranscription t(p);
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
@@ -180,11 +181,8 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const CeresOcpOptions& opt
   FinishSummary(p, z, &result.summary);
   result.lambda_defect = al.lambda_defect;
   result.lambda_hinge = al.lambda_hinge;
-  result.mu_defect = al.mu_defect;
-  result.mu_hinge = al.mu_hinge;
   return result;
 }
-
 
 AlState InitialState(const OcpProblem& p, const CeresOcpOptions& opt) {
   AlState al;
@@ -215,7 +213,7 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   std::vector<double> z0 = warm ? *warm : std::vector<double>(p.num_vars(), 0.0);
   AlState al = InitialState(p, opt);
   if (f <= 1 || (N - 1) % f != 0 || (N - 1) / f < opt.min_coarse_intervals) {
-    return RunAugmentedLagrangian(p, opt, std::move(z0), &al);
+    return RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt, std::move(z0), &al);
   }
   // Mesh continuation: solve every f-th node first, then start the full mesh
   // from the interpolated solution and hinge multipliers. Defect multipliers
@@ -228,26 +226,24 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
     std::copy(z0.begin() + k * f * nz, z0.begin() + (k * f + 1) * nz, zc.begin() + k * nz);
   }
   AlState alc = InitialState(coarse, opt);
-  const OcpResult rc = RunAugmentedLagrangian(coarse, opt, std::move(zc), &alc);
+  const OcpResult rc = RunAugmentedLagrangian(
+      coarse, internal::ScaledTranscription(coarse), opt, std::move(zc), &alc);
   if (rc.summary.status != OcpStatus::kOptimal) {
     // Fall back to the full mesh from the caller's start.
-    OcpResult r = RunAugmentedLagrangian(p, opt, std::move(z0), &al);
+    OcpResult r = RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt,
+                                         std::move(z0), &al);
     r.summary.iterations += rc.summary.iterations;
     r.summary.solve_time_s += rc.summary.solve_time_s;
     return r;
   }
   std::vector<double> z(p.num_vars());
+  const int H = al.hinges_per_node;
   for (int k = 0; k < N; ++k) {
     const int kc = std::min(k / f, Nc - 2);
     const double t = double(k - kc * f) / f;
     for (int i = 0; i < nz; ++i) {
       z[k * nz + i] = (1 - t) * rc.z[kc * nz + i] + t * rc.z[(kc + 1) * nz + i];
     }
-  }
-  const int H = al.hinges_per_node;
-  for (int k = 0; k < N; ++k) {
-    const int kc = std::min(k / f, Nc - 2);
-    const double t = double(k - kc * f) / f;
     for (int h = 0; h < H; ++h) {
       al.lambda_hinge[k * H + h] = (1 - t) * alc.lambda_hinge[kc * H + h] +
                                    t * alc.lambda_hinge[(kc + 1) * H + h];
@@ -255,7 +251,8 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   }
   al.mu_defect = alc.mu_defect;
   al.mu_hinge = alc.mu_hinge;
-  OcpResult r = RunAugmentedLagrangian(p, opt, std::move(z), &al);
+  OcpResult r = RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt,
+                                       std::move(z), &al);
   r.summary.iterations += rc.summary.iterations;
   r.summary.outer_iterations += rc.summary.outer_iterations;
   r.summary.solve_time_s += rc.summary.solve_time_s;
@@ -270,10 +267,11 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
       prev.lambda_hinge.size() != al.lambda_hinge.size()) {
     return SolveWithCeres(p, opt);
   }
+  const internal::ScaledTranscription t(p);
   double newton_time = 0;
   int newton_iterations = 0;
   if (opt.warm_newton) {
-    OcpResult r = SolveKktFrom(p, internal::ScaledTranscription(p), opt, prev);
+    OcpResult r = SolveKktFrom(p, t, opt, prev);
     if (r.summary.status == OcpStatus::kOptimal) return r;
     newton_time = r.summary.solve_time_s;
     newton_iterations = r.summary.iterations;
@@ -285,7 +283,7 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   // cap 1e6 took 12x the iterations of 1e3).
   al.mu_defect = opt.warm_penalty;
   al.mu_hinge = opt.warm_penalty;
-  OcpResult r = RunAugmentedLagrangian(p, opt, prev.z, &al);
+  OcpResult r = RunAugmentedLagrangian(p, t, opt, prev.z, &al);
   r.summary.iterations += newton_iterations;
   r.summary.solve_time_s += newton_time;
   return r;

@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -99,9 +100,22 @@ class OcpTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* irow,
+  bool eval_jac_g(Index, const Number*, bool, Index, Index nele_jac, Index* irow,
                   Index* jcol, Number* val) override {
-    // Constant: the defects' affine blocks and the scaled output rows.
+    if (irow) return FillJacobian(irow, jcol, nullptr);
+    // The Jacobian is constant (affine defects, linear output rows): its
+    // values are computed at the first request only.
+    if (jacobian_.empty()) {
+      jacobian_.resize(nele_jac);
+      FillJacobian(nullptr, nullptr, jacobian_.data());
+    }
+    std::copy(jacobian_.begin(), jacobian_.end(), val);
+    return true;
+  }
+
+  // The structure (irow, jcol) or the values (val) of the constraint
+  // Jacobian: the defects' affine blocks and the scaled output rows.
+  bool FillJacobian(Index* irow, Index* jcol, Number* val) const {
     RowMajorMatrix M[2];
     Eigen::VectorXd c0;
     Eigen::RowVectorXd row;
@@ -180,6 +194,7 @@ class OcpTnlp : public Ipopt::TNLP {
   const OcpProblem& p_;
   const std::vector<double>* warm_;
   const int n_, nz_, N_, nb_;
+  std::vector<double> jacobian_;  // constant values, once computed
 };
 
 }  // namespace

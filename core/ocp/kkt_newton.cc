@@ -197,8 +197,6 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     if (at(jb, d.hi[k](jb))) lh[6] = std::max(0.0, -s[jb]);
     for (int j = 0; j < nb; ++j) lh[7 + j] = std::max(0.0, nu[k * nb + j]);
   }
-  result.mu_defect = opt.warm_penalty;
-  result.mu_hinge = opt.warm_penalty;
   return result;
 }
 

@@ -34,10 +34,9 @@ struct OcpSummary {
 struct OcpResult {
   OcpSummary summary;
   std::vector<double> z;  // scaled solver vector (OcpProblem layout)
-  // Ceres only: final multipliers and penalties, for warm starts of a
-  // neighbouring problem (same mesh and constraints).
+  // Ceres only: final multipliers, for warm starts of a neighbouring problem
+  // (same mesh and constraints).
   std::vector<double> lambda_defect, lambda_hinge;
-  double mu_defect = 0, mu_hinge = 0;
 };
 
 // Fills objective, power, defect, violation and active constraints from z.

@@ -77,17 +77,23 @@ class ActiveSetSweep : public ceres::EvaluationCallback {
   double cost() const { return cost_; }
   double max_abs() const { return max_abs_; }
 
-  // Called by the residuals: their m residuals r, and how many of their
-  // decisions changed (counted only at accepted points).
+  // Called by the residuals. Decide: the decision to use, given the one
+  // `now` made at the evaluation point and the one `stored` with the
+  // residual: at an accepted point `now` (stored, and counted if it
+  // changed), at a candidate the stored one. Add: their m residuals r.
+  signed char Decide(signed char now, signed char* stored) {
+    if (at_accepted_point_) {
+      changes_ += now != *stored;
+      *stored = now;
+    }
+    return *stored;
+  }
   void Add(const double* r, int m) {
     if (!at_accepted_point_) return;
     for (int i = 0; i < m; ++i) {
       cost_ += 0.5 * r[i] * r[i];
       max_abs_ = std::max(max_abs_, std::abs(r[i]));
     }
-  }
-  void Changed(int n) {
-    if (at_accepted_point_) changes_ += n;
   }
 
  private:

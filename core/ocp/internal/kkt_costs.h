@@ -80,7 +80,6 @@ class StationarityCost : public ceres::CostFunction {
     const int b = 1 + lp + ln + nu;
     double s[kMaxNodeVars];
     Gradient(x, s);
-    if (sweep_ && sweep_->at_accepted_point()) sweep_->Changed(Decide(z, s));
     if (J) {
       for (int q = 0; q < b; ++q) {
         if (J[q]) std::fill(J[q], J[q] + nz * parameter_block_sizes()[q], 0.0);
@@ -92,7 +91,8 @@ class StationarityCost : public ceres::CostFunction {
         continue;
       }
       const double lo = d_.lo[k](i), hi = d_.hi[k](i);
-      const int side = sweep_ ? mask_[i] : Side(z[i] - c_ * s[i], lo, hi);
+      const signed char now = Side(z[i] - c_ * s[i], lo, hi);
+      const int side = sweep_ ? sweep_->Decide(now, &mask_[i]) : now;
       if (side != 0) {
         const double bound = side < 0 ? lo : hi;
         r[i] = z[i] - bound;
@@ -121,21 +121,8 @@ class StationarityCost : public ceres::CostFunction {
   }
 
  private:
-  static int Side(double t, double lo, double hi) {
+  static signed char Side(double t, double lo, double hi) {
     return t < lo ? -1 : t > hi ? 1 : 0;
-  }
-  int Decide(const double* z, const double* s) const {
-    int changes = 0;
-    for (int i = 0; i < d_.nz; ++i) {
-      const signed char m =
-          (k_ == 0 && i < d_.n)
-              ? 0
-              : static_cast<signed char>(
-                    Side(z[i] - c_ * s[i], d_.lo[k_](i), d_.hi[k_](i)));
-      changes += m != mask_[i];
-      mask_[i] = m;
-    }
-    return changes;
   }
   const ScaledTranscription& d_;
   int k_;
@@ -201,12 +188,8 @@ class ComplementarityCost : public ceres::CostFunction {
     for (int j = 0; j < nb; ++j) {
       double g = d_.gy[k_](j);
       for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
-      const signed char active_now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
-      if (sweep_ && sweep_->at_accepted_point()) {
-        sweep_->Changed(active_now != mask_[j]);
-        mask_[j] = active_now;
-      }
-      if ((sweep_ ? mask_[j] : active_now) == 0) {
+      const signed char now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
+      if ((sweep_ ? sweep_->Decide(now, &mask_[j]) : now) == 0) {
         r[j] = x[0][j];
         if (J && J[0]) J[0][j * nb + j] = 1;
       } else {
