@@ -629,6 +629,24 @@ TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   EXPECT_GT(c.summary.max_violation, 1e-3);
 }
 
+TEST(Solvers, PersistentViolationIsInfeasibleBeforeThePenaltyCap) {
+  // The same impossible bound: the persistence rule (the violation falls by
+  // less than 2x over two tenfold penalty raises) reaches the verdict the
+  // cap rule reaches, in fewer outer iterations.
+  OcpOptions o = Options(6);
+  o.theta_max_rad = -5 * M_PI / 180;
+  const OcpProblem p(RomLpv(), ShortCase(7, 60, 241), o);
+  CeresOcpOptions cap_only;
+  cap_only.persistent_raises = 0;
+  const OcpResult a = SolveWithCeres(p, cap_only), b = SolveWithCeres(p);
+  ASSERT_EQ(a.summary.status, OcpStatus::kInfeasible) << a.summary.message;
+  ASSERT_EQ(b.summary.status, OcpStatus::kInfeasible) << b.summary.message;
+  EXPECT_NE(b.summary.message.find("tenfold penalty raises"), std::string::npos)
+      << b.summary.message;
+  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
+  EXPECT_GT(b.summary.max_violation, 1e-3);
+}
+
 TEST(Trends, TighterPitchBoundLowersPower) {
   // Case 5 (12 m/s), the full 600 s: 14.68, 14.67, 14.65, 14.43, 13.38 MW.
   double prev = 1e300, first = 0;

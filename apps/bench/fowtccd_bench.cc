@@ -23,6 +23,7 @@
 #include "core/wind/turbulence.h"
 
 #include <algorithm>
+#include <numeric>
 #include <fstream>
 #include <sys/resource.h>
 #include "core/util/paths.h"
@@ -34,6 +35,10 @@ DEFINE_bool(trace, false, "probe and warm suites: print the Ceres iterations to 
 DEFINE_int32(case, 5, "warm and probe suites: wind case");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
 DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
+DEFINE_bool(ipopt, true, "ocp suite: also solve with Ipopt (false: Ceres only, no comparison)");
+DEFINE_int32(persistent_raises, fowtccd::CeresOcpOptions{}.persistent_raises,
+             "ocp suite: Ceres infeasibility test, tenfold penalty raises without a 2x fall (0: cap rule only)");
+DEFINE_bool(warm, true, "ocp suite: also run the warm-start suite");
 
 namespace {
 
@@ -72,33 +77,41 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
     const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
     const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
-    const OcpResult a = SolveWithCeres(p);
-    const OcpResult b = SolveWithIpopt(p);
+    CeresOcpOptions co;
+    co.persistent_raises = FLAGS_persistent_raises;
+    const OcpResult a = SolveWithCeres(p, co);
     tc.push_back(a.summary.solve_time_s);
-    ti.push_back(b.summary.solve_time_s);
-    std::cout << nlohmann::json{{"bench", "ocp_case"},
-                                {"case", c},
-                                {"nodes", p.nodes()},
-                                {"ceres_status", OcpStatusName(a.summary.status)},
-                                {"ipopt_status", OcpStatusName(b.summary.status)},
-                                {"ceres_s", a.summary.solve_time_s},
-                                {"ipopt_s", b.summary.solve_time_s},
-                                {"ceres_iterations", a.summary.iterations},
-                                {"ceres_outer", a.summary.outer_iterations},
-                                {"ipopt_iterations", b.summary.iterations},
-                                {"power_rel_diff", std::abs(a.summary.avg_power_W / b.summary.avg_power_W - 1)},
-                                {"objective_rel_diff", std::abs(a.summary.objective / b.summary.objective - 1)}}
-                     .dump()
-              << std::endl;
+    nlohmann::json line{{"bench", "ocp_case"},
+                        {"case", c},
+                        {"nodes", p.nodes()},
+                        {"theta_max_deg", FLAGS_theta_max_deg},
+                        {"ceres_status", OcpStatusName(a.summary.status)},
+                        {"ceres_s", a.summary.solve_time_s},
+                        {"ceres_iterations", a.summary.iterations},
+                        {"ceres_outer", a.summary.outer_iterations}};
+    if (FLAGS_ipopt) {
+      const OcpResult b = SolveWithIpopt(p);
+      ti.push_back(b.summary.solve_time_s);
+      line["ipopt_status"] = OcpStatusName(b.summary.status);
+      line["ipopt_s"] = b.summary.solve_time_s;
+      line["ipopt_iterations"] = b.summary.iterations;
+      line["power_rel_diff"] = std::abs(a.summary.avg_power_W / b.summary.avg_power_W - 1);
+      line["objective_rel_diff"] = std::abs(a.summary.objective / b.summary.objective - 1);
+    }
+    std::cout << line.dump() << std::endl;
   }
-  std::cout << nlohmann::json{{"bench", "ocp_median"},
-                              {"cases", tc.size()},
-                              {"ceres_median_s", Median(tc)},
-                              {"ipopt_median_s", Median(ti)},
-                              {"ipopt_over_ceres", Median(ti) / Median(tc)},
-                              {"peak_rss_growth_kb", PeakRssKb() - rss0}}
-                   .dump()
-            << std::endl;
+  nlohmann::json median{{"bench", "ocp_median"},
+                        {"cases", tc.size()},
+                        {"theta_max_deg", FLAGS_theta_max_deg},
+                        {"ceres_median_s", Median(tc)},
+                        {"ceres_total_s", std::accumulate(tc.begin(), tc.end(), 0.0)},
+                        {"peak_rss_growth_kb", PeakRssKb() - rss0}};
+  if (FLAGS_ipopt) {
+    median["ipopt_median_s"] = Median(ti);
+    median["ipopt_total_s"] = std::accumulate(ti.begin(), ti.end(), 0.0);
+    median["ipopt_over_ceres"] = Median(ti) / Median(tc);
+  }
+  std::cout << median.dump() << std::endl;
 }
 
 // Warm starts after a small plant change (plant-interpolated ROM LPV), case
@@ -169,7 +182,7 @@ int DoMain() {
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
   if (FLAGS_suite == "ocp") {
     BenchOcp(config);
-    BenchWarmStart(config);
+    if (FLAGS_warm) BenchWarmStart(config);
     return 0;
   }
   if (FLAGS_suite == "probe") {

@@ -80,6 +80,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p,
     for (double v : g) *vmax = std::max(*vmax, v);
   };
   double prev_viol = 1e300;
+  std::vector<double> raise_violations;  // max violation at each penalty raise
   int inner_total = 0, outer = 0;
   bool converged = false, infeasible = false, stalled_at_cap = false;
   std::string message;
@@ -158,6 +159,21 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p,
         }
         stalled_at_cap = true;
       } else if (inner_converged) {
+        // Infeasible when the violation persists over tenfold raises: at the
+        // last raises it fell by less than persist_factor each time.
+        raise_violations.push_back(vmax);
+        const int r = static_cast<int>(raise_violations.size());
+        bool persists = opt.persistent_raises > 0 && r > opt.persistent_raises &&
+                        vmax > 1e3 * opt.violation_tolerance;
+        for (int i = r - opt.persistent_raises; persists && i < r; ++i) {
+          persists = raise_violations[i] > opt.persist_factor * raise_violations[i - 1];
+        }
+        if (persists) {
+          infeasible = true;
+          message = "constraint violation " + std::to_string(vmax) + " persists over " +
+                    std::to_string(opt.persistent_raises) + " tenfold penalty raises";
+          break;
+        }
         al.mu_defect = std::min(opt.max_penalty, al.mu_defect * 10);
         al.mu_hinge = std::min(opt.max_penalty, al.mu_hinge * 10);
       }

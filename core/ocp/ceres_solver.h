@@ -23,6 +23,11 @@ struct CeresOcpOptions {
   // deg) are below 2e-7, and cases 10 and 11 are decided 1.5-2.5 s sooner
   // than at 1e6, with the same verdicts (docs/performance.md).
   double max_penalty = 1e5;
+  // Also `infeasible`: a violation above 1e3 violation_tolerance that fell
+  // by less than persist_factor over each of the last persistent_raises
+  // tenfold penalty raises (0: only the cap rule above).
+  int persistent_raises = 2;
+  double persist_factor = 0.5;
   // Mesh continuation: solve on every coarse_factor-th node first (1: off),
   // when that leaves at least min_coarse_intervals intervals. Off by
   // default: measured on the 11 cases it made the full-mesh augmented-
