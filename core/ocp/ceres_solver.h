@@ -55,6 +55,10 @@ struct CeresOcpOptions {
   // instead of the monotone semismooth Newton (steps that raise |F|
   // rejected by the trust region).
   bool newton_active_set = true;
+  // Active-set mode: hold decisions that keep flipping late in a nearly
+  // settled sweep (anti-cycling); the result is accepted only if the KKT
+  // residual with every decision made afresh is within tolerance.
+  bool newton_lock_cycles = true;
   // Newton polish of cold solves: once the augmented-Lagrangian violation is
   // below polish_start_violation, and again each time it has fallen by
   // polish_violation_factor since the last attempt (by 1e-2 after an

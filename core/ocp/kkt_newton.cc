@@ -18,7 +18,43 @@ constexpr int kMaxActiveSetSteps = 15;
 // last): the caller waits for a much better start before the next one.
 constexpr int kCycleMinSteps = 6;
 constexpr int kCycleMaxChanges = 10;
+// Anti-cycling locks (active_set_sweep.h): after this many changes of one
+// decision, from step kCycleMinSteps on, while at most kCycleMaxChanges
+// decisions change a step.
+constexpr int kLockAfterFlips = 2;
 }  // namespace
+
+// |F|_inf of the KKT residual at (z, lam, nu) with every projection decided
+// there (no frozen or locked decisions).
+double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
+                       std::vector<double>& z, std::vector<double>& lam,
+                       std::vector<double>& nu) {
+  const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
+  double m = 0;
+  std::vector<double> r(std::max(nz, std::max(n, nb)));
+  auto take = [&](int k) {
+    for (int i = 0; i < k; ++i) m = std::max(m, std::abs(r[i]));
+  };
+  for (int k = 0; k < N; ++k) {
+    std::vector<const double*> b{z.data() + k * nz};
+    if (k > 0) b.push_back(lam.data() + (k - 1) * n);
+    if (k + 1 < N) b.push_back(lam.data() + k * n);
+    if (nb > 0) b.push_back(nu.data() + k * nb);
+    StationarityCost(d, k, 1.0).Evaluate(b.data(), r.data(), nullptr);
+    take(nz);
+    if (k + 1 < N) {
+      const double* bd[2] = {z.data() + k * nz, z.data() + (k + 1) * nz};
+      KktDefectCost(d, k, 1.0).Evaluate(bd, r.data(), nullptr);
+      take(n);
+    }
+    if (nb > 0) {
+      const double* bc[2] = {nu.data() + k * nb, z.data() + k * nz};
+      ComplementarityCost(d, k, p.StateBoundsAt(k), 1.0).Evaluate(bc, r.data(), nullptr);
+      take(nb);
+    }
+  }
+  return m;
+}
 
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
 // previous result's z and multipliers, as one Ceres solve of the square
@@ -42,6 +78,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // Primal-dual active-set mode (internal/kkt_costs.h).
   const bool pdas = opt.newton_active_set;
   ActiveSetSweep sweep;
+  // Anti-cycling: late in a nearly settled sweep, a decision that has
+  // already changed kLockAfterFlips times is held at its active side.
+  if (opt.newton_lock_cycles) sweep.set_lock_after(kLockAfterFlips, kCycleMinSteps, kCycleMaxChanges);
   ActiveSetSweep* sw = pdas ? &sweep : nullptr;
   ceres::Problem::Options po;
   if (pdas) po.evaluation_callback = &sweep;
@@ -114,7 +153,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
         const bool diverging = f > 1e4 * first && f > 1e2;
         // Beyond the headroom Ceres could reject the next step.
         const bool no_headroom = f > AcceptanceHeadroom(sweep->accepted_points());
-        const bool slow = s.iteration >= 2 * patience && f > 1e-4 * first;
+        // A nearly settled sweep with locks on gets its remaining steps.
+        const bool settling = sweep->lock_after() > 0 && sweep->changes() <= kCycleMaxChanges;
+        const bool slow = s.iteration >= 2 * patience && f > 1e-4 * first && !settling;
         return diverging || no_headroom || slow ? ceres::SOLVER_ABORT
                                                 : ceres::SOLVER_CONTINUE;
       }
@@ -144,6 +185,24 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   so.callbacks.push_back(&stop);
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
+  int steps = static_cast<int>(sum.iterations.size());
+  double fmax = TrueKktResidual(p, d, z, lam, nu);
+  const double f_tolerance = std::max(opt.optimality_tolerance, opt.newton_tolerance);
+  if (pdas && sweep.locks_used() > 0 && sum.termination_type == ceres::USER_SUCCESS &&
+      fmax > f_tolerance) {
+    // Solved under locks that were wrong: the same sweep from there, unlocked.
+    if (opt.trace) {
+      *opt.trace << "  solved with held decisions, but |F|_inf " << fmax
+                 << " with every decision afresh: again without holding\n";
+    }
+    sweep.set_lock_after(0);
+    sweep.Restart();
+    stop.first = -1;
+    stop.any_success = false;
+    ceres::Solve(so, &problem, &sum);
+    steps += static_cast<int>(sum.iterations.size());
+    fmax = TrueKktResidual(p, d, z, lam, nu);
+  }
   // Stopped close to the end (few active-set changes left) but not solved:
   // the sweep cycles among a few near-degenerate bounds.
   if (cycled) {
@@ -151,12 +210,13 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
               sweep.changes() <= kCycleMaxChanges &&
               static_cast<int>(sum.iterations.size()) > kCycleMinSteps;
   }
-  result.summary.iterations = static_cast<int>(sum.iterations.size());
+  result.summary.iterations = steps;
   result.summary.outer_iterations = 0;
   result.summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool solved = sum.termination_type == ceres::USER_SUCCESS;
+  const bool solved = sum.termination_type == ceres::USER_SUCCESS && fmax <= f_tolerance;
   const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
+  if (opt.trace) *opt.trace << "  true |F|_inf at the returned point " << fmax << "\n";
   if (opt.trace) {
     // An aborted solve returns its start (Ceres keeps a failed solve's
     // parameters unchanged); a sweep's |F| is that of its last iterate.

@@ -43,7 +43,8 @@ class StationarityCost : public ceres::CostFunction {
   // sweep: PDAS mode (see above), or null for the semismooth residual.
   StationarityCost(const ScaledTranscription& d, int k, double c,
                    ActiveSetSweep* sweep = nullptr)
-      : d_(d), k_(k), c_(c), sweep_(sweep), mask_(sweep ? d.nz : 0, 0) {
+      : d_(d), k_(k), c_(c), sweep_(sweep), mask_(sweep ? d.nz : 0, 0),
+        flips_(sweep ? d.nz : 0, 0) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
     auto* sizes = mutable_parameter_block_sizes();
@@ -92,7 +93,7 @@ class StationarityCost : public ceres::CostFunction {
       }
       const double lo = d_.lo[k](i), hi = d_.hi[k](i);
       const signed char now = Side(z[i] - c_ * s[i], lo, hi);
-      const int side = sweep_ ? sweep_->Decide(now, &mask_[i]) : now;
+      const int side = sweep_ ? sweep_->Decide(now, &mask_[i], &flips_[i]) : now;
       if (side != 0) {
         const double bound = side < 0 ? lo : hi;
         r[i] = z[i] - bound;
@@ -129,6 +130,7 @@ class StationarityCost : public ceres::CostFunction {
   double c_;
   ActiveSetSweep* sweep_;
   mutable std::vector<signed char> mask_;
+  mutable std::vector<signed char> flips_;  // changes of each decision
 };
 
 // Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
@@ -175,7 +177,8 @@ class ComplementarityCost : public ceres::CostFunction {
         active_(active),
         c_(c),
         sweep_(sweep),
-        mask_(sweep ? d.nb : 0, 0) {
+        mask_(sweep ? d.nb : 0, 0),
+        flips_(sweep ? d.nb : 0, 0) {
     set_num_residuals(d.nb);
     mutable_parameter_block_sizes()->assign({d.nb, d.nz});
   }
@@ -189,7 +192,7 @@ class ComplementarityCost : public ceres::CostFunction {
       double g = d_.gy[k_](j);
       for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
       const signed char now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
-      if ((sweep_ ? sweep_->Decide(now, &mask_[j]) : now) == 0) {
+      if ((sweep_ ? sweep_->Decide(now, &mask_[j], &flips_[j]) : now) == 0) {
         r[j] = x[0][j];
         if (J && J[0]) J[0][j * nb + j] = 1;
       } else {
@@ -208,6 +211,7 @@ class ComplementarityCost : public ceres::CostFunction {
   double c_;
   ActiveSetSweep* sweep_;
   mutable std::vector<signed char> mask_;
+  mutable std::vector<signed char> flips_;  // changes of each decision
 };
 
 }  // namespace fowtccd::internal
