@@ -670,8 +670,9 @@ TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
 TEST(Solvers, HeldDecisionsEndTheCyclingOfACase) {
   // Case 9 (20 m/s), 6 deg, the full 600 s: without the anti-cycling locks
   // every active-set sweep cycles among a few near-degenerate bounds until
-  // the augmented Lagrangian has converged by itself (347 iterations); with
-  // them the sweep after outer iteration 5 ends at an exact KKT point.
+  // the augmented Lagrangian has converged by itself (301 iterations); with
+  // them the first sweep, after outer iteration 2, ends at an exact KKT
+  // point (33 iterations).
   const OcpProblem p(RomLpv(), ShortCase(9, 600, 2500), Options(6));
   CeresOcpOptions unlocked;
   unlocked.newton_lock_cycles = false;
@@ -682,6 +683,17 @@ TEST(Solvers, HeldDecisionsEndTheCyclingOfACase) {
   EXPECT_LT(b.summary.iterations, 0.7 * a.summary.iterations);
   EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
   EXPECT_LT(b.summary.max_defect, 1e-12);
+}
+
+TEST(Solvers, ProjectionConstantChangesThePathNotTheSolution) {
+  const OcpProblem p(RomLpv(), ShortCase(8, 120, 481), Options(6));
+  CeresOcpOptions one;
+  one.projection_constant = 1.0;
+  const OcpResult a = SolveWithCeres(p, one), b = SolveWithCeres(p);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
+  EXPECT_NEAR(b.summary.avg_power_W, a.summary.avg_power_W, 1e-7 * a.summary.avg_power_W);
 }
 
 TEST(Solvers, PersistentViolationIsInfeasibleBeforeThePenaltyCap) {

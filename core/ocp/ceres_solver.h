@@ -59,6 +59,14 @@ struct CeresOcpOptions {
   // settled sweep (anti-cycling); the result is accepted only if the KKT
   // residual with every decision made afresh is within tolerance.
   bool newton_lock_cycles = true;
+  // The constant c of the projections z - clamp(z - c s) and min(nu, -c g)
+  // (scaled units): it changes the path of the active-set sweep (the
+  // decisions), not its solution. 0.1 trusts an iterate's position relative
+  // to its bounds more than its multiplier estimates; on the bench it lets
+  // the sweep converge from earlier augmented-Lagrangian iterates in cases 8
+  // and 9 at 6 deg (34 and 33 instead of 159 and 164 iterations) and case 3
+  // at 4 deg, and changes no verdict (docs/performance.md).
+  double projection_constant = 0.1;
   // Newton polish of cold solves: once the augmented-Lagrangian violation is
   // below polish_start_violation, and again each time it has fallen by
   // polish_violation_factor since the last attempt (by 1e-2 after an

@@ -92,7 +92,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   }
   std::vector<const StationarityCost*> stationarity;
   std::vector<std::vector<double*>> stationarity_blocks;
-  const double c = 1.0;  // projection constant (scaled units)
+  const double c = opt.projection_constant;
   for (int k = 0; k < N; ++k) {
     std::vector<double*> blocks{z.data() + k * nz};
     if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
@@ -167,7 +167,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     }
   } stop;
   stop.sweep = sw;
-  stop.optimality = opt.optimality_tolerance;
+  // The sweep's |F| has its stationarity and complementarity rows scaled by
+  // c; the result is checked with c = 1 (TrueKktResidual).
+  stop.optimality = opt.optimality_tolerance * std::min(1.0, c);
   stop.trace = opt.trace;
   stop.patience = opt.newton_patience;
   stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
