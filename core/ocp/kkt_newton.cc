@@ -22,13 +22,13 @@ constexpr int kCycleMaxChanges = 10;
 // decision, from step kCycleMinSteps on, while at most kCycleMaxChanges
 // decisions change a step.
 constexpr int kLockAfterFlips = 2;
-}  // namespace
 
 // |F|_inf of the KKT residual at (z, lam, nu) with every projection decided
-// there (no frozen or locked decisions).
+// there (no frozen or held decisions) and the projection constant 1: the
+// test every result of a sweep has to pass.
 double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
-                       std::vector<double>& z, std::vector<double>& lam,
-                       std::vector<double>& nu) {
+                       const std::vector<double>& z, const std::vector<double>& lam,
+                       const std::vector<double>& nu) {
   const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
   double m = 0;
   std::vector<double> r(std::max(nz, std::max(n, nb)));
@@ -55,6 +55,7 @@ double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
   }
   return m;
 }
+}  // namespace
 
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
 // previous result's z and multipliers, as one Ceres solve of the square
@@ -218,8 +219,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool solved = sum.termination_type == ceres::USER_SUCCESS && fmax <= f_tolerance;
   const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
-  if (opt.trace) *opt.trace << "  true |F|_inf at the returned point " << fmax << "\n";
   if (opt.trace) {
+    *opt.trace << "  |F|_inf with every decision afresh at the returned point " << fmax << "\n";
     // An aborted solve returns its start (Ceres keeps a failed solve's
     // parameters unchanged); a sweep's |F| is that of its last iterate.
     *opt.trace << "Newton on the KKT conditions"

@@ -89,9 +89,13 @@ class ActiveSetSweep : public ceres::EvaluationCallback {
   // changed), at a candidate the stored one. Add: their m residuals r.
   //
   // Anti-cycling (with `flips`, the residual's count of changes of this
-  // decision): once a decision has changed lock_after() times in this sweep
-  // it is held at the last active side it took (the bound enforced); a
-  // sweep that cycles among a few near-degenerate bounds then settles.
+  // decision; set_lock_after): while the locks hold (from accepted point
+  // min_steps on, at most max_changes decisions changed at the last one, and
+  // since a step that raised 1/2 |F|^2 tenfold), a decision that has changed
+  // lock_after times in this sweep is held at the active side it has (the
+  // bound enforced); a sweep that cycles among a few near-degenerate bounds
+  // then settles. A held decision may be wrong: the caller checks the result
+  // with every decision made afresh.
   signed char Decide(signed char now, signed char* stored, signed char* flips = nullptr) {
     if (at_accepted_point_ && now != *stored) {
       const bool locked = flips && lock_active_ && *flips >= lock_after_;
