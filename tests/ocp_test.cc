@@ -527,6 +527,45 @@ TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
   EXPECT_EQ(warm.summary.message.find("Newton"), std::string::npos) << warm.summary.message;
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
+  // With every node's output multipliers as unknowns (no lazy selection) the
+  // same optimum.
+  CeresOcpOptions all_nu;
+  all_nu.lazy_output_multipliers = false;
+  const OcpResult full = SolveWithCeres(q, all_nu);
+  ASSERT_EQ(full.summary.status, OcpStatus::kOptimal) << full.summary.message;
+  EXPECT_NEAR(full.summary.objective, cold.summary.objective,
+              1e-8 * std::abs(cold.summary.objective));
+}
+
+TEST(Solvers, LazyOutputMultipliersReachTheOptimumWhenABoundTurnsActive) {
+  // Warm start from the solution with a loose shear bound (4.6 MN, above the
+  // peak of ~4.5 MN: no output bound active) onto a tight one (3.5 MN): the
+  // sweep gets output multipliers only where the start's shear is within
+  // 10 % of 3.5 MN; whether it converges or falls back, the result is the
+  // tight problem's optimum, as with multipliers at every node.
+  OcpOptions o = Options(6);
+  auto with_shear_max = [&](double max) {
+    for (OutputBound& b : o.output_bounds) {
+      if (b.name == "twr_bs_fxt_N") b.max = max;
+    }
+    return OcpProblem(RomLpv(), ShortCase(3, 120, 481), o);
+  };
+  const OcpProblem loose = with_shear_max(4.6e6);
+  const OcpProblem tight = with_shear_max(3.5e6);
+  const OcpResult a = SolveWithCeres(loose);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
+  const OcpResult cold = SolveWithCeres(tight), warm = SolveWithCeres(tight, CeresOcpOptions{}, a);
+  CeresOcpOptions all_nu;
+  all_nu.lazy_output_multipliers = false;
+  const OcpResult warm_all = SolveWithCeres(tight, all_nu, a);
+  ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
+  ASSERT_EQ(warm_all.summary.status, OcpStatus::kOptimal) << warm_all.summary.message;
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
+  EXPECT_NEAR(warm_all.summary.objective, cold.summary.objective,
+              1e-6 * std::abs(cold.summary.objective));
+  EXPECT_LE(warm.summary.max_violation, 1e-7);
 }
 
 // Ceres against Ipopt on one problem: the same status; when optimal, power

@@ -67,6 +67,10 @@ struct CeresOcpOptions {
   // and 9 at 6 deg (34 and 33 instead of 159 and 164 iterations) and case 3
   // at 4 deg, and changes no verdict (docs/performance.md).
   double projection_constant = 0.1;
+  // Newton on the KKT conditions: output-bound multipliers only at nodes
+  // where an output is near its bound (or its multiplier positive) at the
+  // start; a result that then violates an output bound elsewhere fails.
+  bool lazy_output_multipliers = true;
   // Newton polish of cold solves: once the augmented-Lagrangian violation is
   // below polish_start_violation, and again each time it has fallen by
   // polish_violation_factor since the last attempt (by 1e-2 after an

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -22,6 +23,9 @@ constexpr int kCycleMaxChanges = 10;
 // decision, from step kCycleMinSteps on, while at most kCycleMaxChanges
 // decisions change a step.
 constexpr int kLockAfterFlips = 2;
+// Output bounds farther than this (scaled: a fraction of the bound) from
+// active at the start get no multiplier unknowns (lazy_output_multipliers).
+constexpr double kLiveMargin = 0.1;
 
 // |F|_inf of the KKT residual at (z, lam, nu) with every projection decided
 // there (no frozen or held decisions) and the projection constant 1: the
@@ -88,8 +92,30 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   ceres::Problem problem(po);
   AddNodeBlocks(d, z.data(), &problem);
   for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
-  if (nb > 0) {
-    for (int k = 0; k < N; ++k) problem.AddParameterBlock(nu.data() + k * nb, nb);
+  // Output-bound multipliers only where an output bound can matter: at nodes
+  // whose outputs are within kLiveMargin of their bounds at the start, or
+  // whose multipliers are positive there (options.lazy_output_multipliers);
+  // elsewhere they are held at zero, and the final check (TrueKktResidual,
+  // over every node) rejects a result that violates an output bound there.
+  std::vector<char> live(N, nb > 0 ? 1 : 0);
+  if (nb > 0 && opt.lazy_output_multipliers) {
+    for (int k = 0; k < N; ++k) {
+      bool near = false;
+      for (int j = 0; j < nb && p.StateBoundsAt(k); ++j) {
+        double g = d.gy[k](j);
+        for (int i = 0; i < nz; ++i) g += d.G[k](j, i) * z[k * nz + i];
+        near |= g > -kLiveMargin || nu[k * nb + j] > 0;
+      }
+      live[k] = near;
+      if (!near) std::fill(nu.begin() + k * nb, nu.begin() + (k + 1) * nb, 0.0);
+    }
+  }
+  for (int k = 0; k < N; ++k) {
+    if (live[k]) problem.AddParameterBlock(nu.data() + k * nb, nb);
+  }
+  if (opt.trace && nb > 0) {
+    *opt.trace << "  output-bound multipliers at " << std::count(live.begin(), live.end(), 1)
+               << " of " << N << " nodes\n";
   }
   std::vector<const StationarityCost*> stationarity;
   std::vector<std::vector<double*>> stationarity_blocks;
@@ -98,8 +124,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     std::vector<double*> blocks{z.data() + k * nz};
     if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
     if (k + 1 < N) blocks.push_back(lam.data() + k * n);
-    if (nb > 0) blocks.push_back(nu.data() + k * nb);
-    auto* sc = new StationarityCost(d, k, c, sw);
+    if (live[k]) blocks.push_back(nu.data() + k * nb);
+    auto* sc = new StationarityCost(d, k, c, sw, live[k] != 0);
     stationarity.push_back(sc);
     stationarity_blocks.push_back(blocks);
     problem.AddResidualBlock(sc, nullptr, blocks);
@@ -107,7 +133,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       problem.AddResidualBlock(new KktDefectCost(d, k, 1.0, sw), nullptr,
                                z.data() + k * nz, z.data() + (k + 1) * nz);
     }
-    if (nb > 0) {
+    if (live[k]) {
       problem.AddResidualBlock(
           new ComplementarityCost(d, k, p.StateBoundsAt(k), c, sw), nullptr,
           nu.data() + k * nb, z.data() + k * nz);

@@ -41,17 +41,19 @@ class StationarityCost : public ceres::CostFunction {
  public:
   static constexpr int kMaxNodeVars = 64;
   // sweep: PDAS mode (see above), or null for the semismooth residual.
+  // with_nu false: node k's output-bound multipliers are held at zero and
+  // are not a parameter block.
   StationarityCost(const ScaledTranscription& d, int k, double c,
-                   ActiveSetSweep* sweep = nullptr)
-      : d_(d), k_(k), c_(c), sweep_(sweep), mask_(sweep ? d.nz : 0, 0),
-        flips_(sweep ? d.nz : 0, 0) {
+                   ActiveSetSweep* sweep = nullptr, bool with_nu = true)
+      : d_(d), k_(k), c_(c), has_nu_(d.nb > 0 && with_nu), sweep_(sweep),
+        mask_(sweep ? d.nz : 0, 0), flips_(sweep ? d.nz : 0, 0) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
     auto* sizes = mutable_parameter_block_sizes();
     sizes->push_back(d.nz);
     if (k > 0) sizes->push_back(d.n);
     if (k + 1 < d.N) sizes->push_back(d.n);
-    if (d.nb > 0) sizes->push_back(d.nb);
+    if (has_nu_) sizes->push_back(d.nb);
   }
 
   // s, the gradient of the Lagrangian without the simple-bound terms. At a
@@ -63,7 +65,7 @@ class StationarityCost : public ceres::CostFunction {
     int b = 1;
     const double* lp = k > 0 ? x[b++] : nullptr;
     const double* ln = k + 1 < d_.N ? x[b++] : nullptr;
-    const double* nu = nb > 0 ? x[b++] : nullptr;
+    const double* nu = has_nu_ ? x[b++] : nullptr;
     for (int i = 0; i < nz; ++i) {
       double v = d_.l[k](i);
       for (int j = 0; j < nz; ++j) v += d_.H[k](i, j) * z[j];
@@ -77,7 +79,7 @@ class StationarityCost : public ceres::CostFunction {
   bool Evaluate(double const* const* x, double* r, double** J) const override {
     const int nz = d_.nz, n = d_.n, nb = d_.nb, k = k_;
     const double* z = x[0];
-    const bool lp = k > 0, ln = k + 1 < d_.N, nu = nb > 0;
+    const bool lp = k > 0, ln = k + 1 < d_.N, nu = has_nu_;
     const int b = 1 + lp + ln + nu;
     double s[kMaxNodeVars];
     Gradient(x, s);
@@ -128,6 +130,7 @@ class StationarityCost : public ceres::CostFunction {
   const ScaledTranscription& d_;
   int k_;
   double c_;
+  bool has_nu_;
   ActiveSetSweep* sweep_;
   mutable std::vector<signed char> mask_;
   mutable std::vector<signed char> flips_;  // changes of each decision
