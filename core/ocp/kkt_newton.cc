@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/ocp/internal/ceres_costs.h"
 #include "core/ocp/internal/kkt_costs.h"
 
 namespace fowtccd::internal {
@@ -40,11 +41,13 @@ double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
     for (int i = 0; i < k; ++i) m = std::max(m, std::abs(r[i]));
   };
   for (int k = 0; k < N; ++k) {
-    std::vector<const double*> b{z.data() + k * nz};
-    if (k > 0) b.push_back(lam.data() + (k - 1) * n);
-    if (k + 1 < N) b.push_back(lam.data() + k * n);
-    if (nb > 0) b.push_back(nu.data() + k * nb);
-    StationarityCost(d, k, 1.0).Evaluate(b.data(), r.data(), nullptr);
+    const double* b[4];
+    int q = 0;
+    b[q++] = z.data() + k * nz;
+    if (k > 0) b[q++] = lam.data() + (k - 1) * n;
+    if (k + 1 < N) b[q++] = lam.data() + k * n;
+    if (nb > 0) b[q++] = nu.data() + k * nb;
+    StationarityCost(d, k, 1.0).Evaluate(b, r.data(), nullptr);
     take(nz);
     if (k + 1 < N) {
       const double* bd[2] = {z.data() + k * nz, z.data() + (k + 1) * nz};
@@ -69,7 +72,10 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                        bool* cycled) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = d.N, n = d.n, nz = d.nz, nb = d.nb;
-  const int H = 7 + nb;  // hinges per node in the augmented-Lagrangian layout
+  // Hinges per node in the augmented-Lagrangian layout: the simple bounds,
+  // then the output bounds.
+  constexpr int S = NodeCost::kSimpleHinges;
+  const int H = S + nb;
   OcpResult result;
   result.summary.backend = "ceres";
   std::vector<double>& z = result.z;
@@ -78,7 +84,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   std::vector<double> lam = start.lambda_defect;
   std::vector<double> nu(std::max(1, N * nb), 0.0);
   for (int k = 0; k < N; ++k) {
-    for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + 7 + j];
+    for (int j = 0; j < nb; ++j) nu[k * nb + j] = start.lambda_hinge[k * H + S + j];
   }
   // Primal-dual active-set mode (internal/kkt_costs.h).
   const bool pdas = opt.newton_active_set;
@@ -102,9 +108,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     for (int k = 0; k < N; ++k) {
       bool near = false;
       for (int j = 0; j < nb && p.StateBoundsAt(k); ++j) {
-        double g = d.gy[k](j);
-        for (int i = 0; i < nz; ++i) g += d.G[k](j, i) * z[k * nz + i];
-        near |= g > -kLiveMargin || nu[k * nb + j] > 0;
+        near |= d.OutputBound(k, j, z.data() + k * nz) > -kLiveMargin || nu[k * nb + j] > 0;
       }
       live[k] = near;
       if (!near) std::fill(nu.begin() + k * nb, nu.begin() + (k + 1) * nb, 0.0);
@@ -284,7 +288,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     if (at(jt, d.hi[k](jt))) lh[4] = std::max(0.0, -s[jt]);
     if (at(jb, d.lo[k](jb))) lh[5] = std::max(0.0, s[jb]);
     if (at(jb, d.hi[k](jb))) lh[6] = std::max(0.0, -s[jb]);
-    for (int j = 0; j < nb; ++j) lh[7 + j] = std::max(0.0, nu[k * nb + j]);
+    for (int j = 0; j < nb; ++j) lh[S + j] = std::max(0.0, nu[k * nb + j]);
   }
   return result;
 }

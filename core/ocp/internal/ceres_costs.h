@@ -167,9 +167,7 @@ class NodeCost : public ceres::CostFunction {
     g[5] = lo(n + 1) - zk[n + 1];
     g[6] = zk[n + 1] - hi(n + 1);
     for (int j = 0; j < nb_; ++j) {
-      g[kSimpleHinges + j] = states ? t_.gy[k_](j) + t_.G[k_].row(j).dot(
-                                          Eigen::Map<const Eigen::VectorXd>(zk, t_.nz))
-                                    : -1e30;
+      g[kSimpleHinges + j] = states ? t_.OutputBound(k_, j, zk) : -1e30;
     }
   }
 

@@ -192,8 +192,7 @@ class ComplementarityCost : public ceres::CostFunction {
       if (J[1]) std::fill(J[1], J[1] + nb * nz, 0.0);
     }
     for (int j = 0; j < nb; ++j) {
-      double g = d_.gy[k_](j);
-      for (int i = 0; i < nz; ++i) g += d_.G[k_](j, i) * x[1][i];
+      const double g = d_.OutputBound(k_, j, x[1]);
       const signed char now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
       if ((sweep_ ? sweep_->Decide(now, &mask_[j], &flips_[j]) : now) == 0) {
         r[j] = x[0][j];

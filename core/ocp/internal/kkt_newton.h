@@ -9,7 +9,8 @@
 namespace fowtccd::internal {
 
 // From start's z and multipliers (augmented-Lagrangian layout: defect
-// multipliers, hinge multipliers with the output bounds at 7 + j). Status
+// multipliers, hinge multipliers with the output bounds after the
+// NodeCost::kSimpleHinges simple bounds). Status
 // optimal when |F| <= options.newton_tolerance and the defects and
 // violations are within tolerance, failed otherwise; the result carries
 // multipliers in the same layout, for the next warm start.

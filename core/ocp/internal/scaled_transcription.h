@@ -23,6 +23,12 @@ struct ScaledTranscription {
   // Output bound j at node k: g = gy[k](j) + G[k].row(j) z_k (scaled, <= 0).
   std::vector<RowMajorMatrix> G;
   std::vector<Eigen::VectorXd> gy;
+  // g of output bound j at node k for the node vector zk (nz values).
+  double OutputBound(int k, int j, const double* zk) const {
+    double g = gy[k](j);
+    for (int i = 0; i < nz; ++i) g += G[k](j, i) * zk[i];
+    return g;
+  }
   // Objective: f_k = w_k (q' diag(hd) q / 2 + hx q_tau q_omega + lin' q) on
   // the node vector, as its gradient H_k z_k + l_k.
   std::vector<RowMajorMatrix> H;
