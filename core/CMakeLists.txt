@@ -28,11 +28,12 @@ add_library(fowtccd_core
   ocp/ipopt_solver.cc
   ocp/ceres_solver.cc
   ocp/kkt_newton.cc
+  ocp/banded_lu.cc
 )
 target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fowtccd_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE Ceres::ceres LAPACK::LAPACK yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO PkgConfig::IPOPT)
 target_compile_definitions(fowtccd_core PUBLIC
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

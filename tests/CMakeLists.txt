@@ -19,6 +19,7 @@ set(FOWTCCD_TESTS
   validation_test
   wind_test
   ocp_test
+  banded_lu_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)

@@ -510,6 +510,32 @@ TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
   EXPECT_LT(a.summary.iterations, c.summary.iterations);
 }
 
+TEST(Solvers, BandedLuSweepTakesTheStepsOfTheCeresSweep) {
+  // The active-set sweep's two linear algebras, the banded LU of the KKT
+  // matrix (default) and Ceres' normal equations of 1/2 |F|^2, solve the
+  // same linear system at every step: the same number of steps, the same
+  // optimum, and exact KKT points both.
+  const OcpProblem p(RomLpv(), ShortCase(7, 120, 481), Options(6));
+  CeresOcpOptions ceres_sweep;
+  ceres_sweep.newton_banded_lu = false;
+  const OcpResult a = SolveWithCeres(p), b = SolveWithCeres(p, ceres_sweep);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  EXPECT_NE(a.summary.message.find("polished by Newton"), std::string::npos) << a.summary.message;
+  EXPECT_EQ(a.summary.iterations, b.summary.iterations);
+  EXPECT_EQ(a.summary.outer_iterations, b.summary.outer_iterations);
+  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-10 * std::abs(b.summary.objective));
+  double dz = 0;
+  for (size_t i = 0; i < a.z.size(); ++i) dz = std::max(dz, std::abs(a.z[i] - b.z[i]));
+  EXPECT_LE(dz, 1e-8);
+  EXPECT_LE(a.summary.max_defect, 1e-12);
+  EXPECT_LE(a.summary.max_violation, 1e-12);
+  // A warm start through the banded sweep from the other's result.
+  const OcpResult w = SolveWithCeres(p, CeresOcpOptions{}, b);
+  ASSERT_EQ(w.summary.status, OcpStatus::kOptimal) << w.summary.message;
+  EXPECT_LE(w.summary.iterations, 2);
+}
+
 TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
   const OcpProblem p(RomLpv(), ShortCase(2, 120, 481), Options(6));
   const OcpResult a = SolveWithCeres(p);

@@ -59,6 +59,10 @@ struct CeresOcpOptions {
   // settled sweep (anti-cycling); the result is accepted only if the KKT
   // residual with every decision made afresh is within tolerance.
   bool newton_lock_cycles = true;
+  // Active-set mode: the Newton steps by banded LU of the KKT matrix in node
+  // order (LAPACK dgbtrf) instead of a Ceres solve of 1/2 |F|^2 (sparse
+  // Cholesky of J'J, twice J's bandwidth): the same steps, ~3x cheaper each.
+  bool newton_banded_lu = true;
   // The constant c of the projections z - clamp(z - c s) and min(nu, -c g)
   // (scaled units): it changes the path of the active-set sweep (the
   // decisions), not its solution. 0.1 trusts an iterate's position relative

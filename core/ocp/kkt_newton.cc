@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
 
+#include "core/ocp/internal/banded_lu.h"
 #include "core/ocp/internal/ceres_costs.h"
 #include "core/ocp/internal/kkt_costs.h"
 
@@ -62,6 +66,225 @@ double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
   }
   return m;
 }
+
+// The stopping rules of a Newton run on F (see the comment at its use), one
+// call per iterate: iteration 0 is the start.
+class NewtonStop {
+ public:
+  enum class Verdict { kContinue, kSolved, kGiveUp };
+  NewtonStop(const CeresOcpOptions& opt, const ActiveSetSweep* sweep, bool ceres_headroom)
+      : sweep_(sweep), ceres_headroom_(ceres_headroom), trace_(opt.trace),
+        patience_(opt.newton_patience),
+        // The sweep's |F| has its stationarity and complementarity rows
+        // scaled by c; the result is checked with c = 1 (TrueKktResidual).
+        optimality_(opt.optimality_tolerance * std::min(1.0, opt.projection_constant)),
+        cost_(0.5 * opt.newton_tolerance * opt.newton_tolerance) {}
+  void Restart() {
+    first_ = -1;
+    any_success_ = false;
+  }
+  // f: 1/2 |F|^2 at the iterate (the sweep's own record in PDAS mode).
+  Verdict Check(int iteration, double f, bool step_successful) {
+    if (trace_) {
+      *trace_ << "  Newton iteration " << iteration << ": |F|^2/2 " << f;
+      if (sweep_) *trace_ << ", " << sweep_->changes() << " active-set changes";
+      *trace_ << "\n";
+    }
+    if (first_ < 0) first_ = f;
+    any_success_ |= iteration > 0 && step_successful;
+    if (f <= cost_) return Verdict::kSolved;
+    if (sweep_) {
+      // After a step (defects then solved exactly): as optimal as the
+      // augmented Lagrangian's own stopping test.
+      if (iteration >= 1 && step_successful && sweep_->max_abs() <= optimality_) {
+        return Verdict::kSolved;
+      }
+      const bool diverging = f > 1e4 * first_ && f > 1e2;
+      // Beyond the headroom Ceres could reject the next step.
+      const bool no_headroom =
+          ceres_headroom_ && f > AcceptanceHeadroom(sweep_->accepted_points());
+      // A nearly settled sweep with locks on gets its remaining steps.
+      const bool settling = sweep_->lock_after() > 0 && sweep_->changes() <= kCycleMaxChanges;
+      const bool slow = iteration >= 2 * patience_ && f > 1e-4 * first_ && !settling;
+      return diverging || no_headroom || slow ? Verdict::kGiveUp : Verdict::kContinue;
+    }
+    if (iteration >= 2 && !any_success_) return Verdict::kGiveUp;
+    if (iteration >= patience_ && f > 1e-4 * first_) return Verdict::kGiveUp;
+    return Verdict::kContinue;
+  }
+
+ private:
+  const ActiveSetSweep* sweep_;
+  bool ceres_headroom_;
+  std::ostream* trace_;
+  int patience_;
+  double optimality_, cost_;
+  double first_ = -1;
+  bool any_success_ = false;
+};
+
+// NewtonStop as a Ceres iteration callback.
+struct CeresNewtonStop : ceres::IterationCallback {
+  explicit CeresNewtonStop(NewtonStop* stop, const ActiveSetSweep* sweep)
+      : stop_(stop), sweep_(sweep) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    switch (stop_->Check(s.iteration, sweep_ ? sweep_->cost() : s.cost, s.step_is_successful)) {
+      case NewtonStop::Verdict::kSolved:
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      case NewtonStop::Verdict::kGiveUp:
+        return ceres::SOLVER_ABORT;
+      default:
+        return ceres::SOLVER_CONTINUE;
+    }
+  }
+  NewtonStop* stop_;
+  const ActiveSetSweep* sweep_;
+};
+
+// The active-set sweep's Newton steps without Ceres: F and its Jacobian
+// assembled in node order (unknowns [z_k, nu_k, lambda_k], rows [stationarity
+// k, complementarity k, defect k], so that J is banded with bandwidths of
+// about two node vectors) and the step J dx = -F solved by banded LU
+// (LAPACK). The same residual blocks and decisions as the Ceres run, about
+// 3x cheaper a step: Ceres forms and factors J'J, whose bandwidth is twice
+// J's (docs/performance.md).
+class BandedNewton {
+ public:
+  void AddParameterBlock(double* p, int size, int column) {
+    params_.push_back({p, size, column});
+  }
+  void AddResidualBlock(const ceres::CostFunction* f, std::vector<double*> blocks, int row) {
+    Residual r{f, std::move(blocks), row, {}};
+    for (double* b : r.blocks) {
+      const auto it = std::find_if(params_.begin(), params_.end(),
+                                   [&](const Param& q) { return q.p == b; });
+      if (it == params_.end()) throw std::logic_error("BandedNewton: unknown parameter block");
+      r.params.push_back(static_cast<int>(it - params_.begin()));
+    }
+    residuals_.push_back(std::move(r));
+  }
+  // Coordinates that the step keeps (node 0's states): their rows of F
+  // must be zero, and become rows of the identity.
+  void Hold(int first, int count) { held_.push_back({first, count}); }
+  // Sizes the system: square, with the bandwidths its blocks need.
+  void Finalize() {
+    int n = 0, kl = 0, ku = 0;
+    for (const Param& q : params_) n = std::max(n, q.column + q.size);
+    int rows = 0;
+    for (const Residual& r : residuals_) {
+      const int m = r.f->num_residuals();
+      rows = std::max(rows, r.row + m);
+      for (int q : r.params) {
+        const Param& pq = params_[q];
+        kl = std::max(kl, r.row + m - 1 - pq.column);
+        ku = std::max(ku, pq.column + pq.size - 1 - r.row);
+      }
+    }
+    if (rows != n) throw std::logic_error("BandedNewton: the system is not square");
+    lu_ = std::make_unique<BandedLu>(n, kl, ku);
+    F_.assign(n, 0.0);
+  }
+  // F and J at the current parameters (the residuals decide their
+  // projections as the sweep's state says). False if a residual fails.
+  bool Evaluate() {
+    lu_->SetZero();
+    std::vector<double*> jp;
+    for (const Residual& r : residuals_) {
+      const int m = r.f->num_residuals();
+      const auto& sizes = r.f->parameter_block_sizes();
+      size_t total = 0;
+      for (int s : sizes) total += static_cast<size_t>(m) * s;
+      if (scratch_.size() < total) scratch_.resize(total);
+      jp.clear();
+      size_t off = 0;
+      for (int s : sizes) {
+        jp.push_back(scratch_.data() + off);
+        off += static_cast<size_t>(m) * s;
+      }
+      if (!r.f->Evaluate(r.blocks.data(), F_.data() + r.row, jp.data())) return false;
+      for (size_t q = 0; q < r.params.size(); ++q) {
+        const Param& pq = params_[r.params[q]];
+        for (int i = 0; i < m; ++i) {
+          for (int j = 0; j < pq.size; ++j) {
+            const double v = jp[q][i * pq.size + j];
+            if (v != 0) (*lu_)(r.row + i, pq.column + j) = v;
+          }
+        }
+      }
+    }
+    for (const auto& [first, count] : held_) {
+      for (int i = first; i < first + count; ++i) {
+        F_[i] = 0;
+        for (int c = std::max(0, i - lu_->ku()); c <= std::min(lu_->n() - 1, i + lu_->kl()); ++c) {
+          (*lu_)(i, c) = 0;
+        }
+        (*lu_)(i, i) = 1;
+      }
+    }
+    return true;
+  }
+  // The Newton step: parameters += dx with J dx = -F. False (parameters
+  // unchanged) when J is singular.
+  bool Step() {
+    if (!lu_->Factor()) return false;
+    dx_.resize(F_.size());
+    for (size_t i = 0; i < F_.size(); ++i) dx_[i] = -F_[i];
+    if (!lu_->Solve(dx_.data())) return false;
+    for (const Param& q : params_) {
+      for (int j = 0; j < q.size; ++j) q.p[j] += dx_[q.column + j];
+    }
+    return true;
+  }
+
+ private:
+  struct Param {
+    double* p;
+    int size, column;
+  };
+  struct Residual {
+    const ceres::CostFunction* f;
+    std::vector<double*> blocks;
+    int row;
+    std::vector<int> params;  // indices into params_
+  };
+  std::vector<Param> params_;
+  std::vector<Residual> residuals_;
+  std::vector<std::pair<int, int>> held_;
+  std::unique_ptr<BandedLu> lu_;
+  std::vector<double> F_, dx_, scratch_;
+};
+
+// One PDAS run on the banded system, from the current parameters: at most
+// max_steps steps. Returns whether F was solved; *evaluations counts the
+// iterates (the start included), as Ceres counts iterations.
+bool RunBandedSweep(BandedNewton* system, ActiveSetSweep* sweep, NewtonStop* stop,
+                    int max_steps, int* evaluations, std::string* message) {
+  for (int e = 0;; ++e) {
+    sweep->PrepareForEvaluation(true, true);
+    *evaluations += 1;
+    if (!system->Evaluate()) {
+      *message = "a KKT residual could not be evaluated";
+      return false;
+    }
+    switch (stop->Check(e, sweep->cost(), true)) {
+      case NewtonStop::Verdict::kSolved:
+        return true;
+      case NewtonStop::Verdict::kGiveUp:
+        *message = "the active-set sweep stopped converging";
+        return false;
+      default:
+        break;
+    }
+    if (e >= max_steps) {
+      *message = "the active-set sweep reached its step limit";
+      return false;
+    }
+    if (!system->Step()) {
+      *message = "singular KKT matrix in the active-set sweep";
+      return false;
+    }
+  }
+}
 }  // namespace
 
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
@@ -93,11 +316,6 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // already changed kLockAfterFlips times is held at its active side.
   if (opt.newton_lock_cycles) sweep.set_lock_after(kLockAfterFlips, kCycleMinSteps, kCycleMaxChanges);
   ActiveSetSweep* sw = pdas ? &sweep : nullptr;
-  ceres::Problem::Options po;
-  if (pdas) po.evaluation_callback = &sweep;
-  ceres::Problem problem(po);
-  AddNodeBlocks(d, z.data(), &problem);
-  for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
   // Output-bound multipliers only where an output bound can matter: at nodes
   // whose outputs are within kLiveMargin of their bounds at the start, or
   // whose multipliers are positive there (options.lazy_output_multipliers);
@@ -114,37 +332,44 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       if (!near) std::fill(nu.begin() + k * nb, nu.begin() + (k + 1) * nb, 0.0);
     }
   }
-  for (int k = 0; k < N; ++k) {
-    if (live[k]) problem.AddParameterBlock(nu.data() + k * nb, nb);
-  }
   if (opt.trace && nb > 0) {
     *opt.trace << "  output-bound multipliers at " << std::count(live.begin(), live.end(), 1)
                << " of " << N << " nodes\n";
   }
+  // The residual blocks of F, for either linear algebra. Node order of
+  // unknowns and rows (BandedNewton): node k's block starts at base[k] with
+  // z_k (stationarity rows), then nu_k (complementarity rows) where live,
+  // then lambda_k (defect rows) for k < N - 1.
+  std::vector<int> base(N + 1, 0);
+  for (int k = 0; k < N; ++k) base[k + 1] = base[k] + nz + (live[k] ? nb : 0) + (k + 1 < N ? n : 0);
+  auto nu_at = [&](int k) { return base[k] + nz; };
+  auto lam_at = [&](int k) { return base[k] + nz + (live[k] ? nb : 0); };
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> f;
+    std::vector<double*> params;
+    int row;
+  };
+  std::vector<Block> blocks;
   std::vector<const StationarityCost*> stationarity;
   std::vector<std::vector<double*>> stationarity_blocks;
   const double c = opt.projection_constant;
   for (int k = 0; k < N; ++k) {
-    std::vector<double*> blocks{z.data() + k * nz};
-    if (k > 0) blocks.push_back(lam.data() + (k - 1) * n);
-    if (k + 1 < N) blocks.push_back(lam.data() + k * n);
-    if (live[k]) blocks.push_back(nu.data() + k * nb);
-    auto* sc = new StationarityCost(d, k, c, sw, live[k] != 0);
-    stationarity.push_back(sc);
-    stationarity_blocks.push_back(blocks);
-    problem.AddResidualBlock(sc, nullptr, blocks);
-    if (k + 1 < N) {
-      problem.AddResidualBlock(new KktDefectCost(d, k, 1.0, sw), nullptr,
-                               z.data() + k * nz, z.data() + (k + 1) * nz);
-    }
+    std::vector<double*> sb{z.data() + k * nz};
+    if (k > 0) sb.push_back(lam.data() + (k - 1) * n);
+    if (k + 1 < N) sb.push_back(lam.data() + k * n);
+    if (live[k]) sb.push_back(nu.data() + k * nb);
+    auto sc = std::make_unique<StationarityCost>(d, k, c, sw, live[k] != 0);
+    stationarity.push_back(sc.get());
+    stationarity_blocks.push_back(sb);
+    blocks.push_back({std::move(sc), sb, base[k]});
     if (live[k]) {
-      problem.AddResidualBlock(
-          new ComplementarityCost(d, k, p.StateBoundsAt(k), c, sw), nullptr,
-          nu.data() + k * nb, z.data() + k * nz);
+      blocks.push_back({std::make_unique<ComplementarityCost>(d, k, p.StateBoundsAt(k), c, sw),
+                        {nu.data() + k * nb, z.data() + k * nz}, nu_at(k)});
     }
-  }
-  if (pdas) {
-    problem.AddResidualBlock(new AcceptanceCost(sweep, nz), nullptr, z.data());
+    if (k + 1 < N) {
+      blocks.push_back({std::make_unique<KktDefectCost>(d, k, 1.0, sw),
+                        {z.data() + k * nz, z.data() + (k + 1) * nz}, lam_at(k)});
+    }
   }
   // Stop as soon as F is solved (Ceres' own tolerances are relative and
   // would keep iterating at rounding level), and give up early when Newton
@@ -156,73 +381,73 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // In PDAS mode every step is taken and |F| may rise for a few steps while
   // the active set settles; it gives up when |F|^2 has grown by 1e4 beyond
   // 1e2 (the sweep diverges from a start too far from the solution), when
-  // it nears the bookkeeping term (AcceptanceHeadroom), when it is not down
-  // by 1e4 after 2 newton_patience steps, or after kMaxActiveSetSteps.
-  struct StopWhenSolved : ceres::IterationCallback {
-    double cost = 0, first = -1, optimality = 0;
-    int patience = 0;
-    bool any_success = false;
-    const ActiveSetSweep* sweep = nullptr;
-    std::ostream* trace = nullptr;
-    ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-      const double f = sweep ? sweep->cost() : s.cost;
-      if (trace) {
-        *trace << "  Newton iteration " << s.iteration << ": |F|^2/2 " << f;
-        if (sweep) *trace << ", " << sweep->changes() << " active-set changes";
-        *trace << "\n";
-      }
-      if (first < 0) first = f;
-      any_success |= s.iteration > 0 && s.step_is_successful;
-      if (f <= cost) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-      if (sweep) {
-        // After a step (defects then solved exactly): as optimal as the
-        // augmented Lagrangian's own stopping test.
-        if (s.iteration >= 1 && s.step_is_successful &&
-            sweep->max_abs() <= optimality) {
-          return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-        }
-        const bool diverging = f > 1e4 * first && f > 1e2;
-        // Beyond the headroom Ceres could reject the next step.
-        const bool no_headroom = f > AcceptanceHeadroom(sweep->accepted_points());
-        // A nearly settled sweep with locks on gets its remaining steps.
-        const bool settling = sweep->lock_after() > 0 && sweep->changes() <= kCycleMaxChanges;
-        const bool slow = s.iteration >= 2 * patience && f > 1e-4 * first && !settling;
-        return diverging || no_headroom || slow ? ceres::SOLVER_ABORT
-                                                : ceres::SOLVER_CONTINUE;
-      }
-      if (s.iteration >= 2 && !any_success) return ceres::SOLVER_ABORT;
-      if (s.iteration >= patience && f > 1e-4 * first) {
-        return ceres::SOLVER_ABORT;
-      }
-      return ceres::SOLVER_CONTINUE;
-    }
-  } stop;
-  stop.sweep = sw;
-  // The sweep's |F| has its stationarity and complementarity rows scaled by
-  // c; the result is checked with c = 1 (TrueKktResidual).
-  stop.optimality = opt.optimality_tolerance * std::min(1.0, c);
-  stop.trace = opt.trace;
-  stop.patience = opt.newton_patience;
-  stop.cost = 0.5 * opt.newton_tolerance * opt.newton_tolerance;
-  ceres::Solver::Options so = LevenbergMarquardtOptions();
-  so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
-  so.max_num_iterations = opt.newton_max_iterations;
-  if (pdas) {  // the preconditions of active_set_sweep.h
-    so.use_nonmonotonic_steps = false;
-    so.num_threads = 1;
-    so.max_num_iterations = std::min(so.max_num_iterations, kMaxActiveSetSteps);
-  }
-  so.function_tolerance = 1e-30;
-  so.gradient_tolerance = 1e-30;
-  so.parameter_tolerance = 1e-30;
-  so.callbacks.push_back(&stop);
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  int steps = static_cast<int>(sum.iterations.size());
-  double fmax = TrueKktResidual(p, d, z, lam, nu);
+  // it is not down by 1e4 after 2 newton_patience steps, after
+  // kMaxActiveSetSteps, and, run by Ceres, when it nears the bookkeeping
+  // term (AcceptanceHeadroom).
+  const bool banded = pdas && opt.newton_banded_lu;
+  NewtonStop stop(opt, sw, !banded);
   const double f_tolerance = std::max(opt.optimality_tolerance, opt.newton_tolerance);
-  if (pdas && sweep.locks_used() > 0 && sum.termination_type == ceres::USER_SUCCESS &&
-      fmax > f_tolerance) {
+  // One run from the current parameters: solved?, evaluations, message.
+  std::function<bool(int*, std::string*)> run;
+  BandedNewton system;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  if (pdas && !banded) po.evaluation_callback = &sweep;
+  std::unique_ptr<ceres::Problem> problem;
+  ceres::Solver::Options so = LevenbergMarquardtOptions();
+  CeresNewtonStop ceres_stop(&stop, sw);
+  std::unique_ptr<AcceptanceCost> acceptance;
+  double ceres_time = 0;
+  if (banded) {
+    for (int k = 0; k < N; ++k) {
+      system.AddParameterBlock(z.data() + k * nz, nz, base[k]);
+      if (live[k]) system.AddParameterBlock(nu.data() + k * nb, nb, nu_at(k));
+      if (k + 1 < N) system.AddParameterBlock(lam.data() + k * n, n, lam_at(k));
+    }
+    for (const Block& b : blocks) system.AddResidualBlock(b.f.get(), b.params, b.row);
+    system.Hold(0, n);  // x_0 = 0
+    system.Finalize();
+    run = [&](int* evaluations, std::string* message) {
+      return RunBandedSweep(&system, &sweep, &stop, kMaxActiveSetSteps, evaluations, message);
+    };
+  } else {
+    problem = std::make_unique<ceres::Problem>(po);
+    AddNodeBlocks(d, z.data(), problem.get());
+    for (int k = 0; k + 1 < N; ++k) problem->AddParameterBlock(lam.data() + k * n, n);
+    for (int k = 0; k < N; ++k) {
+      if (live[k]) problem->AddParameterBlock(nu.data() + k * nb, nb);
+    }
+    for (const Block& b : blocks) problem->AddResidualBlock(b.f.get(), nullptr, b.params);
+    if (pdas) {
+      acceptance = std::make_unique<AcceptanceCost>(sweep, nz);
+      problem->AddResidualBlock(acceptance.get(), nullptr, z.data());
+    }
+    so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
+    so.max_num_iterations = opt.newton_max_iterations;
+    if (pdas) {  // the preconditions of active_set_sweep.h
+      so.use_nonmonotonic_steps = false;
+      so.num_threads = 1;
+      so.max_num_iterations = std::min(so.max_num_iterations, kMaxActiveSetSteps);
+    }
+    so.function_tolerance = 1e-30;
+    so.gradient_tolerance = 1e-30;
+    so.parameter_tolerance = 1e-30;
+    so.callbacks.push_back(&ceres_stop);
+    run = [&](int* evaluations, std::string* message) {
+      ceres::Solver::Summary sum;
+      ceres::Solve(so, problem.get(), &sum);
+      *evaluations += static_cast<int>(sum.iterations.size());
+      *message = sum.message;
+      ceres_time += sum.total_time_in_seconds;
+      return sum.termination_type == ceres::USER_SUCCESS;
+    };
+  }
+  int steps = 0;
+  std::string message;
+  bool converged = run(&steps, &message);
+  int last_run = steps;
+  double fmax = TrueKktResidual(p, d, z, lam, nu);
+  if (pdas && sweep.locks_used() > 0 && converged && fmax > f_tolerance) {
     // Solved under locks that were wrong: the same sweep from there, unlocked.
     if (opt.trace) {
       *opt.trace << "  solved with held decisions, but |F|_inf " << fmax
@@ -230,43 +455,43 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     }
     sweep.set_lock_after(0);
     sweep.Restart();
-    stop.first = -1;
-    stop.any_success = false;
-    ceres::Solve(so, &problem, &sum);
-    steps += static_cast<int>(sum.iterations.size());
+    stop.Restart();
+    converged = run(&steps, &message);
+    last_run = steps - last_run;
     fmax = TrueKktResidual(p, d, z, lam, nu);
   }
   // Stopped close to the end (few active-set changes left) but not solved:
   // the sweep cycles among a few near-degenerate bounds.
   if (cycled) {
-    *cycled = pdas && sum.termination_type != ceres::USER_SUCCESS &&
-              sweep.changes() <= kCycleMaxChanges &&
-              static_cast<int>(sum.iterations.size()) > kCycleMinSteps;
+    *cycled = pdas && !converged && sweep.changes() <= kCycleMaxChanges &&
+              last_run > kCycleMinSteps;
   }
   result.summary.iterations = steps;
   result.summary.outer_iterations = 0;
   result.summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool solved = sum.termination_type == ceres::USER_SUCCESS && fmax <= f_tolerance;
+  const bool solved = converged && fmax <= f_tolerance;
   const double dmax = p.MaxDefect(z.data()), vmax = p.MaxViolation(z.data());
   if (opt.trace) {
     *opt.trace << "  |F|_inf with every decision afresh at the returned point " << fmax << "\n";
-    // An aborted solve returns its start (Ceres keeps a failed solve's
-    // parameters unchanged); a sweep's |F| is that of its last iterate.
+    // An aborted Ceres solve returns its start (Ceres keeps a failed
+    // solve's parameters unchanged); a sweep's |F| is that of its last
+    // iterate.
     *opt.trace << "Newton on the KKT conditions"
-               << (pdas ? " (active-set steps)" : "") << ": "
-               << sum.iterations.size() << " LM iterations, last |F|^2/2 "
-               << (pdas ? sweep.cost() : sum.final_cost)
-               << "; at the returned point max defect " << dmax
+               << (banded ? " (active-set steps, banded LU)" : pdas ? " (active-set steps, Ceres)" : "")
+               << ": " << steps << " iterations";
+    if (pdas) *opt.trace << ", last |F|^2/2 " << sweep.cost();
+    *opt.trace << "; at the returned point max defect " << dmax
                << ", max violation " << vmax << ", "
-               << sum.total_time_in_seconds << " s\n";
+               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+               << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
     result.summary.status = OcpStatus::kOptimal;
     result.summary.message = "Newton on the KKT conditions converged from the warm start";
   } else {
     result.summary.status = OcpStatus::kFailed;
-    result.summary.message = "Newton on the KKT conditions did not converge: " + sum.message;
+    result.summary.message = "Newton on the KKT conditions did not converge: " + message;
   }
   FinishSummary(p, z, &result.summary);
   // Multipliers in the augmented-Lagrangian layout, for the next warm start.
