@@ -39,6 +39,13 @@ DEFINE_bool(ipopt, true, "ocp suite: also solve with Ipopt (false: Ceres only, n
 DEFINE_int32(persistent_raises, fowtccd::CeresOcpOptions{}.persistent_raises,
              "ocp suite: Ceres infeasibility test, tenfold penalty raises without a 2x fall (0: cap rule only)");
 DEFINE_bool(warm, true, "ocp suite: also run the warm-start suite");
+DEFINE_int32(ocp_repeats, 1, "ocp suite: solves per case and backend; the best time is reported");
+DEFINE_double(polish_start, fowtccd::CeresOcpOptions{}.polish_start_violation,
+              "ocp suite: Ceres, first Newton polish below this violation");
+DEFINE_double(polish_factor, fowtccd::CeresOcpOptions{}.polish_violation_factor,
+              "ocp suite: Ceres, next polish after the violation fell by this factor");
+DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
+             "ocp suite: Ceres, most Newton polish attempts per solve");
 
 namespace {
 
@@ -79,7 +86,19 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
     CeresOcpOptions co;
     co.persistent_raises = FLAGS_persistent_raises;
-    const OcpResult a = SolveWithCeres(p, co);
+    co.polish_start_violation = FLAGS_polish_start;
+    co.polish_violation_factor = FLAGS_polish_factor;
+    co.max_polish_attempts = FLAGS_polish_attempts;
+    // Best of ocp_repeats (the same iterations each time).
+    auto best_of = [](auto solve) {
+      OcpResult r = solve();
+      for (int i = 1; i < FLAGS_ocp_repeats; ++i) {
+        OcpResult q = solve();
+        if (q.summary.solve_time_s < r.summary.solve_time_s) r = std::move(q);
+      }
+      return r;
+    };
+    const OcpResult a = best_of([&] { return SolveWithCeres(p, co); });
     tc.push_back(a.summary.solve_time_s);
     nlohmann::json line{{"bench", "ocp_case"},
                         {"case", c},
@@ -90,7 +109,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                         {"ceres_iterations", a.summary.iterations},
                         {"ceres_outer", a.summary.outer_iterations}};
     if (FLAGS_ipopt) {
-      const OcpResult b = SolveWithIpopt(p);
+      const OcpResult b = best_of([&] { return SolveWithIpopt(p); });
       ti.push_back(b.summary.solve_time_s);
       line["ipopt_status"] = OcpStatusName(b.summary.status);
       line["ipopt_s"] = b.summary.solve_time_s;

@@ -28,15 +28,17 @@ BandedLu::BandedLu(int n, int kl, int ku) : n_(n), kl_(kl), ku_(ku), ld_(2 * kl 
 }
 
 void BandedLu::SetZero() {
-  std::fill(ab_.begin(), ab_.end(), 0.0);
+  // Rows 0 .. kl-1 of the storage are dgbtrf's room for fill-in, which it
+  // clears itself; only A's own rows need zeros.
+  for (int c = 0; c < n_; ++c) {
+    double* col = ab_.data() + static_cast<std::size_t>(c) * ld_;
+    std::fill(col + kl_, col + ld_, 0.0);
+  }
   factored_ = false;
 }
 
 bool BandedLu::Factor() {
   factored_ = false;
-  for (double v : ab_) {
-    if (!std::isfinite(v)) return false;
-  }
   int info = 0;
   dgbtrf_(&n_, &n_, &kl_, &ku_, ab_.data(), &ld_, ipiv_.data(), &info);
   if (info < 0) throw std::logic_error("dgbtrf: invalid argument " + std::to_string(-info));

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_map>
 
 #include "core/ocp/internal/banded_lu.h"
 #include "core/ocp/internal/ceres_costs.h"
@@ -151,15 +152,15 @@ struct CeresNewtonStop : ceres::IterationCallback {
 class BandedNewton {
  public:
   void AddParameterBlock(double* p, int size, int column) {
+    index_[p] = static_cast<int>(params_.size());
     params_.push_back({p, size, column});
   }
   void AddResidualBlock(const ceres::CostFunction* f, std::vector<double*> blocks, int row) {
     Residual r{f, std::move(blocks), row, {}};
     for (double* b : r.blocks) {
-      const auto it = std::find_if(params_.begin(), params_.end(),
-                                   [&](const Param& q) { return q.p == b; });
-      if (it == params_.end()) throw std::logic_error("BandedNewton: unknown parameter block");
-      r.params.push_back(static_cast<int>(it - params_.begin()));
+      const auto it = index_.find(b);
+      if (it == index_.end()) throw std::logic_error("BandedNewton: unknown parameter block");
+      r.params.push_back(it->second);
     }
     residuals_.push_back(std::move(r));
   }
@@ -248,6 +249,7 @@ class BandedNewton {
     std::vector<int> params;  // indices into params_
   };
   std::vector<Param> params_;
+  std::unordered_map<const double*, int> index_;  // into params_
   std::vector<Residual> residuals_;
   std::vector<std::pair<int, int>> held_;
   std::unique_ptr<BandedLu> lu_;
@@ -442,6 +444,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       return sum.termination_type == ceres::USER_SUCCESS;
     };
   }
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int steps = 0;
   std::string message;
   bool converged = run(&steps, &message);
@@ -484,7 +488,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     *opt.trace << "; at the returned point max defect " << dmax
                << ", max violation " << vmax << ", "
                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-               << " s\n";
+               << " s (setup " << setup_s << " s)\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
     result.summary.status = OcpStatus::kOptimal;

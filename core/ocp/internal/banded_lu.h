@@ -32,10 +32,11 @@ class BandedLu {
   }
   void SetZero();
   // LU with partial pivoting in place. False when A is singular (an exactly
-  // zero pivot) or has a non-finite entry; A is then not usable for Solve.
+  // zero pivot); A is then not usable for Solve.
   [[nodiscard]] bool Factor();
   // x = A^-1 b in place (b: n values), after a successful Factor. False when
-  // the result is not finite (A numerically singular).
+  // the result is not finite (A numerically singular, or a non-finite entry
+  // of A or b).
   [[nodiscard]] bool Solve(double* b) const;
 
  private:
