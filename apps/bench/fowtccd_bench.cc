@@ -39,11 +39,14 @@ DEFINE_bool(ipopt, true, "ocp suite: also solve with Ipopt (false: Ceres only, n
 DEFINE_int32(persistent_raises, fowtccd::CeresOcpOptions{}.persistent_raises,
              "ocp suite: Ceres infeasibility test, tenfold penalty raises without a 2x fall (0: cap rule only)");
 DEFINE_bool(warm, true, "ocp suite: also run the warm-start suite");
-DEFINE_int32(ocp_repeats, 1, "ocp suite: solves per case and backend; the best time is reported");
 DEFINE_double(polish_start, fowtccd::CeresOcpOptions{}.polish_start_violation,
               "ocp suite: Ceres, first Newton polish below this violation");
 DEFINE_double(polish_factor, fowtccd::CeresOcpOptions{}.polish_violation_factor,
               "ocp suite: Ceres, next polish after the violation fell by this factor");
+DEFINE_double(inner_tolerance, fowtccd::CeresOcpOptions{}.initial_inner_tolerance,
+              "ocp suite: Ceres, gradient tolerance of the first inner solve");
+DEFINE_double(inner_factor, fowtccd::CeresOcpOptions{}.inner_tolerance_factor,
+              "ocp suite: Ceres, factor of the inner tolerance from one outer iteration to the next");
 DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
              "ocp suite: Ceres, most Newton polish attempts per solve");
 
@@ -89,10 +92,12 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     co.polish_start_violation = FLAGS_polish_start;
     co.polish_violation_factor = FLAGS_polish_factor;
     co.max_polish_attempts = FLAGS_polish_attempts;
-    // Best of ocp_repeats (the same iterations each time).
+    co.initial_inner_tolerance = FLAGS_inner_tolerance;
+    co.inner_tolerance_factor = FLAGS_inner_factor;
+    // Best of --repeats, for both backends (the same iterations each time).
     auto best_of = [](auto solve) {
       OcpResult r = solve();
-      for (int i = 1; i < FLAGS_ocp_repeats; ++i) {
+      for (int i = 1; i < FLAGS_repeats; ++i) {
         OcpResult q = solve();
         if (q.summary.solve_time_s < r.summary.solve_time_s) r = std::move(q);
       }

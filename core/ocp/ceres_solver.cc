@@ -133,7 +133,9 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p,
         return rk;
       }
       inner_total += rk.summary.iterations;
-      if (opt.trace) *opt.trace << "  (Newton polish did not converge; augmented Lagrangian continues)\n";
+      if (opt.trace) {
+        *opt.trace << "  (" << rk.summary.message << "; augmented Lagrangian continues)\n";
+      }
     }
     const bool inner_converged = sum.termination_type == ceres::CONVERGENCE;
     const bool tight = so.gradient_tolerance <= opt.optimality_tolerance;

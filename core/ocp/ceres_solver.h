@@ -79,11 +79,16 @@ struct CeresOcpOptions {
   // below polish_start_violation, and again each time it has fallen by
   // polish_violation_factor since the last attempt (by 1e-2 after an
   // active-set sweep that cycled), Newton on the KKT conditions is tried
-  // from the current point and multipliers.
+  // from the current point and multipliers. Factor 1 (try after every outer
+  // iteration that lowered the violation), up to 10 attempts: with the
+  // banded sweep a failed attempt costs 10-30 ms, an outer iteration 50-600
+  // ms; measured on the bench (totals over the 11 cases, Ceres only) 7 deg
+  // 4.9 s instead of 6.3 s, 4 deg 7.0 instead of 8.3 s, 3 deg 11.9 instead
+  // of 13.0 s, 6 deg the same (factor 0.1 and 4 attempts before).
   bool newton_polish = true;
   double polish_start_violation = 1e-2;
-  double polish_violation_factor = 0.1;
-  int max_polish_attempts = 4;
+  double polish_violation_factor = 1.0;
+  int max_polish_attempts = 10;
   int min_coarse_intervals = 50;
   // Inexact inner solves: the first inner problem is solved to this gradient
   // max-norm, each following one to `inner_tolerance_factor` times the
