@@ -47,6 +47,8 @@ DEFINE_double(inner_tolerance, fowtccd::CeresOcpOptions{}.initial_inner_toleranc
               "ocp suite: Ceres, gradient tolerance of the first inner solve");
 DEFINE_double(inner_factor, fowtccd::CeresOcpOptions{}.inner_tolerance_factor,
               "ocp suite: Ceres, factor of the inner tolerance from one outer iteration to the next");
+DEFINE_bool(banded_lu, fowtccd::CeresOcpOptions{}.newton_banded_lu,
+            "ocp suite: Ceres, active-set Newton steps by banded LU (false: by a Ceres solve)");
 DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
              "ocp suite: Ceres, most Newton polish attempts per solve");
 
@@ -92,6 +94,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     co.polish_start_violation = FLAGS_polish_start;
     co.polish_violation_factor = FLAGS_polish_factor;
     co.max_polish_attempts = FLAGS_polish_attempts;
+    co.newton_banded_lu = FLAGS_banded_lu;
     co.initial_inner_tolerance = FLAGS_inner_tolerance;
     co.inner_tolerance_factor = FLAGS_inner_factor;
     // Best of --repeats, for both backends (the same iterations each time).
