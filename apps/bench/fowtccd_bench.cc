@@ -49,6 +49,10 @@ DEFINE_double(inner_factor, fowtccd::CeresOcpOptions{}.inner_tolerance_factor,
               "ocp suite: Ceres, factor of the inner tolerance from one outer iteration to the next");
 DEFINE_bool(banded_lu, fowtccd::CeresOcpOptions{}.newton_banded_lu,
             "ocp suite: Ceres, active-set Newton steps by banded LU (false: by a Ceres solve)");
+DEFINE_int32(newton_patience, fowtccd::CeresOcpOptions{}.newton_patience,
+             "ocp suite: Ceres, Newton gives up without a 1e4 fall after this many steps (twice as many in active-set mode)");
+DEFINE_int32(sweep_steps, fowtccd::CeresOcpOptions{}.newton_max_active_set_steps,
+             "ocp suite: Ceres, most steps of an active-set sweep");
 DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
              "ocp suite: Ceres, most Newton polish attempts per solve");
 
@@ -95,6 +99,8 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     co.polish_violation_factor = FLAGS_polish_factor;
     co.max_polish_attempts = FLAGS_polish_attempts;
     co.newton_banded_lu = FLAGS_banded_lu;
+    co.newton_patience = FLAGS_newton_patience;
+    co.newton_max_active_set_steps = FLAGS_sweep_steps;
     co.initial_inner_tolerance = FLAGS_inner_tolerance;
     co.inner_tolerance_factor = FLAGS_inner_factor;
     // Best of --repeats, for both backends (the same iterations each time).

@@ -42,9 +42,10 @@ struct CeresOcpOptions {
   // Newton converges when |F| <= newton_tolerance, or, in active-set mode
   // after a step, when |F|_inf <= optimality_tolerance (and the defects and
   // violations meet their tolerances); it runs at most newton_max_iterations
-  // (in active-set mode at most 15 steps).
+  // (in active-set mode at most newton_max_active_set_steps steps).
   bool warm_newton = true;
   int newton_max_iterations = 40;
+  int newton_max_active_set_steps = 15;
   double newton_tolerance = 1e-10;
   // Newton gives up when |F|^2 has not fallen by 1e4 after this many
   // iterations (in active-set mode after twice as many, and also when |F|^2

@@ -17,8 +17,6 @@
 namespace fowtccd::internal {
 
 namespace {
-// An active-set sweep stops after this many steps.
-constexpr int kMaxActiveSetSteps = 15;
 // A sweep that stopped unsolved after more than kCycleMinSteps steps with at
 // most kCycleMaxChanges decisions still changing cycles among a few near-
 // degenerate bounds (case 9 of the bench does so from every start but the
@@ -384,7 +382,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // the active set settles; it gives up when |F|^2 has grown by 1e4 beyond
   // 1e2 (the sweep diverges from a start too far from the solution), when
   // it is not down by 1e4 after 2 newton_patience steps, after
-  // kMaxActiveSetSteps, and, run by Ceres, when it nears the bookkeeping
+  // newton_max_active_set_steps, and, run by Ceres, when it nears the bookkeeping
   // term (AcceptanceHeadroom).
   const bool banded = pdas && opt.newton_banded_lu;
   NewtonStop stop(opt, sw, !banded);
@@ -410,7 +408,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     system.Hold(0, n);  // x_0 = 0
     system.Finalize();
     run = [&](int* evaluations, std::string* message) {
-      return RunBandedSweep(&system, &sweep, &stop, kMaxActiveSetSteps, evaluations, message);
+      return RunBandedSweep(&system, &sweep, &stop, opt.newton_max_active_set_steps,
+                            evaluations, message);
     };
   } else {
     problem = std::make_unique<ceres::Problem>(po);
@@ -429,7 +428,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     if (pdas) {  // the preconditions of active_set_sweep.h
       so.use_nonmonotonic_steps = false;
       so.num_threads = 1;
-      so.max_num_iterations = std::min(so.max_num_iterations, kMaxActiveSetSteps);
+      so.max_num_iterations = std::min(so.max_num_iterations, opt.newton_max_active_set_steps);
     }
     so.function_tolerance = 1e-30;
     so.gradient_tolerance = 1e-30;
