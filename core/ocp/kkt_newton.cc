@@ -214,7 +214,7 @@ class BandedNewton {
     for (const auto& [first, count] : held_) {
       for (int i = first; i < first + count; ++i) {
         F_[i] = 0;
-        for (int c = std::max(0, i - lu_->ku()); c <= std::min(lu_->n() - 1, i + lu_->kl()); ++c) {
+        for (int c = std::max(0, i - lu_->kl()); c <= std::min(lu_->n() - 1, i + lu_->ku()); ++c) {
           (*lu_)(i, c) = 0;
         }
         (*lu_)(i, i) = 1;
@@ -397,7 +397,6 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   ceres::Solver::Options so = LevenbergMarquardtOptions();
   CeresNewtonStop ceres_stop(&stop, sw);
   std::unique_ptr<AcceptanceCost> acceptance;
-  double ceres_time = 0;
   if (banded) {
     for (int k = 0; k < N; ++k) {
       system.AddParameterBlock(z.data() + k * nz, nz, base[k]);
@@ -439,7 +438,6 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       ceres::Solve(so, problem.get(), &sum);
       *evaluations += static_cast<int>(sum.iterations.size());
       *message = sum.message;
-      ceres_time += sum.total_time_in_seconds;
       return sum.termination_type == ceres::USER_SUCCESS;
     };
   }
