@@ -320,43 +320,6 @@ TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
 // What the active-set mode relies on in Ceres (internal/active_set_sweep.h):
 // Jacobians are evaluated at the start and then only at the candidate just
 // accepted, and the parameters after the solve are the last such point.
-TEST(ActiveSetSweep, LocksHoldAFlippingDecisionOnlyLateAndAfterARise) {
-  using internal::ActiveSetSweep;
-  ActiveSetSweep sweep;
-  sweep.set_lock_after(2, 3, 10);  // hold after 2 flips, from step 3, <= 10 changes
-  signed char stored = 0, flips = 0;
-  double r = 1;
-  auto accepted = [&](signed char now) {
-    sweep.PrepareForEvaluation(true, true);
-    const signed char d = sweep.Decide(now, &stored, &flips);
-    sweep.Add(&r, 1);
-    return d;
-  };
-  // Early flips are free, however many.
-  EXPECT_EQ(accepted(1), 1);
-  EXPECT_EQ(accepted(0), 0);
-  r = 0.1;
-  EXPECT_EQ(accepted(1), 1);
-  EXPECT_EQ(flips, 3);
-  // Late, but |F| fell: still free.
-  r = 0.01;
-  EXPECT_EQ(accepted(0), 0);
-  EXPECT_EQ(sweep.locks_used(), 0);
-  // |F|^2 rose tenfold at the last accepted point: the next flip away from
-  // an active side is held.
-  r = 1;
-  EXPECT_EQ(accepted(1), 1);
-  EXPECT_EQ(accepted(0), 1);
-  EXPECT_EQ(sweep.locks_used(), 1);
-  // A candidate evaluation keeps the stored decision, lock or not.
-  sweep.PrepareForEvaluation(false, true);
-  EXPECT_EQ(sweep.Decide(0, &stored, &flips), 1);
-  // Restart: the locks start over.
-  sweep.Restart();
-  EXPECT_EQ(sweep.locks_used(), 0);
-  EXPECT_EQ(accepted(0), 0);
-}
-
 TEST(KktCosts, CeresEvaluatesJacobiansOnlyAtAcceptedPoints) {
   struct Record {
     bool jacobians;
@@ -732,20 +695,22 @@ TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   EXPECT_GT(c.summary.max_violation, 1e-3);
 }
 
-TEST(Solvers, HeldDecisionsEndTheCyclingOfACase) {
-  // Case 9 (20 m/s), 6 deg, the full 600 s: without the anti-cycling locks
-  // every active-set sweep cycles among a few near-degenerate bounds until
-  // the augmented Lagrangian has converged by itself (301 iterations); with
-  // them the first sweep, after outer iteration 2, ends at an exact KKT
-  // point (33 iterations).
+TEST(Solvers, ASweepThatStagnatesIsNotStoppedEarly) {
+  // Case 9 (20 m/s), 6 deg, the full 600 s: the first active-set sweep,
+  // after outer iteration 2, has |F| stagnating for a few steps while its
+  // last decisions settle, then ends at an exact KKT point after 13 steps
+  // (33 iterations in all). Stopped after 10 steps (as sessions 3-4 did with
+  // their slow-progress rule), every sweep falls short until the augmented
+  // Lagrangian has nearly converged by itself (~300 iterations).
   const OcpProblem p(RomLpv(), ShortCase(9, 600, 2500), Options(6));
-  CeresOcpOptions unlocked;
-  unlocked.newton_lock_cycles = false;
-  const OcpResult a = SolveWithCeres(p, unlocked), b = SolveWithCeres(p);
+  CeresOcpOptions short_sweeps;
+  short_sweeps.newton_max_active_set_steps = 10;
+  const OcpResult a = SolveWithCeres(p, short_sweeps), b = SolveWithCeres(p);
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
   ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
   EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
-  EXPECT_LT(b.summary.iterations, 0.7 * a.summary.iterations);
+  EXPECT_EQ(b.summary.outer_iterations, 2);
+  EXPECT_LT(b.summary.iterations, 0.5 * a.summary.iterations);
   EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
   EXPECT_LT(b.summary.max_defect, 1e-12);
 }

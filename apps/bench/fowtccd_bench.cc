@@ -39,6 +39,8 @@ DEFINE_bool(ipopt, true, "ocp suite: also solve with Ipopt (false: Ceres only, n
 DEFINE_int32(persistent_raises, fowtccd::CeresOcpOptions{}.persistent_raises,
              "ocp suite: Ceres infeasibility test, tenfold penalty raises without a 2x fall (0: cap rule only)");
 DEFINE_bool(warm, true, "ocp suite: also run the warm-start suite");
+DEFINE_double(cs, 0, "ocp suite: column spacing of the plant, m (0: the nominal design)");
+DEFINE_double(cd, 0, "ocp suite: outer column diameter of the plant, m (0: the nominal design)");
 DEFINE_double(polish_start, fowtccd::CeresOcpOptions{}.polish_start_violation,
               "ocp suite: Ceres, first Newton polish below this violation");
 DEFINE_double(polish_factor, fowtccd::CeresOcpOptions{}.polish_violation_factor,
@@ -83,10 +85,13 @@ fowtccd::LpvModel NominalRomLpv(const fowtccd::StudyConfig& config) {
   return LpvModel::Build(LoadModelSet(LpvSource{}, config, SourceOptions{}));
 }
 
-// Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV.
+// Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV, or
+// on the plant-interpolated one of --cs, --cd.
 void BenchOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
-  const LpvModel lpv = NominalRomLpv(config);
+  SourceOptions so;
+  if (FLAGS_cs > 0 || FLAGS_cd > 0) so.plant = std::make_pair(FLAGS_cs, FLAGS_cd);
+  const LpvModel lpv = LpvModel::Build(LoadModelSet(LpvSource{}, config, so));
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
   std::vector<double> tc, ti;
   const long rss0 = PeakRssKb();
@@ -135,6 +140,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   }
   nlohmann::json median{{"bench", "ocp_median"},
                         {"cases", tc.size()},
+                        {"plant", so.plant ? nlohmann::json{FLAGS_cs, FLAGS_cd} : nlohmann::json("nominal")},
                         {"theta_max_deg", FLAGS_theta_max_deg},
                         {"ceres_median_s", Median(tc)},
                         {"ceres_total_s", std::accumulate(tc.begin(), tc.end(), 0.0)},

@@ -45,21 +45,21 @@ struct CeresOcpOptions {
   // (in active-set mode at most newton_max_active_set_steps steps).
   bool warm_newton = true;
   int newton_max_iterations = 40;
-  int newton_max_active_set_steps = 15;
+  // 30: with the banded steps (~6 ms each) a sweep whose |F| stagnates while
+  // its active set still moves may go on; measured on the bench at the
+  // nominal and three other plants (6 deg), the rated cases that took
+  // 80-170 iterations at other plants take 31-50 (docs/performance.md).
+  int newton_max_active_set_steps = 30;
   double newton_tolerance = 1e-10;
-  // Newton gives up when |F|^2 has not fallen by 1e4 after this many
-  // iterations (in active-set mode after twice as many, and also when |F|^2
-  // has grown by 1e4 beyond 1e2: the sweep diverges).
+  // The monotone mode gives up when |F|^2 has not fallen by 1e4 after this
+  // many iterations; an active-set sweep when |F|^2 has grown by 1e4 beyond
+  // 1e2 (it diverges).
   int newton_patience = 5;
   // Newton as the primal-dual active-set method (every step taken, the
   // active set re-decided at each iterate; internal/active_set_sweep.h)
   // instead of the monotone semismooth Newton (steps that raise |F|
   // rejected by the trust region).
   bool newton_active_set = true;
-  // Active-set mode: hold decisions that keep flipping late in a nearly
-  // settled sweep (anti-cycling); the result is accepted only if the KKT
-  // residual with every decision made afresh is within tolerance.
-  bool newton_lock_cycles = true;
   // Active-set mode: the Newton steps by banded LU of the KKT matrix in node
   // order (LAPACK dgbtrf) instead of a Ceres solve of 1/2 |F|^2 (sparse
   // Cholesky of J'J, twice J's bandwidth): the same steps, ~3x cheaper each.

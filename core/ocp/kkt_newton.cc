@@ -19,20 +19,16 @@ namespace fowtccd::internal {
 namespace {
 // A sweep that stopped unsolved after more than kCycleMinSteps steps with at
 // most kCycleMaxChanges decisions still changing cycles among a few near-
-// degenerate bounds (case 9 of the bench does so from every start but the
-// last): the caller waits for a much better start before the next one.
+// degenerate bounds: the caller waits for a much better start before the
+// next one.
 constexpr int kCycleMinSteps = 6;
 constexpr int kCycleMaxChanges = 10;
-// Anti-cycling locks (active_set_sweep.h): after this many changes of one
-// decision, from step kCycleMinSteps on, while at most kCycleMaxChanges
-// decisions change a step.
-constexpr int kLockAfterFlips = 2;
 // Output bounds farther than this (scaled: a fraction of the bound) from
 // active at the start get no multiplier unknowns (lazy_output_multipliers).
 constexpr double kLiveMargin = 0.1;
 
 // |F|_inf of the KKT residual at (z, lam, nu) with every projection decided
-// there (no frozen or held decisions) and the projection constant 1: the
+// there (no frozen decisions) and the projection constant 1: the
 // test every result of a sweep has to pass.
 double TrueKktResidual(const OcpProblem& p, const ScaledTranscription& d,
                        const std::vector<double>& z, const std::vector<double>& lam,
@@ -78,10 +74,6 @@ class NewtonStop {
         // scaled by c; the result is checked with c = 1 (TrueKktResidual).
         optimality_(opt.optimality_tolerance * std::min(1.0, opt.projection_constant)),
         cost_(0.5 * opt.newton_tolerance * opt.newton_tolerance) {}
-  void Restart() {
-    first_ = -1;
-    any_success_ = false;
-  }
   // f: 1/2 |F|^2 at the iterate (the sweep's own record in PDAS mode).
   Verdict Check(int iteration, double f, bool step_successful) {
     if (trace_) {
@@ -98,14 +90,14 @@ class NewtonStop {
       if (iteration >= 1 && step_successful && sweep_->max_abs() <= optimality_) {
         return Verdict::kSolved;
       }
+      // No test of slow progress: a sweep whose |F| stagnates while its
+      // active set still moves often converges later (measured:
+      // docs/performance.md), and steps are cheap; the step limit ends it.
       const bool diverging = f > 1e4 * first_ && f > 1e2;
       // Beyond the headroom Ceres could reject the next step.
       const bool no_headroom =
           ceres_headroom_ && f > AcceptanceHeadroom(sweep_->accepted_points());
-      // A nearly settled sweep with locks on gets its remaining steps.
-      const bool settling = sweep_->lock_after() > 0 && sweep_->changes() <= kCycleMaxChanges;
-      const bool slow = iteration >= 2 * patience_ && f > 1e-4 * first_ && !settling;
-      return diverging || no_headroom || slow ? Verdict::kGiveUp : Verdict::kContinue;
+      return diverging || no_headroom ? Verdict::kGiveUp : Verdict::kContinue;
     }
     if (iteration >= 2 && !any_success_) return Verdict::kGiveUp;
     if (iteration >= patience_ && f > 1e-4 * first_) return Verdict::kGiveUp;
@@ -312,9 +304,6 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // Primal-dual active-set mode (internal/kkt_costs.h).
   const bool pdas = opt.newton_active_set;
   ActiveSetSweep sweep;
-  // Anti-cycling: late in a nearly settled sweep, a decision that has
-  // already changed kLockAfterFlips times is held at its active side.
-  if (opt.newton_lock_cycles) sweep.set_lock_after(kLockAfterFlips, kCycleMinSteps, kCycleMaxChanges);
   ActiveSetSweep* sw = pdas ? &sweep : nullptr;
   // Output-bound multipliers only where an output bound can matter: at nodes
   // whose outputs are within kLiveMargin of their bounds at the start, or
@@ -380,10 +369,9 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   // means the same: the full step flips many projections at the same time.
   // In PDAS mode every step is taken and |F| may rise for a few steps while
   // the active set settles; it gives up when |F|^2 has grown by 1e4 beyond
-  // 1e2 (the sweep diverges from a start too far from the solution), when
-  // it is not down by 1e4 after 2 newton_patience steps, after
-  // newton_max_active_set_steps, and, run by Ceres, when it nears the bookkeeping
-  // term (AcceptanceHeadroom).
+  // 1e2 (the sweep diverges from a start too far from the solution), after
+  // newton_max_active_set_steps, and, run by Ceres, when it nears the
+  // bookkeeping term (AcceptanceHeadroom).
   const bool banded = pdas && opt.newton_banded_lu;
   NewtonStop stop(opt, sw, !banded);
   const double f_tolerance = std::max(opt.optimality_tolerance, opt.newton_tolerance);
@@ -445,27 +433,14 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int steps = 0;
   std::string message;
-  bool converged = run(&steps, &message);
-  int last_run = steps;
-  double fmax = TrueKktResidual(p, d, z, lam, nu);
-  if (pdas && sweep.locks_used() > 0 && converged && fmax > f_tolerance) {
-    // Solved under locks that were wrong: the same sweep from there, unlocked.
-    if (opt.trace) {
-      *opt.trace << "  solved with held decisions, but |F|_inf " << fmax
-                 << " with every decision afresh: again without holding\n";
-    }
-    sweep.set_lock_after(0);
-    sweep.Restart();
-    stop.Restart();
-    converged = run(&steps, &message);
-    last_run = steps - last_run;
-    fmax = TrueKktResidual(p, d, z, lam, nu);
-  }
+  const bool converged = run(&steps, &message);
+  // Every decision made afresh at the end point, with c = 1.
+  const double fmax = TrueKktResidual(p, d, z, lam, nu);
   // Stopped close to the end (few active-set changes left) but not solved:
   // the sweep cycles among a few near-degenerate bounds.
   if (cycled) {
     *cycled = pdas && !converged && sweep.changes() <= kCycleMaxChanges &&
-              last_run > kCycleMinSteps;
+              steps > kCycleMinSteps;
   }
   result.summary.iterations = steps;
   result.summary.outer_iterations = 0;

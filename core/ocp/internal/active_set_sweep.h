@@ -60,12 +60,6 @@ class ActiveSetSweep : public ceres::EvaluationCallback {
                             bool /*new_evaluation_point*/) override {
     at_accepted_point_ = evaluate_jacobians;
     if (at_accepted_point_) {
-      // Locks hold once the sweep is late, nearly settled, and its last
-      // step raised |F|^2 tenfold (a flip that undid progress).
-      lock_active_ = lock_after_ > 0 && accepted_points_ >= lock_min_steps_ &&
-                     changes_ <= lock_max_changes_ &&
-                     (lock_active_ || (accepted_points_ >= 2 && cost_ > 10 * previous_cost_));
-      previous_cost_ = cost_;
       ++accepted_points_;
       changes_ = 0;
       cost_ = 0;
@@ -87,44 +81,13 @@ class ActiveSetSweep : public ceres::EvaluationCallback {
   // `now` made at the evaluation point and the one `stored` with the
   // residual: at an accepted point `now` (stored, and counted if it
   // changed), at a candidate the stored one. Add: their m residuals r.
-  //
-  // Anti-cycling (with `flips`, the residual's count of changes of this
-  // decision; set_lock_after): while the locks hold (from accepted point
-  // min_steps on, at most max_changes decisions changed at the last one, and
-  // since a step that raised 1/2 |F|^2 tenfold), a decision that has changed
-  // lock_after times in this sweep is held at the active side it has (the
-  // bound enforced); a sweep that cycles among a few near-degenerate bounds
-  // then settles. A held decision may be wrong: the caller checks the result
-  // with every decision made afresh.
-  signed char Decide(signed char now, signed char* stored, signed char* flips = nullptr) {
+  signed char Decide(signed char now, signed char* stored) {
     if (at_accepted_point_ && now != *stored) {
-      const bool locked = flips && lock_active_ && *flips >= lock_after_;
-      if (locked && *stored != 0) {
-        ++locks_used_;
-        return *stored;
-      }
       changes_ += 1;
       *stored = now;
-      if (flips && *flips < 127) ++*flips;
     }
     return *stored;
   }
-  // A new Ceres solve on the same residuals: the count of accepted points
-  // (and the bookkeeping term) and the locks start over.
-  void Restart() {
-    accepted_points_ = 0;
-    lock_active_ = false;
-    locks_used_ = 0;
-  }
-  // 0: no locking.
-  void set_lock_after(int n, int min_steps = 0, int max_changes = 1 << 30) {
-    lock_after_ = n;
-    lock_min_steps_ = min_steps;
-    lock_max_changes_ = max_changes;
-  }
-  int lock_after() const { return lock_after_; }
-  // Decisions held by a lock so far.
-  int locks_used() const { return locks_used_; }
   void Add(const double* r, int m) {
     if (!at_accepted_point_) return;
     for (int i = 0; i < m; ++i) {
@@ -139,12 +102,6 @@ class ActiveSetSweep : public ceres::EvaluationCallback {
   int changes_ = 0;
   double cost_ = 0;
   double max_abs_ = 0;
-  int lock_after_ = 0;
-  int lock_min_steps_ = 0;
-  int lock_max_changes_ = 1 << 30;
-  bool lock_active_ = false;
-  double previous_cost_ = 0;
-  int locks_used_ = 0;
 };
 
 // The bookkeeping residual of PDAS mode: sqrt(2 kAcceptanceScale

@@ -46,7 +46,7 @@ class StationarityCost : public ceres::CostFunction {
   StationarityCost(const ScaledTranscription& d, int k, double c,
                    ActiveSetSweep* sweep = nullptr, bool with_nu = true)
       : d_(d), k_(k), c_(c), has_nu_(d.nb > 0 && with_nu), sweep_(sweep),
-        mask_(sweep ? d.nz : 0, 0), flips_(sweep ? d.nz : 0, 0) {
+        mask_(sweep ? d.nz : 0, 0) {
     if (d.nz > kMaxNodeVars) throw std::invalid_argument("StationarityCost: too many node variables");
     set_num_residuals(d.nz);
     auto* sizes = mutable_parameter_block_sizes();
@@ -95,7 +95,7 @@ class StationarityCost : public ceres::CostFunction {
       }
       const double lo = d_.lo[k](i), hi = d_.hi[k](i);
       const signed char now = Side(z[i] - c_ * s[i], lo, hi);
-      const int side = sweep_ ? sweep_->Decide(now, &mask_[i], &flips_[i]) : now;
+      const int side = sweep_ ? sweep_->Decide(now, &mask_[i]) : now;
       if (side != 0) {
         const double bound = side < 0 ? lo : hi;
         r[i] = z[i] - bound;
@@ -133,7 +133,6 @@ class StationarityCost : public ceres::CostFunction {
   bool has_nu_;
   ActiveSetSweep* sweep_;
   mutable std::vector<signed char> mask_;
-  mutable std::vector<signed char> flips_;  // changes of each decision
 };
 
 // Defect k, weighted: r = wd (M0 z_k + M1 z_{k+1} + c0). Blocks z_k, z_{k+1}.
@@ -180,8 +179,7 @@ class ComplementarityCost : public ceres::CostFunction {
         active_(active),
         c_(c),
         sweep_(sweep),
-        mask_(sweep ? d.nb : 0, 0),
-        flips_(sweep ? d.nb : 0, 0) {
+        mask_(sweep ? d.nb : 0, 0) {
     set_num_residuals(d.nb);
     mutable_parameter_block_sizes()->assign({d.nb, d.nz});
   }
@@ -194,7 +192,7 @@ class ComplementarityCost : public ceres::CostFunction {
     for (int j = 0; j < nb; ++j) {
       const double g = d_.OutputBound(k_, j, x[1]);
       const signed char now = (!active_ || x[0][j] <= -c_ * g) ? 0 : 1;
-      if ((sweep_ ? sweep_->Decide(now, &mask_[j], &flips_[j]) : now) == 0) {
+      if ((sweep_ ? sweep_->Decide(now, &mask_[j]) : now) == 0) {
         r[j] = x[0][j];
         if (J && J[0]) J[0][j * nb + j] = 1;
       } else {
@@ -213,7 +211,6 @@ class ComplementarityCost : public ceres::CostFunction {
   double c_;
   ActiveSetSweep* sweep_;
   mutable std::vector<signed char> mask_;
-  mutable std::vector<signed char> flips_;  // changes of each decision
 };
 
 }  // namespace fowtccd::internal
