@@ -30,6 +30,11 @@
 // sweep's counters and the residuals' decisions are shared state), no
 // Problem::Evaluate with Jacobians during the solve, and |F|^2 well below the
 // bookkeeping term (AcceptanceHeadroom).
+//
+// The default sweep (kkt_newton.cc, BandedNewton) runs without Ceres: it
+// calls PrepareForEvaluation(true, true) itself before evaluating each
+// iterate with Jacobians, and needs neither candidates nor the bookkeeping
+// term.
 #ifndef FOWTCCD_CORE_OCP_INTERNAL_ACTIVE_SET_SWEEP_H_
 #define FOWTCCD_CORE_OCP_INTERNAL_ACTIVE_SET_SWEEP_H_
 
