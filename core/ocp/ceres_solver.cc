@@ -151,7 +151,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p,
     // dynamically feasible directions).
     const bool at_cap = al.mu_defect >= opt.max_penalty && al.mu_hinge >= opt.max_penalty;
     const bool feasible = dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance;
-    if (!feasible && viol > 0.25 * prev_viol) {
+    if (!feasible && viol > opt.penalty_raise_ratio * prev_viol) {
       if (at_cap) {
         if (stalled_at_cap && vmax > 1e3 * opt.violation_tolerance) {
           infeasible = true;

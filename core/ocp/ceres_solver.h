@@ -17,6 +17,9 @@ struct CeresOcpOptions {
   int max_inner_iterations = 200;
   double initial_defect_penalty = 300;
   double initial_hinge_penalty = 100;
+  // The penalties rise tenfold after an outer iteration whose (converged)
+  // inner solve left more than this fraction of the previous violation.
+  double penalty_raise_ratio = 0.25;
   // The penalties' cap. A violation above 1e3 violation_tolerance that
   // persists at the cap (no 4x fall over two outer iterations) is reported
   // `infeasible`. 1e5: at it the feasible cases of the bench (11 winds, 3-7
