@@ -478,10 +478,12 @@ TEST(Solvers, BandedLuSweepTakesTheStepsOfTheCeresSweep) {
   // matrix (default) and Ceres' normal equations of 1/2 |F|^2, solve the
   // same linear system at every step: the same number of steps, the same
   // optimum, and exact KKT points both.
+  // Plain PDAS in both (no regularized banded steps).
   const OcpProblem p(RomLpv(), ShortCase(7, 120, 481), Options(6));
-  CeresOcpOptions ceres_sweep;
+  CeresOcpOptions banded, ceres_sweep;
+  banded.newton_regularization = 0;
   ceres_sweep.newton_banded_lu = false;
-  const OcpResult a = SolveWithCeres(p), b = SolveWithCeres(p, ceres_sweep);
+  const OcpResult a = SolveWithCeres(p, banded), b = SolveWithCeres(p, ceres_sweep);
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
   ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
   EXPECT_NE(a.summary.message.find("polished by Newton"), std::string::npos) << a.summary.message;
@@ -713,6 +715,27 @@ TEST(Solvers, ASweepThatStagnatesIsNotStoppedEarly) {
   EXPECT_LT(b.summary.iterations, 0.5 * a.summary.iterations);
   EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
   EXPECT_LT(b.summary.max_defect, 1e-12);
+}
+
+TEST(Solvers, RegularizedFirstStepsLetTheSweepConvergeSooner) {
+  // Case 8 (18 m/s), 4 deg, the full 600 s: plain PDAS sweeps from the
+  // early augmented-Lagrangian iterates are thrown far away by their first
+  // steps (near-singular KKT matrices of a wrong first active set) and the
+  // polish succeeds late (80 iterations on the bench); with the first two
+  // steps regularized (newton_regularization) an early sweep converges (31),
+  // to the same exact KKT point.
+  const OcpProblem p(RomLpv(), ShortCase(8, 600, 2500), Options(4));
+  CeresOcpOptions plain;
+  plain.newton_regularization = 0;
+  const OcpResult a = SolveWithCeres(p, plain), b = SolveWithCeres(p);
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
+  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
+  EXPECT_LT(b.summary.iterations, 0.6 * a.summary.iterations);
+  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
+  EXPECT_LT(b.summary.max_defect, 1e-12);
+  EXPECT_LT(b.summary.max_violation, 1e-12);
 }
 
 TEST(Solvers, ProjectionConstantChangesThePathNotTheSolution) {

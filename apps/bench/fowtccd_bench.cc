@@ -57,6 +57,8 @@ DEFINE_int32(sweep_steps, fowtccd::CeresOcpOptions{}.newton_max_active_set_steps
              "ocp suite: Ceres, most steps of an active-set sweep");
 DEFINE_double(raise_ratio, fowtccd::CeresOcpOptions{}.penalty_raise_ratio,
               "ocp suite: Ceres, penalties rise when the violation fell by less than this ratio");
+DEFINE_double(regularization, fowtccd::CeresOcpOptions{}.newton_regularization,
+              "ocp suite: Ceres, regularization of the banded sweep's steps while its active set moves");
 DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
              "ocp suite: Ceres, most Newton polish attempts per solve");
 
@@ -106,6 +108,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     co.polish_violation_factor = FLAGS_polish_factor;
     co.max_polish_attempts = FLAGS_polish_attempts;
     co.newton_banded_lu = FLAGS_banded_lu;
+    co.newton_regularization = FLAGS_regularization;
     co.penalty_raise_ratio = FLAGS_raise_ratio;
     co.newton_patience = FLAGS_newton_patience;
     co.newton_max_active_set_steps = FLAGS_sweep_steps;

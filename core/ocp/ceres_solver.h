@@ -53,6 +53,15 @@ struct CeresOcpOptions {
   // nominal and three other plants (6 deg), the rated cases that took
   // 80-170 iterations at other plants take 31-50 (docs/performance.md).
   int newton_max_active_set_steps = 30;
+  // Banded active-set sweeps: the first two steps, where they change more
+  // than 50 decisions, solve (J - delta E) dx = -F, E the identity on the
+  // defect rows' multiplier diagonal (a primal-dual regularization: near-
+  // singular systems of a wrong first active set no longer throw the sweep
+  // 1e4-1e12 away in |F|^2); all later steps are exact. 2e-4: over the rated
+  // cases (4-9) at 18 plants (6 deg) 5,950 instead of 7,415 iterations, 42 s
+  // instead of 53 s; 4 deg nominal 407 instead of 648 (docs/performance.md).
+  // 0: plain PDAS, the same steps as the Ceres sweep.
+  double newton_regularization = 2e-4;
   double newton_tolerance = 1e-10;
   // The monotone mode gives up when |F|^2 has not fallen by 1e4 after this
   // many iterations; an active-set sweep when |F|^2 has grown by 1e4 beyond

@@ -26,6 +26,13 @@ constexpr int kCycleMaxChanges = 10;
 // Output bounds farther than this (scaled: a fraction of the bound) from
 // active at the start get no multiplier unknowns (lazy_output_multipliers).
 constexpr double kLiveMargin = 0.1;
+// Banded sweeps (newton_regularization): the steps that may be regularized,
+// and the fewest decision changes at an iterate for its step to be. The
+// first step from an augmented-Lagrangian iterate of a rated case changes
+// thousands of decisions, the second hundreds; below rated wind the first
+// changes a few, and its exact step converges at once.
+constexpr int kRegularizedSteps = 2;
+constexpr int kRegularizeMinChanges = 50;
 
 // |F|_inf of the KKT residual at (z, lam, nu) with every projection decided
 // there (no frozen decisions) and the projection constant 1: the
@@ -157,6 +164,11 @@ class BandedNewton {
   // Coordinates that the step keeps (node 0's states): their rows of F
   // must be zero, and become rows of the identity.
   void Hold(int first, int count) { held_.push_back({first, count}); }
+  // Rows whose diagonal entry the regularized step lowers (the defect rows:
+  // their diagonal is the defect multiplier's column).
+  void Regularize(int first, int count) {
+    for (int i = first; i < first + count; ++i) regularized_.push_back(i);
+  }
   // Sizes the system: square, with the bandwidths its blocks need.
   void Finalize() {
     int n = 0, kl = 0, ku = 0;
@@ -214,9 +226,11 @@ class BandedNewton {
     }
     return true;
   }
-  // The Newton step: parameters += dx with J dx = -F. False (parameters
-  // unchanged) when J is singular.
-  bool Step() {
+  // The Newton step: parameters += dx with (J - delta E) dx = -F, E the
+  // identity on the Regularize rows. False (parameters unchanged) when that
+  // matrix is singular.
+  bool Step(double delta) {
+    for (int r : regularized_) (*lu_)(r, r) -= delta;
     if (!lu_->Factor()) return false;
     dx_.resize(F_.size());
     for (size_t i = 0; i < F_.size(); ++i) dx_[i] = -F_[i];
@@ -242,6 +256,7 @@ class BandedNewton {
   std::unordered_map<const double*, int> index_;  // into params_
   std::vector<Residual> residuals_;
   std::vector<std::pair<int, int>> held_;
+  std::vector<int> regularized_;
   std::unique_ptr<BandedLu> lu_;
   std::vector<double> F_, dx_, scratch_;
 };
@@ -250,7 +265,7 @@ class BandedNewton {
 // max_steps steps. Returns whether F was solved; *evaluations counts the
 // iterates (the start included), as Ceres counts iterations.
 bool RunBandedSweep(BandedNewton* system, ActiveSetSweep* sweep, NewtonStop* stop,
-                    int max_steps, int* evaluations, std::string* message) {
+                    int max_steps, double delta, int* evaluations, std::string* message) {
   for (int e = 0;; ++e) {
     sweep->PrepareForEvaluation(true, true);
     *evaluations += 1;
@@ -271,7 +286,10 @@ bool RunBandedSweep(BandedNewton* system, ActiveSetSweep* sweep, NewtonStop* sto
       *message = "the active-set sweep reached its step limit";
       return false;
     }
-    if (!system->Step()) {
+    // The first kRegularizedSteps steps are regularized while they change
+    // more than kRegularizeMinChanges decisions (docs/ocp.md).
+    const bool regularize = e < kRegularizedSteps && sweep->changes() > kRegularizeMinChanges;
+    if (!system->Step(regularize ? delta : 0.0)) {
       *message = "singular KKT matrix in the active-set sweep";
       return false;
     }
@@ -389,14 +407,17 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     for (int k = 0; k < N; ++k) {
       system.AddParameterBlock(z.data() + k * nz, nz, base[k]);
       if (live[k]) system.AddParameterBlock(nu.data() + k * nb, nb, nu_at(k));
-      if (k + 1 < N) system.AddParameterBlock(lam.data() + k * n, n, lam_at(k));
+      if (k + 1 < N) {
+        system.AddParameterBlock(lam.data() + k * n, n, lam_at(k));
+        system.Regularize(lam_at(k), n);
+      }
     }
     for (const Block& b : blocks) system.AddResidualBlock(b.f.get(), b.params, b.row);
     system.Hold(0, n);  // x_0 = 0
     system.Finalize();
     run = [&](int* evaluations, std::string* message) {
       return RunBandedSweep(&system, &sweep, &stop, opt.newton_max_active_set_steps,
-                            evaluations, message);
+                            opt.newton_regularization, evaluations, message);
     };
   } else {
     problem = std::make_unique<ceres::Problem>(po);
