@@ -697,24 +697,35 @@ TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   EXPECT_GT(c.summary.max_violation, 1e-3);
 }
 
+// The default Ceres options against `other` on p: both optimal, the default
+// polished by Newton to an exact KKT point in fewer outer iterations and
+// fewer than `ratio` times the other's iterations, at the same optimum.
+// Returns the default's result.
+OcpResult ExpectDefaultPolishesSooner(const OcpProblem& p, const CeresOcpOptions& other,
+                                      double ratio) {
+  const OcpResult a = SolveWithCeres(p, other), b = SolveWithCeres(p);
+  EXPECT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  EXPECT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
+  EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
+  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
+  EXPECT_LT(b.summary.iterations, ratio * a.summary.iterations);
+  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
+  EXPECT_LT(b.summary.max_defect, 1e-12);
+  EXPECT_LT(b.summary.max_violation, 1e-12);
+  return b;
+}
+
 TEST(Solvers, ASweepThatStagnatesIsNotStoppedEarly) {
   // Case 9 (20 m/s), 6 deg, the full 600 s: the first active-set sweep,
   // after outer iteration 2, has |F| stagnating for a few steps while its
-  // last decisions settle, then ends at an exact KKT point after 13 steps
-  // (33 iterations in all). Stopped after 10 steps (as sessions 3-4 did with
+  // last decisions settle, then ends at an exact KKT point (32 iterations in
+  // all on the bench). Stopped after 10 steps (as sessions 3-4 did with
   // their slow-progress rule), every sweep falls short until the augmented
   // Lagrangian has nearly converged by itself (~300 iterations).
   const OcpProblem p(RomLpv(), ShortCase(9, 600, 2500), Options(6));
   CeresOcpOptions short_sweeps;
   short_sweeps.newton_max_active_set_steps = 10;
-  const OcpResult a = SolveWithCeres(p, short_sweeps), b = SolveWithCeres(p);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
-  EXPECT_EQ(b.summary.outer_iterations, 2);
-  EXPECT_LT(b.summary.iterations, 0.5 * a.summary.iterations);
-  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
-  EXPECT_LT(b.summary.max_defect, 1e-12);
+  EXPECT_EQ(ExpectDefaultPolishesSooner(p, short_sweeps, 0.5).summary.outer_iterations, 2);
 }
 
 TEST(Solvers, RegularizedFirstStepsLetTheSweepConvergeSooner) {
@@ -727,15 +738,7 @@ TEST(Solvers, RegularizedFirstStepsLetTheSweepConvergeSooner) {
   const OcpProblem p(RomLpv(), ShortCase(8, 600, 2500), Options(4));
   CeresOcpOptions plain;
   plain.newton_regularization = 0;
-  const OcpResult a = SolveWithCeres(p, plain), b = SolveWithCeres(p);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
-  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
-  EXPECT_LT(b.summary.iterations, 0.6 * a.summary.iterations);
-  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
-  EXPECT_LT(b.summary.max_defect, 1e-12);
-  EXPECT_LT(b.summary.max_violation, 1e-12);
+  ExpectDefaultPolishesSooner(p, plain, 0.6);
 }
 
 TEST(Solvers, ProjectionConstantChangesThePathNotTheSolution) {
