@@ -298,8 +298,9 @@ bool RunBandedSweep(BandedNewton* system, ActiveSetSweep* sweep, NewtonStop* sto
 }  // namespace
 
 // Newton's method on the KKT conditions (internal/kkt_costs.h) from a
-// previous result's z and multipliers, as one Ceres solve of the square
-// piecewise-linear system F = 0.
+// previous result's z and multipliers: the square piecewise-linear system
+// F = 0, by banded-LU steps (the default active-set sweep) or as one Ceres
+// solve of 1/2 |F|^2.
 OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                        const CeresOcpOptions& opt, const OcpResult& start,
                        bool* cycled) {

@@ -1,5 +1,6 @@
-// Newton's method on the KKT conditions of the transcription, as one Ceres
-// solve (internal; used by the Ceres backend for polish and warm starts).
+// Newton's method on the KKT conditions of the transcription, by banded-LU
+// steps or as one Ceres solve (internal; used by the Ceres backend for
+// polish and warm starts).
 #ifndef FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
 #define FOWTCCD_CORE_OCP_INTERNAL_KKT_NEWTON_H_
 
