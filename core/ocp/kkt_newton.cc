@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -191,7 +190,7 @@ class BandedNewton {
   // projections as the sweep's state says). False if a residual fails.
   bool Evaluate() {
     lu_->SetZero();
-    std::vector<double*> jp;
+    std::vector<double*>& jp = jacobian_blocks_;
     for (const Residual& r : residuals_) {
       const int m = r.f->num_residuals();
       const auto& sizes = r.f->parameter_block_sizes();
@@ -259,6 +258,7 @@ class BandedNewton {
   std::vector<int> regularized_;
   std::unique_ptr<BandedLu> lu_;
   std::vector<double> F_, dx_, scratch_;
+  std::vector<double*> jacobian_blocks_;  // into scratch_, per residual
 };
 
 // One PDAS run on the banded system, from the current parameters: at most
@@ -358,18 +358,15 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     int row;
   };
   std::vector<Block> blocks;
-  std::vector<const StationarityCost*> stationarity;
-  std::vector<std::vector<double*>> stationarity_blocks;
+  std::vector<int> stationarity(N);  // node k's stationarity block in blocks
   const double c = opt.projection_constant;
   for (int k = 0; k < N; ++k) {
     std::vector<double*> sb{z.data() + k * nz};
     if (k > 0) sb.push_back(lam.data() + (k - 1) * n);
     if (k + 1 < N) sb.push_back(lam.data() + k * n);
     if (live[k]) sb.push_back(nu.data() + k * nb);
-    auto sc = std::make_unique<StationarityCost>(d, k, c, sw, live[k] != 0);
-    stationarity.push_back(sc.get());
-    stationarity_blocks.push_back(sb);
-    blocks.push_back({std::move(sc), sb, base[k]});
+    stationarity[k] = static_cast<int>(blocks.size());
+    blocks.push_back({std::make_unique<StationarityCost>(d, k, c, sw, live[k] != 0), sb, base[k]});
     if (live[k]) {
       blocks.push_back({std::make_unique<ComplementarityCost>(d, k, p.StateBoundsAt(k), c, sw),
                         {nu.data() + k * nb, z.data() + k * nz}, nu_at(k)});
@@ -394,17 +391,11 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   const bool banded = pdas && opt.newton_banded_lu;
   NewtonStop stop(opt, sw, !banded);
   const double f_tolerance = std::max(opt.optimality_tolerance, opt.newton_tolerance);
-  // One run from the current parameters: solved?, evaluations, message.
-  std::function<bool(int*, std::string*)> run;
-  BandedNewton system;
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  if (pdas && !banded) po.evaluation_callback = &sweep;
-  std::unique_ptr<ceres::Problem> problem;
-  ceres::Solver::Options so = LevenbergMarquardtOptions();
-  CeresNewtonStop ceres_stop(&stop, sw);
-  std::unique_ptr<AcceptanceCost> acceptance;
+  int steps = 0;
+  std::string message;
+  bool converged = false;
   if (banded) {
+    BandedNewton system;
     for (int k = 0; k < N; ++k) {
       system.AddParameterBlock(z.data() + k * nz, nz, base[k]);
       if (live[k]) system.AddParameterBlock(nu.data() + k * nb, nb, nu_at(k));
@@ -416,22 +407,22 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     for (const Block& b : blocks) system.AddResidualBlock(b.f.get(), b.params, b.row);
     system.Hold(0, n);  // x_0 = 0
     system.Finalize();
-    run = [&](int* evaluations, std::string* message) {
-      return RunBandedSweep(&system, &sweep, &stop, opt.newton_max_active_set_steps,
-                            opt.newton_regularization, evaluations, message);
-    };
+    converged = RunBandedSweep(&system, &sweep, &stop, opt.newton_max_active_set_steps,
+                               opt.newton_regularization, &steps, &message);
   } else {
-    problem = std::make_unique<ceres::Problem>(po);
-    AddNodeBlocks(d, z.data(), problem.get());
-    for (int k = 0; k + 1 < N; ++k) problem->AddParameterBlock(lam.data() + k * n, n);
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    if (pdas) po.evaluation_callback = &sweep;
+    ceres::Problem problem(po);
+    AddNodeBlocks(d, z.data(), &problem);
+    for (int k = 0; k + 1 < N; ++k) problem.AddParameterBlock(lam.data() + k * n, n);
     for (int k = 0; k < N; ++k) {
-      if (live[k]) problem->AddParameterBlock(nu.data() + k * nb, nb);
+      if (live[k]) problem.AddParameterBlock(nu.data() + k * nb, nb);
     }
-    for (const Block& b : blocks) problem->AddResidualBlock(b.f.get(), nullptr, b.params);
-    if (pdas) {
-      acceptance = std::make_unique<AcceptanceCost>(sweep, nz);
-      problem->AddResidualBlock(acceptance.get(), nullptr, z.data());
-    }
+    for (const Block& b : blocks) problem.AddResidualBlock(b.f.get(), nullptr, b.params);
+    AcceptanceCost acceptance(sweep, nz);
+    if (pdas) problem.AddResidualBlock(&acceptance, nullptr, z.data());
+    ceres::Solver::Options so = LevenbergMarquardtOptions();
     so.initial_trust_region_radius = 1e16;  // F is piecewise linear: Newton steps
     so.max_num_iterations = opt.newton_max_iterations;
     if (pdas) {  // the preconditions of active_set_sweep.h
@@ -442,20 +433,14 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     so.function_tolerance = 1e-30;
     so.gradient_tolerance = 1e-30;
     so.parameter_tolerance = 1e-30;
+    CeresNewtonStop ceres_stop(&stop, sw);
     so.callbacks.push_back(&ceres_stop);
-    run = [&](int* evaluations, std::string* message) {
-      ceres::Solver::Summary sum;
-      ceres::Solve(so, problem.get(), &sum);
-      *evaluations += static_cast<int>(sum.iterations.size());
-      *message = sum.message;
-      return sum.termination_type == ceres::USER_SUCCESS;
-    };
+    ceres::Solver::Summary sum;
+    ceres::Solve(so, &problem, &sum);
+    steps = static_cast<int>(sum.iterations.size());
+    message = sum.message;
+    converged = sum.termination_type == ceres::USER_SUCCESS;
   }
-  const double setup_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  int steps = 0;
-  std::string message;
-  const bool converged = run(&steps, &message);
   // Every decision made afresh at the end point, with c = 1.
   const double fmax = TrueKktResidual(p, d, z, lam, nu);
   // Stopped close to the end (few active-set changes left) but not solved:
@@ -482,7 +467,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
     *opt.trace << "; at the returned point max defect " << dmax
                << ", max violation " << vmax << ", "
                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-               << " s (setup " << setup_s << " s)\n";
+               << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {
     result.summary.status = OcpStatus::kOptimal;
@@ -498,7 +483,8 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   std::vector<double> s(nz);
   const int iw = p.omega_index(), it = p.theta_index(), jt = n, jb = n + 1;
   for (int k = 0; k < N; ++k) {
-    stationarity[k]->Gradient(stationarity_blocks[k].data(), s.data());
+    const Block& b = blocks[stationarity[k]];
+    static_cast<const StationarityCost&>(*b.f).Gradient(b.params.data(), s.data());
     double* lh = result.lambda_hinge.data() + k * H;
     const double* zk = z.data() + k * nz;
     auto at = [&](int i, double bound) { return std::abs(zk[i] - bound) <= 1e-9; };
