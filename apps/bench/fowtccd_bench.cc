@@ -24,6 +24,10 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <fstream>
 #include <sys/resource.h>
 #include "core/util/paths.h"
@@ -52,13 +56,13 @@ DEFINE_double(inner_factor, fowtccd::CeresOcpOptions{}.inner_tolerance_factor,
 DEFINE_bool(banded_lu, fowtccd::CeresOcpOptions{}.newton_banded_lu,
             "ocp suite: Ceres, active-set Newton steps by banded LU (false: by a Ceres solve)");
 DEFINE_int32(newton_patience, fowtccd::CeresOcpOptions{}.newton_patience,
-             "ocp suite: Ceres, Newton gives up without a 1e4 fall after this many steps (twice as many in active-set mode)");
+             "ocp suite: Ceres, the monotone Newton mode gives up without a 1e4 fall after this many steps");
 DEFINE_int32(sweep_steps, fowtccd::CeresOcpOptions{}.newton_max_active_set_steps,
              "ocp suite: Ceres, most steps of an active-set sweep");
 DEFINE_double(raise_ratio, fowtccd::CeresOcpOptions{}.penalty_raise_ratio,
               "ocp suite: Ceres, penalties rise when the violation fell by less than this ratio");
 DEFINE_double(regularization, fowtccd::CeresOcpOptions{}.newton_regularization,
-              "ocp suite: Ceres, regularization of the banded sweep's steps while its active set moves");
+              "ocp suite: Ceres, regularization of a banded sweep's first two steps (0: plain PDAS)");
 DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
              "ocp suite: Ceres, most Newton polish attempts per solve");
 
@@ -84,46 +88,68 @@ double Median(std::vector<double> v) {
 }
 
 // The ROM LPV of the nominal plant.
-fowtccd::LpvModel NominalRomLpv(const fowtccd::StudyConfig& config) {
+// The ROM LPV of a plant design (nullopt: the nominal design).
+fowtccd::LpvModel RomLpv(const fowtccd::StudyConfig& config,
+                         std::optional<std::pair<double, double>> plant = std::nullopt) {
   using namespace fowtccd;
-  return LpvModel::Build(LoadModelSet(LpvSource{}, config, SourceOptions{}));
+  SourceOptions so;
+  so.plant = plant;
+  return LpvModel::Build(LoadModelSet(LpvSource{}, config, so));
+}
+
+// The ocp suite's plant: --cs and --cd together, or neither (nominal).
+std::optional<std::pair<double, double>> PlantFromFlags() {
+  if (FLAGS_cs == 0 && FLAGS_cd == 0) return std::nullopt;
+  if (FLAGS_cs <= 0 || FLAGS_cd <= 0) {
+    throw std::invalid_argument("--cs and --cd: give both, in m and > 0 (got --cs=" +
+                                std::to_string(FLAGS_cs) + " --cd=" + std::to_string(FLAGS_cd) +
+                                "), or neither for the nominal design");
+  }
+  return std::make_pair(FLAGS_cs, FLAGS_cd);
+}
+
+// The Ceres options of the ocp suite: the defaults, with the variant flags.
+fowtccd::CeresOcpOptions CeresOptionsFromFlags() {
+  fowtccd::CeresOcpOptions co;
+  co.persistent_raises = FLAGS_persistent_raises;
+  co.polish_start_violation = FLAGS_polish_start;
+  co.polish_violation_factor = FLAGS_polish_factor;
+  co.max_polish_attempts = FLAGS_polish_attempts;
+  co.newton_banded_lu = FLAGS_banded_lu;
+  co.newton_regularization = FLAGS_regularization;
+  co.penalty_raise_ratio = FLAGS_raise_ratio;
+  co.newton_patience = FLAGS_newton_patience;
+  co.newton_max_active_set_steps = FLAGS_sweep_steps;
+  co.initial_inner_tolerance = FLAGS_inner_tolerance;
+  co.inner_tolerance_factor = FLAGS_inner_factor;
+  return co;
+}
+
+// The fastest of --repeats runs of solve (the same iterations each time).
+template <typename Solve>
+fowtccd::OcpResult BestOf(Solve solve) {
+  fowtccd::OcpResult r = solve();
+  for (int i = 1; i < FLAGS_repeats; ++i) {
+    fowtccd::OcpResult q = solve();
+    if (q.summary.solve_time_s < r.summary.solve_time_s) r = std::move(q);
+  }
+  return r;
 }
 
 // Cold Ceres and Ipopt solves of the wind cases on the nominal ROM LPV, or
 // on the plant-interpolated one of --cs, --cd.
 void BenchOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
-  SourceOptions so;
-  if (FLAGS_cs > 0 || FLAGS_cd > 0) so.plant = std::make_pair(FLAGS_cs, FLAGS_cd);
-  const LpvModel lpv = LpvModel::Build(LoadModelSet(LpvSource{}, config, so));
+  const auto plant = PlantFromFlags();
+  const LpvModel lpv = RomLpv(config, plant);
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
+  const CeresOcpOptions co = CeresOptionsFromFlags();
   std::vector<double> tc, ti;
   const long rss0 = PeakRssKb();
   for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
     const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
     const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
-    CeresOcpOptions co;
-    co.persistent_raises = FLAGS_persistent_raises;
-    co.polish_start_violation = FLAGS_polish_start;
-    co.polish_violation_factor = FLAGS_polish_factor;
-    co.max_polish_attempts = FLAGS_polish_attempts;
-    co.newton_banded_lu = FLAGS_banded_lu;
-    co.newton_regularization = FLAGS_regularization;
-    co.penalty_raise_ratio = FLAGS_raise_ratio;
-    co.newton_patience = FLAGS_newton_patience;
-    co.newton_max_active_set_steps = FLAGS_sweep_steps;
-    co.initial_inner_tolerance = FLAGS_inner_tolerance;
-    co.inner_tolerance_factor = FLAGS_inner_factor;
-    // Best of --repeats, for both backends (the same iterations each time).
-    auto best_of = [](auto solve) {
-      OcpResult r = solve();
-      for (int i = 1; i < FLAGS_repeats; ++i) {
-        OcpResult q = solve();
-        if (q.summary.solve_time_s < r.summary.solve_time_s) r = std::move(q);
-      }
-      return r;
-    };
-    const OcpResult a = best_of([&] { return SolveWithCeres(p, co); });
+    const OcpResult a = BestOf([&] { return SolveWithCeres(p, co); });
     tc.push_back(a.summary.solve_time_s);
     nlohmann::json line{{"bench", "ocp_case"},
                         {"case", c},
@@ -134,7 +160,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                         {"ceres_iterations", a.summary.iterations},
                         {"ceres_outer", a.summary.outer_iterations}};
     if (FLAGS_ipopt) {
-      const OcpResult b = best_of([&] { return SolveWithIpopt(p); });
+      const OcpResult b = BestOf([&] { return SolveWithIpopt(p); });
       ti.push_back(b.summary.solve_time_s);
       line["ipopt_status"] = OcpStatusName(b.summary.status);
       line["ipopt_s"] = b.summary.solve_time_s;
@@ -146,7 +172,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   }
   nlohmann::json median{{"bench", "ocp_median"},
                         {"cases", tc.size()},
-                        {"plant", so.plant ? nlohmann::json{FLAGS_cs, FLAGS_cd} : nlohmann::json("nominal")},
+                        {"plant", plant ? nlohmann::json{plant->first, plant->second} : nlohmann::json("nominal")},
                         {"theta_max_deg", FLAGS_theta_max_deg},
                         {"ceres_median_s", Median(tc)},
                         {"ceres_total_s", std::accumulate(tc.begin(), tc.end(), 0.0)},
@@ -201,7 +227,7 @@ void BenchWarmStart(const fowtccd::StudyConfig& config) {
 // own solution and multipliers (the end-game cost of the method).
 void ProbeOcp(const fowtccd::StudyConfig& config) {
   using namespace fowtccd;
-  const LpvModel lpv = NominalRomLpv(config);
+  const LpvModel lpv = RomLpv(config);
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
   const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
   const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
