@@ -21,9 +21,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)    # .mat files
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)    # reference solver
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(FowtccdLayers)
+
 add_subdirectory(core)
 add_subdirectory(surrogate)
 add_subdirectory(apps)
+fowtccd_write_layer_table(${PROJECT_BINARY_DIR}/fowtccd_layers.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

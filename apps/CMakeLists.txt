@@ -1,3 +1,10 @@
+# Source-string parsing and loading shared by the CLI, the bench and the
+# validation report: rom | lin:DIR | mat:FILE -> LinearModelSet.
+fowtccd_add_layer(apps_common DIR apps/common
+  SOURCES common/lpv_source.cc
+  PUBLIC config io linear lpv
+  PRIVATE util)
+
 add_executable(fowtccd
   fowtccd/main.cc
   fowtccd/cli_common.cc
@@ -6,13 +13,13 @@ add_executable(fowtccd
   fowtccd/command_lpv.cc
   fowtccd/command_wind.cc
   fowtccd/command_solve.cc)
-target_link_libraries(fowtccd PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
+target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)
-target_link_libraries(fowtccd_bench PRIVATE fowtccd_core fowtccd_surrogate gflags nlohmann_json::nlohmann_json)
+target_link_libraries(fowtccd_bench PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)
 
 add_executable(resample_rotor_table tools/resample_rotor_table.cc)
 target_link_libraries(resample_rotor_table PRIVATE fowtccd_core gflags)
 
 add_executable(validation_report tools/validation_report.cc)
-target_link_libraries(validation_report PRIVATE fowtccd_core gflags)
+target_link_libraries(validation_report PRIVATE fowtccd_apps_common fowtccd_core gflags)

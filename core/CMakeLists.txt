@@ -1,39 +1,62 @@
-add_library(fowtccd_core
-  util/error.cc
-  util/staged_output.cc
-  util/paths.cc
-  util/text.cc
-  config/yaml_section.cc
-  config/study_config.cc
-  model/rotor_performance.cc
-  model/platform.cc
-  model/fowt_model.cc
-  model/trim.cc
-  linear/linearize.cc
-  linear/model_database.cc
-  lpv/linear_model_set.cc
-  io/openfast_lin.cc
-  io/openfast_units.cc
-  io/matlab_lpv.cc
-  lpv/pchip.cc
-  lpv/lpv_model.cc
-  lpv/plant_grid.cc
-  lpv/frequency_response.cc
-  lpv/validation.cc
-  lpv/lpv_source.cc
-  wind/wind_series.cc
-  wind/turbulence.cc
-  ocp/ocp_problem.cc
-  ocp/ocp_solution.cc
-  ocp/ipopt_solver.cc
-  ocp/ceres_solver.cc
-  ocp/kkt_newton.cc
-  ocp/banded_lu.cc
-)
-target_include_directories(fowtccd_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fowtccd_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres LAPACK::LAPACK yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
-target_link_libraries(fowtccd_core PRIVATE PkgConfig::MATIO PkgConfig::IPOPT)
-target_compile_definitions(fowtccd_core PUBLIC
+# One library per folder, lowest first; each names only the layers it
+# includes directly (cmake/FowtccdLayers.cmake checks that at build time).
+
+fowtccd_add_layer(util DIR core/util
+  SOURCES util/error.cc util/staged_output.cc util/paths.cc util/text.cc)
+target_compile_definitions(fowtccd_util PRIVATE
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+fowtccd_add_layer(config DIR core/config
+  SOURCES config/yaml_section.cc config/study_config.cc
+  PRIVATE util)
+target_link_libraries(fowtccd_config PRIVATE yaml-cpp)
+
+fowtccd_add_layer(model DIR core/model
+  SOURCES model/rotor_performance.cc model/platform.cc model/fowt_model.cc
+          model/trim.cc
+  PUBLIC config
+  PRIVATE util)
+target_link_libraries(fowtccd_model PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
+
+fowtccd_add_layer(linear DIR core/linear
+  SOURCES linear/linear_model_set.cc linear/linearize.cc linear/model_database.cc
+  PUBLIC model
+  PRIVATE util)
+target_link_libraries(fowtccd_linear
+  PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)
+
+fowtccd_add_layer(io DIR core/io
+  SOURCES io/openfast_lin.cc io/openfast_units.cc io/matlab_lpv.cc
+  PUBLIC linear
+  PRIVATE model util)
+# PUBLIC: io/matio_util.h (used by the wind readers) includes <matio.h>.
+target_link_libraries(fowtccd_io PUBLIC Eigen3::Eigen PkgConfig::MATIO)
+
+fowtccd_add_layer(lpv DIR core/lpv
+  SOURCES lpv/pchip.cc lpv/lpv_model.cc lpv/plant_grid.cc
+          lpv/frequency_response.cc lpv/validation.cc
+  PUBLIC linear model
+  PRIVATE util)
+target_link_libraries(fowtccd_lpv PUBLIC Eigen3::Eigen)
+
+fowtccd_add_layer(wind DIR core/wind
+  SOURCES wind/wind_series.cc wind/turbulence.cc
+  PUBLIC config
+  PRIVATE io util)
+target_link_libraries(fowtccd_wind PUBLIC Eigen3::Eigen)
+
+fowtccd_add_layer(ocp DIR core/ocp
+  SOURCES ocp/ocp_problem.cc ocp/ocp_solution.cc ocp/ipopt_solver.cc
+          ocp/ceres_solver.cc ocp/kkt_newton.cc ocp/banded_lu.cc
+  PUBLIC config lpv wind
+  PRIVATE util)
+target_link_libraries(fowtccd_ocp
+  PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres LAPACK::LAPACK PkgConfig::IPOPT)
+
+# All of core, for the apps and the tests.
+add_library(fowtccd_core INTERFACE)
+target_link_libraries(fowtccd_core INTERFACE
+  fowtccd_util fowtccd_config fowtccd_model fowtccd_linear fowtccd_io
+  fowtccd_lpv fowtccd_wind fowtccd_ocp)

@@ -1,3 +1,3 @@
-add_library(fowtccd_surrogate rbf_interpolator.cc)
+# Independent maths: includes nothing from core/ (checked at build time).
+fowtccd_add_layer(surrogate DIR surrogate SOURCES rbf_interpolator.cc)
 target_link_libraries(fowtccd_surrogate PUBLIC Eigen3::Eigen)
-target_include_directories(fowtccd_surrogate PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,12 +12,12 @@
 
 #include <filesystem>
 
+#include "apps/common/lpv_source.h"
 #include "core/io/matlab_lpv.h"
 #include "core/io/openfast_lin.h"
 #include "core/linear/model_database.h"
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
-#include "core/lpv/lpv_source.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
 #include "core/wind/turbulence.h"

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "apps/common/lpv_source.h"
 #include "core/config/study_config.h"
 #include "core/lpv/lpv_model.h"
-#include "core/lpv/lpv_source.h"
 
 DECLARE_string(config);
 DECLARE_double(cs);

@@ -2,9 +2,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/common/lpv_source.h"
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
-#include "core/lpv/lpv_source.h"
 #include "core/lpv/validation.h"
 #include "core/util/error.h"
 #include "core/util/staged_output.h"

@@ -2,9 +2,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/common/lpv_source.h"
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
-#include "core/lpv/lpv_source.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
 #include "core/util/error.h"

@@ -14,8 +14,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/common/lpv_source.h"
 #include "core/io/matlab_lpv.h"
-#include "core/lpv/lpv_source.h"
 #include "core/io/openfast_lin.h"
 #include "core/linear/linearize.h"
 #include "core/lpv/validation.h"

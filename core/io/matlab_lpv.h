@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lpv/linear_model_set.h"
+#include "core/linear/linear_model_set.h"
 
 namespace fowtccd {
 

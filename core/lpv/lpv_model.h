@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lpv/linear_model_set.h"
+#include "core/linear/linear_model_set.h"
 #include "core/lpv/pchip.h"
 
 namespace fowtccd {

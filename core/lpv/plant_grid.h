@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "core/linear/linear_model_set.h"
 #include "core/linear/model_database.h"
-#include "core/lpv/linear_model_set.h"
 
 namespace fowtccd {
 

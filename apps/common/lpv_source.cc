@@ -1,4 +1,4 @@
-#include "core/lpv/lpv_source.h"
+#include "apps/common/lpv_source.h"
 
 #include "core/io/matlab_lpv.h"
 #include "core/util/error.h"

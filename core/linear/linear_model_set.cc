@@ -1,4 +1,4 @@
-#include "core/lpv/linear_model_set.h"
+#include "core/linear/linear_model_set.h"
 
 #include "core/util/error.h"
 

@@ -2,15 +2,15 @@
 //   rom        fowtccd's own reduced-order model (trimmed and linearized now)
 //   lin:DIR    a folder of OpenFAST .lin files
 //   mat:FILE   a WEIS/DTQP MATLAB export (SS2py.mat layout)
-#ifndef FOWTCCD_CORE_LPV_LPV_SOURCE_H_
-#define FOWTCCD_CORE_LPV_LPV_SOURCE_H_
+#ifndef FOWTCCD_APPS_COMMON_LPV_SOURCE_H_
+#define FOWTCCD_APPS_COMMON_LPV_SOURCE_H_
 
 #include <optional>
 #include <string>
 
 #include "core/config/study_config.h"
 #include "core/io/openfast_lin.h"
-#include "core/lpv/linear_model_set.h"
+#include "core/linear/linear_model_set.h"
 #include "core/lpv/plant_grid.h"
 
 namespace fowtccd {
@@ -39,4 +39,4 @@ LinearModelSet LoadModelSet(const LpvSource& source, const StudyConfig& config,
 
 }  // namespace fowtccd
 
-#endif  // FOWTCCD_CORE_LPV_LPV_SOURCE_H_
+#endif  // FOWTCCD_APPS_COMMON_LPV_SOURCE_H_

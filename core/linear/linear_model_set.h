@@ -8,8 +8,8 @@
 // with inputs u = [wind, generator torque, blade pitch, ...] (wind first).
 // Names identify states, inputs and outputs (P1: the structure must be the
 // same at every point); units are SI.
-#ifndef FOWTCCD_CORE_LPV_LINEAR_MODEL_SET_H_
-#define FOWTCCD_CORE_LPV_LINEAR_MODEL_SET_H_
+#ifndef FOWTCCD_CORE_LINEAR_LINEAR_MODEL_SET_H_
+#define FOWTCCD_CORE_LINEAR_LINEAR_MODEL_SET_H_
 
 #include <Eigen/Core>
 #include <string>
@@ -48,4 +48,4 @@ struct LinearModelSet {
 
 }  // namespace fowtccd
 
-#endif  // FOWTCCD_CORE_LPV_LINEAR_MODEL_SET_H_
+#endif  // FOWTCCD_CORE_LINEAR_LINEAR_MODEL_SET_H_
