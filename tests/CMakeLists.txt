@@ -31,3 +31,12 @@ foreach(t ${FOWTCCD_TESTS})
 endforeach()
 add_dependencies(cli_test fowtccd)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
+
+# The include layering of core/, surrogate/ and apps/common/ (and that its
+# check rejects upward includes).
+add_test(NAME include_layering
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+          -DLAYERS_FILE=${PROJECT_BINARY_DIR}/fowtccd_layers.cmake
+          -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/include_layering
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_layering_test.cmake)
