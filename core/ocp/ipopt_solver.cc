@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/ocp/internal/node_objective.h"
+
 namespace fowtccd {
 
 namespace {
@@ -64,24 +66,10 @@ class OcpTnlp : public Ipopt::TNLP {
   }
 
   bool eval_grad_f(Index n, const Number* z, bool, Number* g) override {
-    const OcpOptions& o = p_.options();
-    const double tf = p_.horizon(), ke = o.power_weight * o.gen_efficiency;
-    const auto& sx = p_.state_scale();
-    const auto& su = p_.control_scale();
-    const int iw = p_.omega_index(), it = p_.theta_index();
+    const double tf = p_.horizon();
     for (int i = 0; i < n; ++i) g[i] = 0;
-    Eigen::VectorXd x;
-    Eigen::Vector2d v;
     for (int k = 0; k < N_; ++k) {
-      p_.Unscale(z, k, &x, &v);
-      const double w = p_.Weight(k) / tf;
-      const double tau = p_.uo(k)(0) + v(0), beta = p_.uo(k)(1) + v(1);
-      const double om = p_.xo(k)(iw) + x(iw), th = p_.xo(k)(it) + x(it);
-      double* gk = g + k * nz_;
-      gk[iw] += w * (-ke * tau) * sx(iw);
-      gk[it] += w * 2 * o.platform_pitch_penalty * th * sx(it);
-      gk[n_] += w * (-ke * om + 2 * o.torque_penalty * tau) * su(0);
-      gk[n_ + 1] += w * 2 * o.pitch_penalty * beta * su(1);
+      internal::NodeObjective(p_, k, p_.Weight(k) / tf).AddGradient(z + k * nz_, g + k * nz_);
     }
     return true;
   }
@@ -155,26 +143,22 @@ class OcpTnlp : public Ipopt::TNLP {
 
   bool eval_h(Index, const Number*, bool, Number obj_factor, Index, const Number*,
               bool, Index, Index* irow, Index* jcol, Number* val) override {
-    const OcpOptions& o = p_.options();
-    const double tf = p_.horizon(), ke = o.power_weight * o.gen_efficiency;
-    const auto& sx = p_.state_scale();
-    const auto& su = p_.control_scale();
-    const int iw = p_.omega_index(), it = p_.theta_index();
+    const double tf = p_.horizon();
     int e = 0;
     for (int k = 0; k < N_; ++k) {
       const int b = k * nz_;
-      const double w = obj_factor * p_.Weight(k) / tf;
+      const internal::NodeObjective f(p_, k, obj_factor * p_.Weight(k) / tf);
       if (irow) {
-        irow[e] = b + n_, jcol[e++] = b + n_;
-        irow[e] = b + n_ + 1, jcol[e++] = b + n_ + 1;
-        irow[e] = b + it, jcol[e++] = b + it;
-        irow[e] = b + n_, jcol[e++] = b + iw;  // n_ > iw: lower triangle
+        irow[e] = b + f.i_tau, jcol[e++] = b + f.i_tau;
+        irow[e] = b + f.i_beta, jcol[e++] = b + f.i_beta;
+        irow[e] = b + f.i_theta, jcol[e++] = b + f.i_theta;
+        irow[e] = b + f.i_tau, jcol[e++] = b + f.i_omega;  // i_tau > i_omega: lower triangle
         continue;
       }
-      val[e++] = w * 2 * o.torque_penalty * su(0) * su(0);
-      val[e++] = w * 2 * o.pitch_penalty * su(1) * su(1);
-      val[e++] = w * 2 * o.platform_pitch_penalty * sx(it) * sx(it);
-      val[e++] = w * (-ke) * su(0) * sx(iw);
+      val[e++] = f.HessianTauTau();
+      val[e++] = f.HessianBetaBeta();
+      val[e++] = f.HessianThetaTheta();
+      val[e++] = f.HessianTauOmega();
     }
     return true;
   }
@@ -230,6 +214,7 @@ OcpResult SolveWithIpopt(const OcpProblem& problem, const IpoptOptions& opt,
     r.summary.iterations = app->Statistics()->IterationCount();
   }
   r.z = nlp->z_;
+  r.summary.method = OcpMethod::kInteriorPoint;
   if (r.z.empty()) r.z.assign(problem.num_vars(), 0.0);
   switch (st) {
     case Ipopt::Solve_Succeeded:
@@ -240,6 +225,7 @@ OcpResult SolveWithIpopt(const OcpProblem& problem, const IpoptOptions& opt,
       break;
     case Ipopt::Infeasible_Problem_Detected:
       r.summary.status = OcpStatus::kInfeasible;
+      r.summary.infeasibility = InfeasibilityRule::kLocalInfeasibility;
       r.summary.message = "Ipopt: converged to a point of local infeasibility";
       break;
     default:

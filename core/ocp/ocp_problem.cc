@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/ocp/internal/node_objective.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
@@ -230,17 +231,9 @@ void OcpProblem::ScaledOutputBound(int j, int k, Eigen::RowVectorXd* row, double
 }
 
 double OcpProblem::Objective(const double* z) const {
-  const OcpOptions& o = options_;
   double J = 0;
-  Eigen::VectorXd x;
-  Eigen::Vector2d v;
   for (int k = 0; k < N_; ++k) {
-    Unscale(z, k, &x, &v);
-    const double tau = uo_(0, k) + v(0), beta = uo_(1, k) + v(1);
-    const double omega = xo_(iw_, k) + x(iw_), theta = xo_(it_, k) + x(it_);
-    J += Weight(k) * (-o.power_weight * o.gen_efficiency * tau * omega +
-                      o.torque_penalty * tau * tau + o.pitch_penalty * beta * beta +
-                      o.platform_pitch_penalty * theta * theta);
+    J += internal::NodeObjective(*this, k, Weight(k)).Value(z + k * (n_ + 2));
   }
   return J;
 }

@@ -17,6 +17,50 @@ const char* OcpStatusName(OcpStatus s) {
   return "?";
 }
 
+const char* OcpMethodName(OcpMethod m) {
+  switch (m) {
+    case OcpMethod::kAugmentedLagrangian:
+      return "augmented Lagrangian";
+    case OcpMethod::kNewtonPolish:
+      return "polished by Newton";
+    case OcpMethod::kWarmNewton:
+      return "warm Newton";
+    case OcpMethod::kInteriorPoint:
+      return "interior point";
+  }
+  return "?";
+}
+
+const char* InfeasibilityRuleName(InfeasibilityRule r) {
+  switch (r) {
+    case InfeasibilityRule::kNone:
+      return "none";
+    case InfeasibilityRule::kPersistsOverRaises:
+      return "violation persists over penalty raises";
+    case InfeasibilityRule::kPersistsAtCap:
+      return "violation persists at the penalty cap";
+    case InfeasibilityRule::kLocalInfeasibility:
+      return "local infeasibility";
+  }
+  return "?";
+}
+
+std::string OcpSummary::BriefReport() const {
+  char b[160];
+  std::snprintf(b, sizeof(b),
+                ": %s, %d iterations, %d outer, objective %.10g, max defect %.3g, "
+                "max violation %.3g, ",
+                OcpStatusName(status), iterations, outer_iterations, objective, max_defect,
+                max_violation);
+  std::string s = backend + b + OcpMethodName(method);
+  if (status == OcpStatus::kInfeasible) {
+    s += std::string("; infeasible: ") + InfeasibilityRuleName(infeasibility);
+  } else if (status == OcpStatus::kFailed) {
+    s += "; failed: " + message;
+  }
+  return s;
+}
+
 void FinishSummary(const OcpProblem& p, const std::vector<double>& z,
                    OcpSummary* s) {
   s->objective = p.Objective(z.data());

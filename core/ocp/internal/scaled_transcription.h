@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "core/ocp/internal/node_objective.h"
 #include "core/ocp/ocp_problem.h"
 
 namespace fowtccd::internal {
@@ -29,8 +30,8 @@ struct ScaledTranscription {
     for (int i = 0; i < nz; ++i) g += G[k](j, i) * zk[i];
     return g;
   }
-  // Objective: f_k = w_k (q' diag(hd) q / 2 + hx q_tau q_omega + lin' q) on
-  // the node vector, as its gradient H_k z_k + l_k.
+  // Objective f = J / h = sum_k f_k(z_k) (internal/node_objective.h), a
+  // quadratic: its gradient at node k is H_k z_k + l_k.
   std::vector<RowMajorMatrix> H;
   std::vector<Eigen::VectorXd> l;
   // Simple bounds (scaled; +-inf when none).
@@ -39,15 +40,10 @@ struct ScaledTranscription {
 
 inline ScaledTranscription::ScaledTranscription(const OcpProblem& p)
     : N(p.nodes()), n(p.num_states()), nz(p.vars_per_node()), nb(p.num_outputs_bounded()) {
-  const auto& sx = p.state_scale();
-  const auto& su = p.control_scale();
-  const OcpOptions& o = p.options();
   const double h = p.h();
-  const int iw = p.omega_index(), it = p.theta_index();
   M0.resize(N - 1), M1.resize(N - 1), c0.resize(N - 1);
   for (int k = 0; k + 1 < N; ++k) p.DefectBlocks(k, &M0[k], &M1[k], &c0[k]);
   G.resize(N), gy.resize(N), H.resize(N), l.resize(N), lo.resize(N), hi.resize(N);
-  const double ke = o.power_weight * o.gen_efficiency;
   for (int k = 0; k < N; ++k) {
     G[k].setZero(nb, nz);
     gy[k].setZero(nb);
@@ -56,21 +52,17 @@ inline ScaledTranscription::ScaledTranscription(const OcpProblem& p)
       p.ScaledOutputBound(j, k, &row, &gy[k](j));
       G[k].row(j) = row;
     }
-    // Absolute quantities q = q_o + s q~: tau, beta, theta, omega.
-    const double w = p.Weight(k) / h;
-    const double tau0 = p.uo(k)(0), beta0 = p.uo(k)(1);
-    const double om0 = p.xo(k)(iw), th0 = p.xo(k)(it);
-    const int jt = n, jb = n + 1;
+    // f_k = J_k / h (internal/node_objective.h): H_k its Hessian, l_k its
+    // gradient at z_k = 0.
+    const NodeObjective f(p, k, p.Weight(k) / h);
     H[k].setZero(nz, nz);
     l[k].setZero(nz);
-    H[k](jt, jt) = 2 * w * o.torque_penalty * su(0) * su(0);
-    H[k](jb, jb) = 2 * w * o.pitch_penalty * su(1) * su(1);
-    H[k](it, it) += 2 * w * o.platform_pitch_penalty * sx(it) * sx(it);
-    H[k](jt, iw) = H[k](iw, jt) = -w * ke * su(0) * sx(iw);
-    l[k](jt) = w * (2 * o.torque_penalty * tau0 - ke * om0) * su(0);
-    l[k](jb) = w * 2 * o.pitch_penalty * beta0 * su(1);
-    l[k](it) += w * 2 * o.platform_pitch_penalty * th0 * sx(it);
-    l[k](iw) += -w * ke * tau0 * sx(iw);
+    H[k](f.i_tau, f.i_tau) = f.HessianTauTau();
+    H[k](f.i_beta, f.i_beta) = f.HessianBetaBeta();
+    H[k](f.i_theta, f.i_theta) = f.HessianThetaTheta();
+    H[k](f.i_tau, f.i_omega) = H[k](f.i_omega, f.i_tau) = f.HessianTauOmega();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nz);
+    f.AddGradient(zero.data(), l[k].data());
     lo[k].resize(nz);
     hi[k].resize(nz);
     p.VariableBounds(k, lo[k].data(), hi[k].data());
