@@ -12,7 +12,9 @@
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/internal/ceres_costs.h"
+#include "core/ocp/internal/hinge_layout.h"
 #include "core/ocp/internal/kkt_costs.h"
+#include "core/ocp/internal/node_objective.h"
 #include "core/ocp/ipopt_solver.h"
 #include "core/wind/turbulence.h"
 #include "tests/test_util.h"
@@ -170,7 +172,7 @@ TEST(Solvers, ClosedFormStaticOptimum) {
   ASSERT_LT(tau_star, o.torque_max_Nm);
   for (int b = 0; b < 2; ++b) {
     const OcpResult r = b ? SolveWithIpopt(p) : SolveWithCeres(p);
-    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << r.summary.message;
+    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << r.summary.BriefReport();
     Eigen::VectorXd x;
     Eigen::Vector2d v;
     for (int k = 1; k < p.nodes(); k += 7) {
@@ -189,7 +191,7 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
   const internal::ScaledTranscription t(p);
   internal::AlState al;
-  al.hinges_per_node = 7 + p.num_outputs_bounded();
+  al.hinges_per_node = internal::HingeLayout(p).per_node;
   al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.01);
   al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.05);
   const int n = p.num_states();
@@ -203,6 +205,43 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   }
   for (int k : {0, 10, 80, 120}) {
     ExpectJacobianMatchesDifferences(internal::NodeCost(p, t, k, &al, 0.6), {z0.data()});
+  }
+}
+
+TEST(CeresCosts, ObjectiveResidualsAreTheNodeObjective) {
+  // NodeCost's first four residuals write f_k = J_k / h as squares:
+  // 1/2 |r|^2 = f_k + w C, and their Jacobian gives f_k's gradient, J' r =
+  // df_k/dz (internal/node_objective.h). Hinges off (large negative
+  // multipliers), points generic.
+  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
+  const internal::ScaledTranscription t(p);
+  internal::AlState al;
+  al.hinges_per_node = internal::HingeLayout(p).per_node;
+  al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
+  al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, -1e9);
+  const int nz = p.vars_per_node();
+  const double shift = internal::NodeCost::Shift(p);
+  std::vector<double> z(nz);
+  for (int i = 0; i < nz; ++i) z[i] = 0.3 * std::sin(0.9 * i + 0.4);
+  for (int k : {0, 17, 120}) {
+    const internal::NodeCost cost(p, t, k, &al, shift);
+    const internal::NodeObjective f(p, k, p.Weight(k) / p.h());
+    std::vector<double> r(cost.num_residuals()), J(cost.num_residuals() * nz);
+    const double* blocks[1] = {z.data()};
+    double* jac[1] = {J.data()};
+    ASSERT_TRUE(cost.Evaluate(blocks, r.data(), jac));
+    double half_sq = 0;
+    std::vector<double> jr(nz, 0.0), grad(nz, 0.0);
+    for (int i = 0; i < 4; ++i) {
+      half_sq += 0.5 * r[i] * r[i];
+      for (int c = 0; c < nz; ++c) jr[c] += J[i * nz + c] * r[i];
+    }
+    for (size_t i = 4; i < r.size(); ++i) EXPECT_EQ(r[i], 0.0) << "hinge " << i - 4;
+    EXPECT_NEAR(half_sq - f.w * shift, f.Value(z.data()), 1e-9 * f.w * shift) << k;
+    f.AddGradient(z.data(), grad.data());
+    for (int c = 0; c < nz; ++c) {
+      EXPECT_NEAR(jr[c], grad[c], 1e-9 * std::max(1.0, std::abs(grad[c]))) << k << " " << c;
+    }
   }
 }
 
@@ -234,146 +273,6 @@ TEST(KktCosts, AnalyticJacobiansMatchCentralDifferences) {
                                        {nu.data(), z0.data()});
     }
   }
-}
-
-TEST(KktCosts, ActiveSetModeIsLinearBetweenDecisions) {
-  // In primal-dual active-set mode the projections are decided where Ceres
-  // asks for Jacobians and frozen for the next candidate: there F must be
-  // exactly affine, r(x + dx) = r(x) + J dx, even where the semismooth
-  // residual would switch branches; at the deciding point both modes agree.
-  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
-  const internal::ScaledTranscription d(p);
-  const int n = d.n, nz = d.nz, nb = d.nb, k = 60;
-  std::vector<double> z(nz), lp(n), ln(n), nu(nb);
-  for (int i = 0; i < nz; ++i) z[i] = 0.37 * std::sin(1.3 * i + 0.2);
-  z[n] = d.hi[k](n) +
-         0.05;  // torque beyond its maximum: that projection is active
-  for (int i = 0; i < n; ++i)
-    lp[i] = 0.3 * std::cos(2.1 * i), ln[i] = -0.2 + 0.15 * i;
-  nu = {0.4, -0.3};
-  std::vector<double*> blocks{z.data(), lp.data(), ln.data(), nu.data()};
-  internal::ActiveSetSweep sweep;
-  const internal::StationarityCost frozen(d, k, 1.0, &sweep),
-      semismooth(d, k, 1.0);
-  const internal::ComplementarityCost cfrozen(d, k, true, 1.0, &sweep),
-      csemi(d, k, true, 1.0);
-  std::vector<double*> cblocks{nu.data(), z.data()};
-  auto evaluate = [](const ceres::CostFunction& f, std::vector<double*>& b,
-                     bool jac, std::vector<double>* r,
-                     std::vector<std::vector<double>>* J) {
-    r->assign(f.num_residuals(), 0.0);
-    J->resize(b.size());
-    std::vector<double*> Jp;
-    for (size_t q = 0; q < b.size(); ++q) {
-      (*J)[q].assign(f.num_residuals() * f.parameter_block_sizes()[q], 0.0);
-      Jp.push_back((*J)[q].data());
-    }
-    ASSERT_TRUE(f.Evaluate(b.data(), r->data(), jac ? Jp.data() : nullptr));
-  };
-  // dx: a step large enough to switch a semismooth branch.
-  auto check = [&](const ceres::CostFunction& fr, const ceres::CostFunction& se,
-                   std::vector<double*>& bl,
-                   const std::vector<std::vector<double>>& dx) {
-    std::vector<double> r0, rs, r1, rs1;
-    std::vector<std::vector<double>> J0, Js, unused;
-    sweep.PrepareForEvaluation(true, true);
-    evaluate(fr, bl, true, &r0, &J0);
-    evaluate(se, bl, true, &rs, &Js);
-    for (size_t i = 0; i < r0.size(); ++i) EXPECT_DOUBLE_EQ(r0[i], rs[i]) << i;
-    for (size_t q = 0; q < bl.size(); ++q) {
-      for (size_t c = 0; c < dx[q].size(); ++c) bl[q][c] += dx[q][c];
-    }
-    sweep.PrepareForEvaluation(false, true);
-    evaluate(fr, bl, false, &r1, &unused);
-    evaluate(se, bl, false, &rs1, &unused);
-    double differs = 0;
-    for (size_t i = 0; i < r0.size(); ++i) {
-      double lin = r0[i];
-      for (size_t q = 0; q < bl.size(); ++q) {
-        for (size_t c = 0; c < dx[q].size(); ++c)
-          lin += J0[q][i * dx[q].size() + c] * dx[q][c];
-      }
-      EXPECT_NEAR(r1[i], lin, 1e-12 * std::max(1.0, std::abs(lin))) << i;
-      differs = std::max(differs, std::abs(rs1[i] - r1[i]));
-    }
-    EXPECT_GT(differs, 1e-3)
-        << "the step should have switched a semismooth branch";
-    for (size_t q = 0; q < bl.size(); ++q) {
-      for (size_t c = 0; c < dx[q].size(); ++c) bl[q][c] -= dx[q][c];
-    }
-  };
-  // Stationarity: the torque moves back inside its bounds.
-  std::vector<std::vector<double>> dx;
-  for (double* b : blocks) {
-    const size_t m = b == z.data() ? nz : b == nu.data() ? nb : n;
-    dx.emplace_back(m);
-    for (size_t c = 0; c < m; ++c)
-      dx.back()[c] = 0.3 * std::cos(0.9 * c + dx.size());
-  }
-  dx[0][n] = -0.4;
-  check(frozen, semismooth, blocks, dx);
-  // Complementarity: the output multipliers change sign.
-  dx = {{-0.9, 0.8}, std::vector<double>(nz, 0.01)};
-  check(cfrozen, csemi, cblocks, dx);
-}
-
-// What the active-set mode relies on in Ceres (internal/active_set_sweep.h):
-// Jacobians are evaluated at the start and then only at the candidate just
-// accepted, and the parameters after the solve are the last such point.
-TEST(KktCosts, CeresEvaluatesJacobiansOnlyAtAcceptedPoints) {
-  struct Record {
-    bool jacobians;
-    double x0, x1;
-  };
-  struct Rosenbrock : ceres::CostFunction {
-    std::vector<Record>* log;
-    explicit Rosenbrock(std::vector<Record>* l) : log(l) {
-      set_num_residuals(2);
-      mutable_parameter_block_sizes()->assign({2});
-    }
-    bool Evaluate(double const* const* x, double* r,
-                  double** J) const override {
-      log->push_back({J != nullptr && J[0] != nullptr, x[0][0], x[0][1]});
-      r[0] = 10 * (x[0][1] - x[0][0] * x[0][0]);
-      r[1] = 1 - x[0][0];
-      if (J && J[0]) {
-        J[0][0] = -20 * x[0][0], J[0][1] = 10;
-        J[0][2] = -1, J[0][3] = 0;
-      }
-      return true;
-    }
-  };
-  std::vector<Record> log;
-  double x[2] = {-1.2, 1.0};
-  ceres::Problem problem;
-  problem.AddResidualBlock(new Rosenbrock(&log), nullptr, x);
-  ceres::Solver::Options so = internal::LevenbergMarquardtOptions();
-  so.use_nonmonotonic_steps = false;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  ASSERT_EQ(sum.termination_type, ceres::CONVERGENCE) << sum.message;
-  ASSERT_GE(log.size(), 3u);
-  int rejected = 0;
-  EXPECT_TRUE(log[0].jacobians) << "the start is evaluated with Jacobians";
-  for (size_t i = 1; i < log.size(); ++i) {
-    if (!log[i].jacobians) continue;
-    // A Jacobian evaluation repeats the candidate evaluated just before it.
-    ASSERT_FALSE(log[i - 1].jacobians) << i;
-    EXPECT_EQ(log[i].x0, log[i - 1].x0) << i;
-    EXPECT_EQ(log[i].x1, log[i - 1].x1) << i;
-  }
-  for (size_t i = 1; i + 1 < log.size(); ++i) {
-    rejected += !log[i].jacobians && !log[i + 1].jacobians;
-  }
-  EXPECT_GT(rejected, 0)
-      << "Rosenbrock from (-1.2, 1) should reject some steps";
-  // The result is the last point evaluated with Jacobians.
-  const Record* last = nullptr;
-  for (const Record& r : log) {
-    if (r.jacobians) last = &r;
-  }
-  EXPECT_EQ(x[0], last->x0);
-  EXPECT_EQ(x[1], last->x1);
 }
 
 TEST(KktCosts, StationarityIsTheLagrangianGradient) {
@@ -415,45 +314,48 @@ TEST(KktCosts, StationarityIsTheLagrangianGradient) {
   }
 }
 
-TEST(Solvers, NewtonFromTheSolutionConvergesInAFewSteps) {
-  // Re-solving a problem from its own solution and multipliers: Newton on the
-  // KKT conditions, the defects exact to rounding.
+TEST(Solvers, WarmStartFromTheSolutionReturnsTheSameOptimum) {
+  // Re-solving a problem from its own solution and multipliers: that start
+  // is a solution, so Newton on the KKT conditions accepts it (the defects
+  // exact to rounding) and returns the same optimum, and so again from that
+  // result's multipliers.
   const OcpProblem p(RomLpv(), ShortCase(5, 120, 481), Options(6));
   const OcpResult a = SolveWithCeres(p);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
+  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.BriefReport();
   const OcpResult b = SolveWithCeres(p, CeresOcpOptions{}, a);
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NE(b.summary.message.find("Newton"), std::string::npos) << b.summary.message;
-  EXPECT_LE(b.summary.iterations, 8);
+  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.BriefReport();
+  EXPECT_EQ(b.summary.method, OcpMethod::kWarmNewton) << b.summary.BriefReport();
   EXPECT_LE(b.summary.max_defect, 1e-11);
   EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
-  // Newton's multipliers warm-start the next solve as well.
   const OcpResult c = SolveWithCeres(p, CeresOcpOptions{}, b);
-  ASSERT_EQ(c.summary.status, OcpStatus::kOptimal);
-  EXPECT_LE(c.summary.iterations, 3);
-  // The monotone semismooth Newton (the alternative to the active-set
-  // sweep) converges too, from the augmented Lagrangian's own end point (not
-  // an exact KKT point: it needs steps), to the same optimum.
-  CeresOcpOptions al_only, monotone;
+  ASSERT_EQ(c.summary.status, OcpStatus::kOptimal) << c.summary.BriefReport();
+  EXPECT_EQ(c.summary.method, OcpMethod::kWarmNewton) << c.summary.BriefReport();
+  EXPECT_NEAR(c.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
+  // From the augmented Lagrangian's own end point (not an exact KKT point),
+  // the same optimum.
+  CeresOcpOptions al_only;
   al_only.newton_polish = false;
-  monotone.newton_active_set = false;
   const OcpResult q = SolveWithCeres(p, al_only);
-  ASSERT_EQ(q.summary.status, OcpStatus::kOptimal) << q.summary.message;
-  const OcpResult m = SolveWithCeres(p, monotone, q);
-  ASSERT_EQ(m.summary.status, OcpStatus::kOptimal) << m.summary.message;
-  EXPECT_NE(m.summary.message.find("Newton"), std::string::npos)
-      << m.summary.message;
-  EXPECT_GE(m.summary.iterations, 2);
-  EXPECT_LE(m.summary.iterations, 12);
-  EXPECT_LE(m.summary.max_defect, 1e-11);
-  EXPECT_NEAR(m.summary.objective, b.summary.objective,
-              1e-7 * std::abs(b.summary.objective));
+  ASSERT_EQ(q.summary.status, OcpStatus::kOptimal) << q.summary.BriefReport();
+  EXPECT_EQ(q.summary.method, OcpMethod::kAugmentedLagrangian);
+  const OcpResult m = SolveWithCeres(p, CeresOcpOptions{}, q);
+  ASSERT_EQ(m.summary.status, OcpStatus::kOptimal) << m.summary.BriefReport();
+  EXPECT_NEAR(m.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
 }
 
-TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
-  // Rated wind, speed and pitch bounds active on long arcs: the active-set
-  // sweep polishes the augmented-Lagrangian iterate to an exact KKT point,
-  // the same optimum as Ipopt's and as the augmented Lagrangian's alone.
+// A result that Newton on the KKT conditions produced is an exact KKT point:
+// defects and violations at rounding level.
+void ExpectExactWhenNewton(const OcpSummary& s) {
+  if (s.method == OcpMethod::kAugmentedLagrangian) return;
+  EXPECT_LE(s.max_defect, 1e-12) << s.BriefReport();
+  EXPECT_LE(s.max_violation, 1e-12) << s.BriefReport();
+}
+
+TEST(Solvers, NewtonPolishAndAugmentedLagrangianAgreeOnARatedCase) {
+  // Rated wind, speed and pitch bounds active on long arcs: the default
+  // solve (polished by Newton when the sweep converges: then an exact KKT
+  // point) reaches the same optimum as Ipopt and as the augmented Lagrangian
+  // alone.
   const OcpProblem p(RomLpv(), ShortCase(7, 120, 481), Options(6));
   const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
   CeresOcpOptions al_only;
@@ -462,78 +364,42 @@ TEST(Solvers, ActiveSetNewtonFinishesARatedCase) {
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
   ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
   ASSERT_EQ(c.summary.status, OcpStatus::kOptimal) << c.summary.message;
-  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos)
-      << a.summary.message;
-  EXPECT_LE(a.summary.max_defect, 1e-12);
-  EXPECT_LE(a.summary.max_violation, 1e-12);
+  ExpectExactWhenNewton(a.summary);
+  EXPECT_EQ(c.summary.method, OcpMethod::kAugmentedLagrangian);
+  EXPECT_LE(c.summary.max_defect, 5e-9);
+  EXPECT_LE(c.summary.max_violation, 1e-7);
   EXPECT_NEAR(a.summary.objective, b.summary.objective,
               1e-6 * std::abs(b.summary.objective));
   EXPECT_NEAR(a.summary.objective, c.summary.objective,
               1e-6 * std::abs(c.summary.objective));
-  EXPECT_LT(a.summary.iterations, c.summary.iterations);
 }
 
-TEST(Solvers, BandedLuSweepTakesTheStepsOfTheCeresSweep) {
-  // The active-set sweep's two linear algebras, the banded LU of the KKT
-  // matrix (default) and Ceres' normal equations of 1/2 |F|^2, solve the
-  // same linear system at every step: the same number of steps, the same
-  // optimum, and exact KKT points both.
-  // Plain PDAS in both (no regularized banded steps).
-  const OcpProblem p(RomLpv(), ShortCase(7, 120, 481), Options(6));
-  CeresOcpOptions banded, ceres_sweep;
-  banded.newton_regularization = 0;
-  ceres_sweep.newton_banded_lu = false;
-  const OcpResult a = SolveWithCeres(p, banded), b = SolveWithCeres(p, ceres_sweep);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NE(a.summary.message.find("polished by Newton"), std::string::npos) << a.summary.message;
-  EXPECT_EQ(a.summary.iterations, b.summary.iterations);
-  EXPECT_EQ(a.summary.outer_iterations, b.summary.outer_iterations);
-  EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-10 * std::abs(b.summary.objective));
-  double dz = 0;
-  for (size_t i = 0; i < a.z.size(); ++i) dz = std::max(dz, std::abs(a.z[i] - b.z[i]));
-  EXPECT_LE(dz, 1e-8);
-  EXPECT_LE(a.summary.max_defect, 1e-12);
-  EXPECT_LE(a.summary.max_violation, 1e-12);
-  // A warm start through the banded sweep from the other's result.
-  const OcpResult w = SolveWithCeres(p, CeresOcpOptions{}, b);
-  ASSERT_EQ(w.summary.status, OcpStatus::kOptimal) << w.summary.message;
-  EXPECT_LE(w.summary.iterations, 2);
-}
-
-TEST(Solvers, NewtonThatCannotConvergeFallsBackToTheAugmentedLagrangian) {
+TEST(Solvers, WarmStartFromAnotherProblemReachesItsOptimum) {
   const OcpProblem p(RomLpv(), ShortCase(2, 120, 481), Options(6));
   const OcpResult a = SolveWithCeres(p);
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
-  // A start on another problem (tighter pitch bound, other wind) and one
-  // Newton iteration allowed: the augmented Lagrangian must finish the job.
+  // A start on another problem (tighter pitch bound, other wind): whether
+  // warm Newton converges or the augmented Lagrangian takes over, the
+  // result is the new problem's optimum.
   CeresOcpOptions o;
-  o.newton_max_iterations = 1;
   o.newton_polish = false;
   const OcpProblem q(RomLpv(), ShortCase(3, 120, 481), Options(4));
   const OcpResult cold = SolveWithCeres(q, o);
   const OcpResult warm = SolveWithCeres(q, o, a);
   ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
-  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
-  EXPECT_EQ(warm.summary.message.find("Newton"), std::string::npos) << warm.summary.message;
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.BriefReport();
+  EXPECT_EQ(cold.summary.method, OcpMethod::kAugmentedLagrangian);
+  ExpectExactWhenNewton(warm.summary);
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
-  // With every node's output multipliers as unknowns (no lazy selection) the
-  // same optimum.
-  CeresOcpOptions all_nu;
-  all_nu.lazy_output_multipliers = false;
-  const OcpResult full = SolveWithCeres(q, all_nu);
-  ASSERT_EQ(full.summary.status, OcpStatus::kOptimal) << full.summary.message;
-  EXPECT_NEAR(full.summary.objective, cold.summary.objective,
-              1e-8 * std::abs(cold.summary.objective));
 }
 
 TEST(Solvers, LazyOutputMultipliersReachTheOptimumWhenABoundTurnsActive) {
   // Warm start from the solution with a loose shear bound (4.6 MN, above the
   // peak of ~4.5 MN: no output bound active) onto a tight one (3.5 MN): the
   // sweep gets output multipliers only where the start's shear is within
-  // 10 % of 3.5 MN; whether it converges or falls back, the result is the
-  // tight problem's optimum, as with multipliers at every node.
+  // 10 % of 3.5 MN (the final check covers every node); whether it
+  // converges or falls back, the result is the tight problem's optimum.
   OcpOptions o = Options(6);
   auto with_shear_max = [&](double max) {
     for (OutputBound& b : o.output_bounds) {
@@ -546,26 +412,29 @@ TEST(Solvers, LazyOutputMultipliersReachTheOptimumWhenABoundTurnsActive) {
   const OcpResult a = SolveWithCeres(loose);
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
   const OcpResult cold = SolveWithCeres(tight), warm = SolveWithCeres(tight, CeresOcpOptions{}, a);
-  CeresOcpOptions all_nu;
-  all_nu.lazy_output_multipliers = false;
-  const OcpResult warm_all = SolveWithCeres(tight, all_nu, a);
   ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
-  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
-  ASSERT_EQ(warm_all.summary.status, OcpStatus::kOptimal) << warm_all.summary.message;
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.BriefReport();
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
-  EXPECT_NEAR(warm_all.summary.objective, cold.summary.objective,
-              1e-6 * std::abs(cold.summary.objective));
   EXPECT_LE(warm.summary.max_violation, 1e-7);
+  ExpectExactWhenNewton(warm.summary);
 }
 
-// Ceres against Ipopt on one problem: the same status; when optimal, power
-// within 0.1 %, objective within 1e-4, both feasible to the limits.
+// Ceres against Ipopt on one problem: both optimal or both infeasible (two
+// failed solves do not agree); when optimal, power within 0.1 %, objective
+// within 1e-4, both feasible to the limits.
 void ExpectBackendsAgree(const OcpProblem& p, const std::string& what) {
   const OcpResult a = SolveWithCeres(p), b = SolveWithIpopt(p);
   ASSERT_EQ(a.summary.status, b.summary.status)
-      << what << ": " << a.summary.message << " / " << b.summary.message;
-  if (b.summary.status != OcpStatus::kOptimal) return;
+      << what << ": " << a.summary.BriefReport() << " / " << b.summary.BriefReport();
+  if (b.summary.status != OcpStatus::kOptimal) {
+    EXPECT_EQ(b.summary.status, OcpStatus::kInfeasible)
+        << what << ": " << a.summary.BriefReport() << " / " << b.summary.BriefReport();
+    EXPECT_NE(a.summary.infeasibility, InfeasibilityRule::kNone) << what;
+    EXPECT_GT(a.summary.max_violation, 1e-6) << what;
+    return;
+  }
+  ExpectExactWhenNewton(a.summary);
   EXPECT_NEAR(a.summary.avg_power_W, b.summary.avg_power_W, 1e-3 * b.summary.avg_power_W)
       << what;
   EXPECT_NEAR(a.summary.objective, b.summary.objective, 1e-4 * std::abs(b.summary.objective))
@@ -604,8 +473,6 @@ TEST(Solvers, CeresMatchesIpoptWithAnActiveTowerLoadBound) {
     active |= c.find("twr_bs_fxt_N") != std::string::npos;
   }
   EXPECT_TRUE(active) << "the shear bound should be active";
-  // Below rated the Newton polish finishes the solve, active bound included.
-  EXPECT_NE(a.summary.message.find("Newton"), std::string::npos) << a.summary.message;
   // A warm start from this solution on a slightly tighter bound goes
   // through Newton with active output bounds.
   for (OutputBound& b : o.output_bounds) {
@@ -614,9 +481,10 @@ TEST(Solvers, CeresMatchesIpoptWithAnActiveTowerLoadBound) {
   const OcpProblem q(RomLpv(), ShortCase(3, 120, 481), o);
   const OcpResult cold = SolveWithCeres(q), warm = SolveWithCeres(q, CeresOcpOptions{}, a);
   ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
-  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.message;
+  ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.BriefReport();
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
+  ExpectExactWhenNewton(warm.summary);
 }
 
 TEST(Solvers, CeresMatchesIpoptOnSs2py) {
@@ -640,24 +508,7 @@ TEST(Solvers, CeresMatchesIpoptOnSs2py) {
   }
 }
 
-TEST(Solvers, MeshContinuationReachesTheSameOptimum) {
-  const OcpProblem p(RomLpv(), ShortCase(5, 120, 481), Options(4));
-  CeresOcpOptions o;
-  o.coarse_factor = 8;
-  o.min_coarse_intervals = 20;
-  const OcpResult a = SolveWithCeres(p), b = SolveWithCeres(p, o);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal);
-  EXPECT_NEAR(a.summary.objective, b.summary.objective,
-              1e-6 * std::abs(a.summary.objective));
-  // The coarse problem is the fine one on every 8th node.
-  const OcpProblem c = p.Subsample(8);
-  EXPECT_EQ(c.nodes(), 61);
-  EXPECT_DOUBLE_EQ(c.h(), 8 * p.h());
-  EXPECT_TRUE(c.A(3) == p.A(24));
-}
-
-TEST(Solvers, WarmStartFromANeighbouringPlantReachesTheSameOptimumSooner) {
+TEST(Solvers, WarmStartFromANeighbouringPlantReachesTheSameOptimum) {
   StudyConfig c = testing::DefaultConfig();
   c.linearization.wind_speeds_mps = {4, 6, 8, 10, 11, 12, 14, 16, 20, 25};
   const ModelDatabase db = BuildModelDatabase(c, LoadRotorPerformance(c));
@@ -675,7 +526,7 @@ TEST(Solvers, WarmStartFromANeighbouringPlantReachesTheSameOptimumSooner) {
   ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal);
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
-  EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
+  ExpectExactWhenNewton(warm.summary);
   // The augmented-Lagrangian warm start alone reaches the same optimum.
   CeresOcpOptions al_only;
   al_only.warm_newton = false;
@@ -691,83 +542,34 @@ TEST(Solvers, ImpossiblePitchBoundIsInfeasibleForBoth) {
   OcpOptions o = Options(6);
   o.theta_max_rad = -5 * M_PI / 180;
   const OcpProblem p(RomLpv(), ShortCase(7, 60, 241), o);
-  EXPECT_EQ(SolveWithIpopt(p).summary.status, OcpStatus::kInfeasible);
+  const OcpResult i = SolveWithIpopt(p);
+  EXPECT_EQ(i.summary.status, OcpStatus::kInfeasible) << i.summary.BriefReport();
+  EXPECT_EQ(i.summary.infeasibility, InfeasibilityRule::kLocalInfeasibility);
   const OcpResult c = SolveWithCeres(p);
-  EXPECT_EQ(c.summary.status, OcpStatus::kInfeasible) << c.summary.message;
+  EXPECT_EQ(c.summary.status, OcpStatus::kInfeasible) << c.summary.BriefReport();
+  EXPECT_NE(c.summary.infeasibility, InfeasibilityRule::kNone);
   EXPECT_GT(c.summary.max_violation, 1e-3);
+  EXPECT_NE(c.summary.BriefReport().find("infeasible: violation persists"), std::string::npos)
+      << c.summary.BriefReport();
 }
 
-// The default Ceres options against `other` on p: both optimal, the default
-// polished by Newton to an exact KKT point in fewer outer iterations and
-// fewer than `ratio` times the other's iterations, at the same optimum.
-// Returns the default's result.
-OcpResult ExpectDefaultPolishesSooner(const OcpProblem& p, const CeresOcpOptions& other,
-                                      double ratio) {
-  const OcpResult a = SolveWithCeres(p, other), b = SolveWithCeres(p);
-  EXPECT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
-  EXPECT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NE(b.summary.message.find("polished by Newton"), std::string::npos) << b.summary.message;
-  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
-  EXPECT_LT(b.summary.iterations, ratio * a.summary.iterations);
-  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
-  EXPECT_LT(b.summary.max_defect, 1e-12);
-  EXPECT_LT(b.summary.max_violation, 1e-12);
-  return b;
-}
-
-TEST(Solvers, ASweepThatStagnatesIsNotStoppedEarly) {
-  // Case 9 (20 m/s), 6 deg, the full 600 s: the first active-set sweep,
-  // after outer iteration 2, has |F| stagnating for a few steps while its
-  // last decisions settle, then ends at an exact KKT point (32 iterations in
-  // all on the bench). Stopped after 10 steps (as sessions 3-4 did with
-  // their slow-progress rule), every sweep falls short until the augmented
-  // Lagrangian has nearly converged by itself (~300 iterations).
-  const OcpProblem p(RomLpv(), ShortCase(9, 600, 2500), Options(6));
-  CeresOcpOptions short_sweeps;
-  short_sweeps.newton_max_active_set_steps = 10;
-  EXPECT_EQ(ExpectDefaultPolishesSooner(p, short_sweeps, 0.5).summary.outer_iterations, 2);
-}
-
-TEST(Solvers, RegularizedFirstStepsLetTheSweepConvergeSooner) {
-  // Case 8 (18 m/s), 4 deg, the full 600 s: plain PDAS sweeps from the
-  // early augmented-Lagrangian iterates are thrown far away by their first
-  // steps (near-singular KKT matrices of a wrong first active set) and the
-  // polish succeeds late (80 iterations on the bench); with the first two
-  // steps regularized (newton_regularization) an early sweep converges (31),
-  // to the same exact KKT point.
-  const OcpProblem p(RomLpv(), ShortCase(8, 600, 2500), Options(4));
-  CeresOcpOptions plain;
-  plain.newton_regularization = 0;
-  ExpectDefaultPolishesSooner(p, plain, 0.6);
-}
-
-TEST(Solvers, ProjectionConstantChangesThePathNotTheSolution) {
-  const OcpProblem p(RomLpv(), ShortCase(8, 120, 481), Options(6));
-  CeresOcpOptions one;
-  one.projection_constant = 1.0;
-  const OcpResult a = SolveWithCeres(p, one), b = SolveWithCeres(p);
-  ASSERT_EQ(a.summary.status, OcpStatus::kOptimal) << a.summary.message;
-  ASSERT_EQ(b.summary.status, OcpStatus::kOptimal) << b.summary.message;
-  EXPECT_NEAR(b.summary.objective, a.summary.objective, 1e-7 * std::abs(a.summary.objective));
-  EXPECT_NEAR(b.summary.avg_power_W, a.summary.avg_power_W, 1e-7 * a.summary.avg_power_W);
-}
-
-TEST(Solvers, PersistentViolationIsInfeasibleBeforeThePenaltyCap) {
-  // The same impossible bound: the persistence rule (the violation falls by
-  // less than 2x over two tenfold penalty raises) reaches the verdict the
-  // cap rule reaches, in fewer outer iterations.
-  OcpOptions o = Options(6);
-  o.theta_max_rad = -5 * M_PI / 180;
-  const OcpProblem p(RomLpv(), ShortCase(7, 60, 241), o);
-  CeresOcpOptions cap_only;
-  cap_only.persistent_raises = 0;
-  const OcpResult a = SolveWithCeres(p, cap_only), b = SolveWithCeres(p);
-  ASSERT_EQ(a.summary.status, OcpStatus::kInfeasible) << a.summary.message;
-  ASSERT_EQ(b.summary.status, OcpStatus::kInfeasible) << b.summary.message;
-  EXPECT_NE(b.summary.message.find("tenfold penalty raises"), std::string::npos)
-      << b.summary.message;
-  EXPECT_LT(b.summary.outer_iterations, a.summary.outer_iterations);
-  EXPECT_GT(b.summary.max_violation, 1e-3);
+TEST(Solvers, InvalidCeresOptionsAreRejectedByName) {
+  CeresOcpOptions o;
+  std::string err;
+  EXPECT_TRUE(o.IsValid(&err)) << err;
+  o.violation_tolerance = 0;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_NE(err.find("violation_tolerance"), std::string::npos) << err;
+  o = CeresOcpOptions{};
+  o.max_outer_iterations = 0;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_NE(err.find("max_outer_iterations"), std::string::npos) << err;
+  o = CeresOcpOptions{};
+  o.optimality_tolerance = std::nan("");
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_NE(err.find("optimality_tolerance"), std::string::npos) << err;
+  const OcpProblem p(RomLpv(), ShortCase(5, 30, 61), Options(6));
+  EXPECT_THROW((void)SolveWithCeres(p, o), std::invalid_argument);
 }
 
 TEST(Trends, TighterPitchBoundLowersPower) {

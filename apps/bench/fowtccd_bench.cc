@@ -40,31 +40,9 @@ DEFINE_int32(case, 5, "warm and probe suites: wind case");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
 DEFINE_double(theta_max_deg, 6.0, "ocp suite: platform pitch bound");
 DEFINE_bool(ipopt, true, "ocp suite: also solve with Ipopt (false: Ceres only, no comparison)");
-DEFINE_int32(persistent_raises, fowtccd::CeresOcpOptions{}.persistent_raises,
-             "ocp suite: Ceres infeasibility test, tenfold penalty raises without a 2x fall (0: cap rule only)");
 DEFINE_bool(warm, true, "ocp suite: also run the warm-start suite");
 DEFINE_double(cs, 0, "ocp suite: column spacing of the plant, m (0: the nominal design)");
 DEFINE_double(cd, 0, "ocp suite: outer column diameter of the plant, m (0: the nominal design)");
-DEFINE_double(polish_start, fowtccd::CeresOcpOptions{}.polish_start_violation,
-              "ocp suite: Ceres, first Newton polish below this violation");
-DEFINE_double(polish_factor, fowtccd::CeresOcpOptions{}.polish_violation_factor,
-              "ocp suite: Ceres, next polish after the violation fell by this factor");
-DEFINE_double(inner_tolerance, fowtccd::CeresOcpOptions{}.initial_inner_tolerance,
-              "ocp suite: Ceres, gradient tolerance of the first inner solve");
-DEFINE_double(inner_factor, fowtccd::CeresOcpOptions{}.inner_tolerance_factor,
-              "ocp suite: Ceres, factor of the inner tolerance from one outer iteration to the next");
-DEFINE_bool(banded_lu, fowtccd::CeresOcpOptions{}.newton_banded_lu,
-            "ocp suite: Ceres, active-set Newton steps by banded LU (false: by a Ceres solve)");
-DEFINE_int32(newton_patience, fowtccd::CeresOcpOptions{}.newton_patience,
-             "ocp suite: Ceres, the monotone Newton mode gives up without a 1e4 fall after this many steps");
-DEFINE_int32(sweep_steps, fowtccd::CeresOcpOptions{}.newton_max_active_set_steps,
-             "ocp suite: Ceres, most steps of an active-set sweep");
-DEFINE_double(raise_ratio, fowtccd::CeresOcpOptions{}.penalty_raise_ratio,
-              "ocp suite: Ceres, penalties rise when the violation fell by less than this ratio");
-DEFINE_double(regularization, fowtccd::CeresOcpOptions{}.newton_regularization,
-              "ocp suite: Ceres, regularization of a banded sweep's first two steps (0: plain PDAS)");
-DEFINE_int32(polish_attempts, fowtccd::CeresOcpOptions{}.max_polish_attempts,
-             "ocp suite: Ceres, most Newton polish attempts per solve");
 
 namespace {
 
@@ -108,23 +86,6 @@ std::optional<std::pair<double, double>> PlantFromFlags() {
   return std::make_pair(FLAGS_cs, FLAGS_cd);
 }
 
-// The Ceres options of the ocp suite: the defaults, with the variant flags.
-fowtccd::CeresOcpOptions CeresOptionsFromFlags() {
-  fowtccd::CeresOcpOptions co;
-  co.persistent_raises = FLAGS_persistent_raises;
-  co.polish_start_violation = FLAGS_polish_start;
-  co.polish_violation_factor = FLAGS_polish_factor;
-  co.max_polish_attempts = FLAGS_polish_attempts;
-  co.newton_banded_lu = FLAGS_banded_lu;
-  co.newton_regularization = FLAGS_regularization;
-  co.penalty_raise_ratio = FLAGS_raise_ratio;
-  co.newton_patience = FLAGS_newton_patience;
-  co.newton_max_active_set_steps = FLAGS_sweep_steps;
-  co.initial_inner_tolerance = FLAGS_inner_tolerance;
-  co.inner_tolerance_factor = FLAGS_inner_factor;
-  return co;
-}
-
 // The fastest of --repeats runs of solve (the same iterations each time).
 template <typename Solve>
 fowtccd::OcpResult BestOf(Solve solve) {
@@ -143,7 +104,7 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
   const auto plant = PlantFromFlags();
   const LpvModel lpv = RomLpv(config, plant);
   const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
-  const CeresOcpOptions co = CeresOptionsFromFlags();
+  const CeresOcpOptions co;
   std::vector<double> tc, ti;
   const long rss0 = PeakRssKb();
   for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
@@ -158,7 +119,9 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
                         {"ceres_status", OcpStatusName(a.summary.status)},
                         {"ceres_s", a.summary.solve_time_s},
                         {"ceres_iterations", a.summary.iterations},
-                        {"ceres_outer", a.summary.outer_iterations}};
+                        {"ceres_outer", a.summary.outer_iterations},
+                        {"ceres_method", OcpMethodName(a.summary.method)},
+                        {"ceres_infeasibility", InfeasibilityRuleName(a.summary.infeasibility)}};
     if (FLAGS_ipopt) {
       const OcpResult b = BestOf([&] { return SolveWithIpopt(p); });
       ti.push_back(b.summary.solve_time_s);
@@ -215,6 +178,7 @@ void BenchWarmStart(const fowtccd::StudyConfig& config) {
                               {"warm_with_multipliers_s", warm_all.summary.solve_time_s},
                               {"warm_with_multipliers_status", OcpStatusName(warm_all.summary.status)},
                               {"warm_with_multipliers_iterations", warm_all.summary.iterations},
+                              {"warm_with_multipliers_method", OcpMethodName(warm_all.summary.method)},
                               {"warm_al_only_s", warm_al.summary.solve_time_s},
                               {"warm_al_only_status", OcpStatusName(warm_al.summary.status)},
                               {"warm_al_only_iterations", warm_al.summary.iterations},
@@ -243,7 +207,8 @@ void ProbeOcp(const fowtccd::StudyConfig& config) {
                               {"cold_outer_iterations", a.summary.outer_iterations},
                               {"self_warm_status", OcpStatusName(b.summary.status)},
                               {"self_warm_s", b.summary.solve_time_s},
-                              {"self_warm_iterations", b.summary.iterations}}
+                              {"self_warm_iterations", b.summary.iterations},
+                              {"self_warm_method", OcpMethodName(b.summary.method)}}
                    .dump()
             << std::endl;
 }

@@ -114,9 +114,8 @@ int RunSolve() {
   out.Add("trajectory.csv", TrajectoryCsv(problem, lpv.training().state_names, r.z));
   out.Add("summary.json", j.dump(2) + "\n");
   out.Commit();
-  std::cerr << "fowtccd solve: " << OcpStatusName(s.status) << ", mean power "
-            << s.avg_power_W / 1e6 << " MW, " << s.solve_time_s << " s ("
-            << s.backend << ")\n";
+  std::cerr << "fowtccd solve: " << s.BriefReport() << ", mean power "
+            << s.avg_power_W / 1e6 << " MW, " << s.solve_time_s << " s\n";
   return 0;
 }
 

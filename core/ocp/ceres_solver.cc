@@ -2,12 +2,15 @@
 
 #include <ceres/ceres.h>
 
-#include "core/ocp/internal/ceres_costs.h"
-#include "core/ocp/internal/kkt_newton.h"
-
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include "core/ocp/internal/ceres_costs.h"
+#include "core/ocp/internal/hinge_layout.h"
+#include "core/ocp/internal/kkt_newton.h"
 
 namespace fowtccd {
 
@@ -17,179 +20,279 @@ using internal::NodeCost;
 
 namespace {
 
-using internal::SolveKktFrom;
+// Penalties of a cold start (defects, hinges), of a warm start from a
+// previous result's multipliers (both), and their cap. A warm start
+// restarts moderate: the previous solve ended at the cap, and a large
+// penalty from the first inner solve makes Levenberg-Marquardt crawl.
+constexpr double kInitialDefectPenalty = 300;
+constexpr double kInitialHingePenalty = 100;
+constexpr double kWarmPenalty = 1e3;
+constexpr double kMaxPenalty = 1e5;
+// The penalties rise by kPenaltyRaise after an outer iteration whose
+// (converged) inner solve left more than kPenaltyRaiseRatio of the previous
+// violation.
+constexpr double kPenaltyRaise = 10;
+constexpr double kPenaltyRaiseRatio = 0.25;
+// Infeasible: a violation above kInfeasibleViolation times the violation
+// tolerance that fell by less than kPersistFactor over each of the last
+// kPersistentRaises penalty raises, or that persists at the cap (no
+// 1/kPenaltyRaiseRatio fall over two outer iterations there).
+constexpr double kInfeasibleViolation = 1e3;
+constexpr int kPersistentRaises = 2;
+constexpr double kPersistFactor = 0.5;
+// Inexact inner solves: the first to this gradient max-norm, each following
+// one to kInnerToleranceFactor times the previous, down to kMinInnerTolerance.
+constexpr double kInitialInnerTolerance = 1e-2;
+constexpr double kInnerToleranceFactor = 0.1;
+constexpr double kMinInnerTolerance = 1e-14;
+// Newton polish of cold solves: first once the violation is below
+// kPolishStartViolation, then each time it fell below kPolishViolationFactor
+// times the violation of the last attempt (kPolishAfterCycleFactor after a
+// sweep that cycled), at most kMaxPolishAttempts times.
+constexpr double kPolishStartViolation = 1e-2;
+constexpr double kPolishViolationFactor = 1.0;
+constexpr double kPolishAfterCycleFactor = 1e-2;
+constexpr int kMaxPolishAttempts = 10;
 
-// The augmented-Lagrangian loop from a start z and multiplier state al (both
-// updated in place); t is p's scaled transcription.
-OcpResult RunAugmentedLagrangian(const OcpProblem& p,
-                                 const internal::ScaledTranscription& t,
-                                 const CeresOcpOptions& opt,
-                                 std::vector<double> z_start, AlState* al_state) {
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The augmented-Lagrangian subproblem on z as a Ceres problem: a DefectCost
+// per interval and a NodeCost per node, all reading the penalties and
+// multipliers of al. z and al must outlive it.
+class AlSubproblem {
+ public:
+  AlSubproblem(const OcpProblem& p, const internal::ScaledTranscription& t, double* z,
+               AlState* al)
+      : N_(p.nodes()), n_(p.num_states()), nz_(p.vars_per_node()), H_(al->hinges_per_node),
+        z_(z), problem_(ProblemOptions()), c_((N_ - 1) * n_), g_(N_ * H_) {
+    internal::AddNodeBlocks(t, z, &problem_);
+    for (int k = 0; k + 1 < N_; ++k) {
+      defects_.push_back(std::make_unique<DefectCost>(t, k, al));
+      problem_.AddResidualBlock(defects_.back().get(), nullptr, Z(k), Z(k + 1));
+    }
+    const double shift = NodeCost::Shift(p);
+    for (int k = 0; k < N_; ++k) {
+      nodes_.push_back(std::make_unique<NodeCost>(p, t, k, al, shift));
+      problem_.AddResidualBlock(nodes_.back().get(), nullptr, Z(k));
+    }
+  }
+  ceres::Problem* problem() { return &problem_; }
+
+  // The defects c and hinge values g at the current z, and their maxima.
+  void Measure(double* dmax, double* vmax) {
+    *dmax = 0, *vmax = 0;
+    for (int k = 0; k + 1 < N_; ++k) {
+      const double* blocks[2] = {Z(k), Z(k + 1)};
+      for (int i = 0; i < n_; ++i) {
+        c_[k * n_ + i] = defects_[k]->Raw(blocks, i);
+        *dmax = std::max(*dmax, std::abs(c_[k * n_ + i]));
+      }
+    }
+    for (int k = 0; k < N_; ++k) nodes_[k]->Hinges(Z(k), g_.data() + k * H_);
+    for (double v : g_) *vmax = std::max(*vmax, v);
+  }
+  // The first-order multiplier update from the last Measure.
+  void UpdateMultipliers(AlState* al) const {
+    for (size_t i = 0; i < c_.size(); ++i) al->lambda_defect[i] += al->mu_defect * c_[i];
+    for (size_t i = 0; i < g_.size(); ++i) {
+      al->lambda_hinge[i] = std::max(0.0, al->lambda_hinge[i] + al->mu_hinge * g_[i]);
+    }
+  }
+
+ private:
+  static ceres::Problem::Options ProblemOptions() {
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return po;
+  }
+  double* Z(int k) { return z_ + k * nz_; }
+  int N_, n_, nz_, H_;
+  double* z_;
+  ceres::Problem problem_;
+  std::vector<std::unique_ptr<DefectCost>> defects_;
+  std::vector<std::unique_ptr<NodeCost>> nodes_;
+  std::vector<double> c_, g_;
+};
+
+// The penalty schedule and the infeasibility rules, one call per outer
+// iteration that did not converge.
+class PenaltySchedule {
+ public:
+  explicit PenaltySchedule(const CeresOcpOptions& opt) : opt_(opt) {}
+  // After an outer iteration with largest defect dmax and violation vmax
+  // (viol their maximum): raises al's penalties when the violation stopped
+  // falling fast and the inner solve converged; returns the rule that
+  // declares the problem infeasible, or kNone.
+  InfeasibilityRule Update(double dmax, double vmax, bool inner_converged, AlState* al) {
+    const double viol = std::max(dmax, vmax);
+    const bool at_cap = al->mu_defect >= kMaxPenalty && al->mu_hinge >= kMaxPenalty;
+    const bool feasible = dmax <= opt_.defect_tolerance && vmax <= opt_.violation_tolerance;
+    const bool large = vmax > kInfeasibleViolation * opt_.violation_tolerance;
+    InfeasibilityRule rule = InfeasibilityRule::kNone;
+    // Raise the penalties only when the inner solve converged, the violation
+    // stopped falling fast, and it is already small; large penalties early
+    // make the inner problems ill-conditioned (LM then suppresses exactly the
+    // dynamically feasible directions).
+    if (!feasible && viol > kPenaltyRaiseRatio * prev_viol_) {
+      if (at_cap) {
+        if (stalled_at_cap_ && large) rule = InfeasibilityRule::kPersistsAtCap;
+        stalled_at_cap_ = true;
+      } else if (inner_converged) {
+        raise_violations_.push_back(vmax);
+        const int r = static_cast<int>(raise_violations_.size());
+        bool persists = r > kPersistentRaises && large;
+        for (int i = r - kPersistentRaises; persists && i < r; ++i) {
+          persists = raise_violations_[i] > kPersistFactor * raise_violations_[i - 1];
+        }
+        if (persists) {
+          rule = InfeasibilityRule::kPersistsOverRaises;
+        } else {
+          al->mu_defect = std::min(kMaxPenalty, al->mu_defect * kPenaltyRaise);
+          al->mu_hinge = std::min(kMaxPenalty, al->mu_hinge * kPenaltyRaise);
+        }
+      }
+    }
+    prev_viol_ = viol;
+    return rule;
+  }
+
+ private:
+  const CeresOcpOptions& opt_;
+  double prev_viol_ = 1e300;
+  std::vector<double> raise_violations_;  // max violation at each raise
+  bool stalled_at_cap_ = false;
+};
+
+// The Newton polish schedule of a cold solve.
+class PolishSchedule {
+ public:
+  explicit PolishSchedule(const CeresOcpOptions& opt) : enabled_(opt.newton_polish) {}
+  bool Due(double viol) const {
+    return enabled_ && viol < polish_at_ && attempts_ < kMaxPolishAttempts;
+  }
+  // After an attempt from an iterate of violation viol.
+  void Attempted(double viol, bool cycled) {
+    ++attempts_;
+    polish_at_ = viol * (cycled ? kPolishAfterCycleFactor : kPolishViolationFactor);
+  }
+
+ private:
+  bool enabled_;
+  double polish_at_ = kPolishStartViolation;
+  int attempts_ = 0;
+};
+
+void TraceOuter(std::ostream& o, int outer, const AlState& al, const ceres::Solver::Options& so,
+                const ceres::Solver::Summary& sum, double dmax, double vmax) {
+  o << "outer " << outer << ": penalties " << al.mu_defect << "/" << al.mu_hinge
+    << ", inner tolerance " << so.gradient_tolerance << ", " << sum.iterations.size()
+    << " LM iterations, max defect " << dmax << ", max violation " << vmax << ", "
+    << sum.total_time_in_seconds << " s (linear solver " << sum.linear_solver_time_in_seconds
+    << " s, Jacobians " << sum.jacobian_evaluation_time_in_seconds << " s), "
+    << ceres::TerminationTypeToString(sum.termination_type) << "\n";
+}
+
+// Newton on the KKT conditions from the current iterate and multipliers;
+// the polished result when it converged, nullopt otherwise (its iterations
+// added to *inner_total).
+std::optional<OcpResult> Polish(const OcpProblem& p, const internal::ScaledTranscription& t,
+                                const CeresOcpOptions& opt, const std::vector<double>& z,
+                                const AlState& al, double viol, PolishSchedule* schedule,
+                                int* inner_total) {
+  OcpResult start;
+  start.z = z;
+  start.lambda_defect = al.lambda_defect;
+  start.lambda_hinge = al.lambda_hinge;
+  bool cycled = false;
+  OcpResult rk = internal::SolveKktFrom(p, t, opt, start, &cycled);
+  schedule->Attempted(viol, cycled);
+  if (rk.summary.status == OcpStatus::kOptimal) return rk;
+  *inner_total += rk.summary.iterations;
+  if (opt.trace) {
+    *opt.trace << "  (" << rk.summary.message << "; augmented Lagrangian continues)\n";
+  }
+  return std::nullopt;
+}
+
+// The augmented-Lagrangian loop from a start z and multiplier state al
+// (updated in place); t is p's scaled transcription.
+OcpResult RunAugmentedLagrangian(const OcpProblem& p, const internal::ScaledTranscription& t,
+                                 const CeresOcpOptions& opt, std::vector<double> z_start,
+                                 AlState* al_state) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int N = p.nodes(), n = p.num_states(), nz = n + 2;
   AlState& al = *al_state;
   OcpResult result;
   result.summary.backend = "ceres";
+  result.summary.method = OcpMethod::kAugmentedLagrangian;
   std::vector<double>& z = result.z;
   z = std::move(z_start);
-  for (int i = 0; i < n; ++i) z[i] = 0;  // x_0 = 0
-
-  const OcpOptions& o = p.options();
-  const double ke = o.power_weight * o.gen_efficiency;
-  const double om_ref = std::max(o.omega_max_radps, 1.0);
-  // The shift keeps the power residual's argument positive with a margin of
-  // 3x its largest value in the bounds (internal/ceres_costs.h).
-  const double shift = o.torque_penalty > 0
-                           ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
-                           : 3 * ke * o.torque_max_Nm * om_ref;
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  std::vector<std::unique_ptr<DefectCost>> defects;
-  std::vector<std::unique_ptr<NodeCost>> nodes;
-  auto Z = [&](int k) { return z.data() + k * nz; };
-  internal::AddNodeBlocks(t, z.data(), &problem);
-  for (int k = 0; k + 1 < N; ++k) {
-    defects.push_back(std::make_unique<DefectCost>(t, k, &al));
-    problem.AddResidualBlock(defects.back().get(), nullptr, Z(k), Z(k + 1));
-  }
-  for (int k = 0; k < N; ++k) {
-    nodes.push_back(std::make_unique<NodeCost>(p, t, k, &al, shift));
-    problem.AddResidualBlock(nodes.back().get(), nullptr, Z(k));
-  }
+  for (int i = 0; i < p.num_states(); ++i) z[i] = 0;  // x_0 = 0
+  AlSubproblem sub(p, t, z.data(), &al);
 
   ceres::Solver::Options so = internal::LevenbergMarquardtOptions();
   so.max_num_iterations = opt.max_inner_iterations;
   so.function_tolerance = 1e-15;
   so.parameter_tolerance = 1e-14;
 
-  // Defects and hinge values at the current z, once per outer iteration:
-  // their maxima decide convergence, and they update the multipliers.
-  const int H = al.hinges_per_node;
-  std::vector<double> c((N - 1) * n), g(N * H);
-  auto measure = [&](double* dmax, double* vmax) {
-    *dmax = 0, *vmax = 0;
-    for (int k = 0; k + 1 < N; ++k) {
-      const double* blocks[2] = {Z(k), Z(k + 1)};
-      for (int i = 0; i < n; ++i) {
-        c[k * n + i] = defects[k]->Raw(blocks, i);
-        *dmax = std::max(*dmax, std::abs(c[k * n + i]));
-      }
-    }
-    for (int k = 0; k < N; ++k) nodes[k]->Hinges(Z(k), g.data() + k * H);
-    for (double v : g) *vmax = std::max(*vmax, v);
-  };
-  double prev_viol = 1e300;
-  std::vector<double> raise_violations;  // max violation at each penalty raise
+  PenaltySchedule penalties(opt);
+  PolishSchedule polish(opt);
   int inner_total = 0, outer = 0;
-  bool converged = false, infeasible = false, stalled_at_cap = false;
+  bool converged = false;
   std::string message;
-  double inner_tol = opt.initial_inner_tolerance;
-  double polish_at = opt.polish_start_violation;
-  int polish_attempts = 0;
+  double inner_tol = kInitialInnerTolerance;
   for (outer = 1; outer <= opt.max_outer_iterations; ++outer) {
     ceres::Solver::Summary sum;
-    so.gradient_tolerance = std::max(1e-14, inner_tol);
-    ceres::Solve(so, &problem, &sum);
+    so.gradient_tolerance = std::max(kMinInnerTolerance, inner_tol);
+    ceres::Solve(so, sub.problem(), &sum);
     inner_total += static_cast<int>(sum.iterations.size());
     if (sum.termination_type == ceres::FAILURE) {
       message = "Ceres inner solve failed: " + sum.message;
       break;
     }
     double dmax, vmax;
-    measure(&dmax, &vmax);
+    sub.Measure(&dmax, &vmax);
     const double viol = std::max(dmax, vmax);
-    if (opt.trace) {
-      *opt.trace << "outer " << outer << ": penalties " << al.mu_defect << "/" << al.mu_hinge
-                 << ", inner tolerance " << so.gradient_tolerance << ", "
-                 << sum.iterations.size() << " LM iterations, max defect " << dmax
-                 << ", max violation " << vmax << ", " << sum.total_time_in_seconds
-                 << " s (linear solver " << sum.linear_solver_time_in_seconds
-                 << " s, Jacobians " << sum.jacobian_evaluation_time_in_seconds << " s), "
-                 << ceres::TerminationTypeToString(sum.termination_type) << "\n";
-    }
-    // Multiplier updates (first-order).
-    for (size_t i = 0; i < c.size(); ++i) al.lambda_defect[i] += al.mu_defect * c[i];
-    for (size_t i = 0; i < g.size(); ++i) {
-      al.lambda_hinge[i] = std::max(0.0, al.lambda_hinge[i] + al.mu_hinge * g[i]);
-    }
-    if (opt.newton_polish && viol < polish_at &&
-        polish_attempts < opt.max_polish_attempts) {
-      ++polish_attempts;
-      OcpResult start;
-      start.z = z;
-      start.lambda_defect = al.lambda_defect;
-      start.lambda_hinge = al.lambda_hinge;
-      bool cycled = false;
-      OcpResult rk = SolveKktFrom(p, t, opt, start, &cycled);
-      // After a cycling active-set sweep, wait for a 100x better start.
-      polish_at = viol * (cycled ? std::min(opt.polish_violation_factor, 1e-2)
-                                 : opt.polish_violation_factor);
-      if (rk.summary.status == OcpStatus::kOptimal) {
-        rk.summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
-        rk.summary.iterations += inner_total;
-        rk.summary.outer_iterations = outer;
-        rk.summary.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        return rk;
-      }
-      inner_total += rk.summary.iterations;
-      if (opt.trace) {
-        *opt.trace << "  (" << rk.summary.message << "; augmented Lagrangian continues)\n";
+    if (opt.trace) TraceOuter(*opt.trace, outer, al, so, sum, dmax, vmax);
+    sub.UpdateMultipliers(&al);
+    if (polish.Due(viol)) {
+      std::optional<OcpResult> rk = Polish(p, t, opt, z, al, viol, &polish, &inner_total);
+      if (rk) {
+        rk->summary.method = OcpMethod::kNewtonPolish;
+        rk->summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
+        rk->summary.iterations += inner_total;
+        rk->summary.outer_iterations = outer;
+        rk->summary.solve_time_s = SecondsSince(t0);
+        return std::move(*rk);
       }
     }
     const bool inner_converged = sum.termination_type == ceres::CONVERGENCE;
     const bool tight = so.gradient_tolerance <= opt.optimality_tolerance;
-    inner_tol *= opt.inner_tolerance_factor;
+    inner_tol *= kInnerToleranceFactor;
     if (dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance && inner_converged &&
         tight) {
       converged = true;
       break;
     }
-    // Raise the penalties only when the inner solve converged, the violation
-    // stopped falling fast, and it is already small; large penalties early
-    // make the inner problems ill-conditioned (LM then suppresses exactly the
-    // dynamically feasible directions).
-    const bool at_cap = al.mu_defect >= opt.max_penalty && al.mu_hinge >= opt.max_penalty;
-    const bool feasible = dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance;
-    if (!feasible && viol > opt.penalty_raise_ratio * prev_viol) {
-      if (at_cap) {
-        if (stalled_at_cap && vmax > 1e3 * opt.violation_tolerance) {
-          infeasible = true;
-          message = "constraint violation " + std::to_string(vmax) +
-                    " persists at the largest penalty";
-          break;
-        }
-        stalled_at_cap = true;
-      } else if (inner_converged) {
-        // Infeasible when the violation persists over tenfold raises: at the
-        // last raises it fell by less than persist_factor each time.
-        raise_violations.push_back(vmax);
-        const int r = static_cast<int>(raise_violations.size());
-        bool persists = opt.persistent_raises > 0 && r > opt.persistent_raises &&
-                        vmax > 1e3 * opt.violation_tolerance;
-        for (int i = r - opt.persistent_raises; persists && i < r; ++i) {
-          persists = raise_violations[i] > opt.persist_factor * raise_violations[i - 1];
-        }
-        if (persists) {
-          infeasible = true;
-          message = "constraint violation " + std::to_string(vmax) + " persists over " +
-                    std::to_string(opt.persistent_raises) + " tenfold penalty raises";
-          break;
-        }
-        al.mu_defect = std::min(opt.max_penalty, al.mu_defect * 10);
-        al.mu_hinge = std::min(opt.max_penalty, al.mu_hinge * 10);
-      }
+    const InfeasibilityRule rule = penalties.Update(dmax, vmax, inner_converged, &al);
+    if (rule != InfeasibilityRule::kNone) {
+      result.summary.infeasibility = rule;
+      message = "constraint violation " + std::to_string(vmax) +
+                (rule == InfeasibilityRule::kPersistsAtCap
+                     ? " persists at the largest penalty"
+                     : " persists over " + std::to_string(kPersistentRaises) +
+                           " tenfold penalty raises");
+      break;
     }
-    prev_viol = viol;
   }
   result.summary.iterations = inner_total;
   result.summary.outer_iterations = std::min(outer, opt.max_outer_iterations);
-  result.summary.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.summary.solve_time_s = SecondsSince(t0);
   if (converged) {
     result.summary.status = OcpStatus::kOptimal;
     result.summary.message = "augmented Lagrangian converged";
-  } else if (infeasible) {
+  } else if (result.summary.infeasibility != InfeasibilityRule::kNone) {
     result.summary.status = OcpStatus::kInfeasible;
     result.summary.message = message;
   } else {
@@ -202,84 +305,53 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p,
   return result;
 }
 
-AlState InitialState(const OcpProblem& p, const CeresOcpOptions& opt) {
+AlState InitialState(const OcpProblem& p) {
   AlState al;
-  al.mu_defect = opt.initial_defect_penalty;
-  al.mu_hinge = opt.initial_hinge_penalty;
-  al.hinges_per_node = NodeCost::kSimpleHinges + p.num_outputs_bounded();
+  al.mu_defect = kInitialDefectPenalty;
+  al.mu_hinge = kInitialHingePenalty;
+  al.hinges_per_node = internal::HingeLayout(p).per_node;
   al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
   al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, 0.0);
   return al;
 }
 
+void CheckOptions(const CeresOcpOptions& opt) {
+  std::string err;
+  if (!opt.IsValid(&err)) throw std::invalid_argument("Ceres solver options: " + err);
+}
+
 }  // namespace
+
+bool CeresOcpOptions::IsValid(std::string* error) const {
+  auto bad = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!positive(defect_tolerance)) return bad("defect_tolerance must be positive and finite");
+  if (!positive(violation_tolerance)) {
+    return bad("violation_tolerance must be positive and finite");
+  }
+  if (!positive(optimality_tolerance)) {
+    return bad("optimality_tolerance must be positive and finite");
+  }
+  if (max_outer_iterations < 1) return bad("max_outer_iterations must be at least 1");
+  if (max_inner_iterations < 1) return bad("max_inner_iterations must be at least 1");
+  return true;
+}
 
 OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
                          const std::vector<double>* warm) {
-  const int n = p.num_states(), nz = n + 2, N = p.nodes();
-  // The divisor of N - 1 nearest the requested factor (2499 = 3 7^2 17).
-  int f = 1;
-  for (int d = 0; d <= opt.coarse_factor && f == 1; ++d) {
-    for (int cand : {opt.coarse_factor - d, opt.coarse_factor + d}) {
-      if (cand >= 2 && (N - 1) % cand == 0) {
-        f = cand;
-        break;
-      }
-    }
-  }
-  if (opt.coarse_factor <= 1) f = 1;
+  CheckOptions(opt);
   std::vector<double> z0 = warm ? *warm : std::vector<double>(p.num_vars(), 0.0);
-  AlState al = InitialState(p, opt);
-  if (f <= 1 || (N - 1) % f != 0 || (N - 1) / f < opt.min_coarse_intervals) {
-    return RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt, std::move(z0), &al);
-  }
-  // Mesh continuation: solve every f-th node first, then start the full mesh
-  // from the interpolated solution and hinge multipliers. Defect multipliers
-  // start from zero: transferring them (scaled by f, 1 or 1/f) was measured
-  // slower.
-  const OcpProblem coarse = p.Subsample(f);
-  const int Nc = coarse.nodes();
-  std::vector<double> zc(coarse.num_vars());
-  for (int k = 0; k < Nc; ++k) {
-    std::copy(z0.begin() + k * f * nz, z0.begin() + (k * f + 1) * nz, zc.begin() + k * nz);
-  }
-  AlState alc = InitialState(coarse, opt);
-  const OcpResult rc = RunAugmentedLagrangian(
-      coarse, internal::ScaledTranscription(coarse), opt, std::move(zc), &alc);
-  if (rc.summary.status != OcpStatus::kOptimal) {
-    // Fall back to the full mesh from the caller's start.
-    OcpResult r = RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt,
-                                         std::move(z0), &al);
-    r.summary.iterations += rc.summary.iterations;
-    r.summary.solve_time_s += rc.summary.solve_time_s;
-    return r;
-  }
-  std::vector<double> z(p.num_vars());
-  const int H = al.hinges_per_node;
-  for (int k = 0; k < N; ++k) {
-    const int kc = std::min(k / f, Nc - 2);
-    const double t = double(k - kc * f) / f;
-    for (int i = 0; i < nz; ++i) {
-      z[k * nz + i] = (1 - t) * rc.z[kc * nz + i] + t * rc.z[(kc + 1) * nz + i];
-    }
-    for (int h = 0; h < H; ++h) {
-      al.lambda_hinge[k * H + h] = (1 - t) * alc.lambda_hinge[kc * H + h] +
-                                   t * alc.lambda_hinge[(kc + 1) * H + h];
-    }
-  }
-  al.mu_defect = alc.mu_defect;
-  al.mu_hinge = alc.mu_hinge;
-  OcpResult r = RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt,
-                                       std::move(z), &al);
-  r.summary.iterations += rc.summary.iterations;
-  r.summary.outer_iterations += rc.summary.outer_iterations;
-  r.summary.solve_time_s += rc.summary.solve_time_s;
-  return r;
+  AlState al = InitialState(p);
+  return RunAugmentedLagrangian(p, internal::ScaledTranscription(p), opt, std::move(z0), &al);
 }
 
 OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
                          const OcpResult& prev) {
-  AlState al = InitialState(p, opt);
+  CheckOptions(opt);
+  AlState al = InitialState(p);
   if (prev.z.size() != static_cast<size_t>(p.num_vars()) ||
       prev.lambda_defect.size() != al.lambda_defect.size() ||
       prev.lambda_hinge.size() != al.lambda_hinge.size()) {
@@ -289,18 +361,16 @@ OcpResult SolveWithCeres(const OcpProblem& p, const CeresOcpOptions& opt,
   double newton_time = 0;
   int newton_iterations = 0;
   if (opt.warm_newton) {
-    OcpResult r = SolveKktFrom(p, t, opt, prev);
+    OcpResult r = internal::SolveKktFrom(p, t, opt, prev);
+    r.summary.method = OcpMethod::kWarmNewton;
     if (r.summary.status == OcpStatus::kOptimal) return r;
     newton_time = r.summary.solve_time_s;
     newton_iterations = r.summary.iterations;
   }
   al.lambda_defect = prev.lambda_defect;
   al.lambda_hinge = prev.lambda_hinge;
-  // Penalties restart moderate: the previous solve ended at the cap, and a
-  // large penalty from the first inner solve makes LM crawl (measured: the
-  // cap 1e6 took 12x the iterations of 1e3).
-  al.mu_defect = opt.warm_penalty;
-  al.mu_hinge = opt.warm_penalty;
+  al.mu_defect = kWarmPenalty;
+  al.mu_hinge = kWarmPenalty;
   OcpResult r = RunAugmentedLagrangian(p, t, opt, prev.z, &al);
   r.summary.iterations += newton_iterations;
   r.summary.solve_time_s += newton_time;

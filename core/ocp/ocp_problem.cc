@@ -149,41 +149,6 @@ OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
       (options.pitch_penalty > 0 ? 1 / std::sqrt(options.pitch_penalty) : 0.05);
 }
 
-OcpProblem OcpProblem::Subsample(int f) const {
-  if (f < 1 || (N_ - 1) % f != 0 || (N_ - 1) / f < 2) {
-    throw std::logic_error("OcpProblem::Subsample: N - 1 must be a multiple of factor");
-  }
-  OcpProblem c;
-  c.options_ = options_;
-  c.n_ = n_;
-  c.iw_ = iw_;
-  c.it_ = it_;
-  c.N_ = (N_ - 1) / f + 1;
-  c.h_ = h_ * f;
-  c.sx_ = sx_;
-  c.su_ = su_;
-  c.bounds_ = bounds_;
-  c.bound_scale_ = bound_scale_;
-  c.wind_.resize(c.N_);
-  c.d_.resize(n_, c.N_);
-  c.xo_.resize(n_, c.N_);
-  c.uo_.resize(2, c.N_);
-  c.yo_.resize(yo_.rows(), c.N_);
-  for (int k = 0; k < c.N_; ++k) {
-    const int j = k * f;
-    c.wind_(k) = wind_(j);
-    c.A_.push_back(A_[j]);
-    c.B_.push_back(B_[j]);
-    c.C_.push_back(C_[j]);
-    c.D_.push_back(D_[j]);
-    c.d_.col(k) = d_.col(j);
-    c.xo_.col(k) = xo_.col(j);
-    c.uo_.col(k) = uo_.col(j);
-    c.yo_.col(k) = yo_.col(j);
-  }
-  return c;
-}
-
 void OcpProblem::Unscale(const double* z, int k, Eigen::VectorXd* x,
                          Eigen::Vector2d* v) const {
   const double* zk = z + k * (n_ + 2);

@@ -79,10 +79,6 @@ class OcpProblem {
   OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
              const OcpOptions& options);
 
-  // The same problem on every `factor`-th node (N - 1 must be divisible by
-  // factor): the coarse mesh of a continuation.
-  OcpProblem Subsample(int factor) const;
-
   int nodes() const { return N_; }
   int num_states() const { return n_; }
   int vars_per_node() const { return n_ + 2; }
@@ -150,7 +146,6 @@ class OcpProblem {
   void VariableBounds(int k, double* lo, double* hi) const;
 
  private:
-  OcpProblem() = default;
   OcpOptions options_;
   int N_ = 0, n_ = 0, iw_ = -1, it_ = -1;
   double h_ = 0;

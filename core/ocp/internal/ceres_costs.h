@@ -4,10 +4,13 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
+#include "core/ocp/internal/hinge_layout.h"
+#include "core/ocp/internal/node_objective.h"
 #include "core/ocp/internal/scaled_transcription.h"
 
 namespace fowtccd::internal {
@@ -60,7 +63,9 @@ class DefectCost : public ceres::CostFunction {
 };
 
 // Objective terms and PHR hinges of node k (one parameter block, the node
-// vector z_k = [x~_k, v~_k]).
+// vector z_k = [x~_k, v~_k]). The objective f_k = J_k / h
+// (internal/node_objective.h) as squares, 1/2 (r0^2 + r1^2 + r2^2 + r3^2) =
+// f_k + w C (C the shift, a constant):
 //   residuals 0, 1: the torque penalty and the power term together,
 //     a tau^2 - k eta tau omega = a (tau - kappa omega)^2 - b omega^2 with
 //     kappa = k eta / (2 a), b = (k eta)^2 / (4 a):
@@ -68,117 +73,115 @@ class DefectCost : public ceres::CostFunction {
 //     r0 = sqrt(2 w (C - b omega^2))         (the small concave rest, shifted)
 //     With a = 0: r0 = sqrt(2 w (C - k eta tau omega)), r1 = 0.
 //   residuals 2, 3: sqrt(2 w a) * (beta, theta)
-//   then hinges g <= 0 as sqrt(mu) max(0, g + lambda/mu):
-//   omega >= 0, omega <= max, theta <= max, tau >= 0, tau <= max,
-//   beta >= 0, beta <= max, outputs <= max  (state/output hinges off where
-//   StateBoundsAt(k) is false)
+//   then the hinges g <= 0 of internal/hinge_layout.h as
+//   sqrt(mu) max(0, g + lambda/mu).
 class NodeCost : public ceres::CostFunction {
  public:
-  static constexpr int kSimpleHinges = 7;
+  static constexpr int kObjectiveResiduals = 4;
+  static constexpr int kMaxOutputs = 16;
   NodeCost(const OcpProblem& p, const ScaledTranscription& t, int k, AlState* al, double shift)
-      : p_(p), t_(t), k_(k), n_(t.n), nb_(t.nb), al_(al), shift_(shift),
-        w_(p.Weight(k) / p.h()) {
+      : p_(p), t_(t), f_(p, k, p.Weight(k) / p.h()), k_(k), nb_(t.nb), al_(al),
+        shift_(shift) {
     if (nb_ > kMaxOutputs) throw std::invalid_argument("NodeCost: too many bounded outputs");
-    set_num_residuals(4 + kSimpleHinges + nb_);
+    set_num_residuals(kObjectiveResiduals + kNumSimpleHinges + nb_);
     mutable_parameter_block_sizes()->assign({t.nz});
   }
 
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    const OcpOptions& o = p_.options();
-    const auto& sx = p_.state_scale();
-    const auto& su = p_.control_scale();
-    const int iw = p_.omega_index(), it = p_.theta_index();
-    const double* xs = x[0];
-    const double* us = x[0] + n_;
-    const double tau = p_.uo(k_)(0) + su(0) * us[0];
-    const double beta = p_.uo(k_)(1) + su(1) * us[1];
-    const double om = p_.xo(k_)(iw) + sx(iw) * xs[iw];
-    const double th = p_.xo(k_)(it) + sx(it) * xs[it];
+  // The shift C of p: it keeps r0's argument positive with a margin of 3x
+  // its largest value within the bounds.
+  static double Shift(const OcpProblem& p) {
+    const OcpOptions& o = p.options();
     const double ke = o.power_weight * o.gen_efficiency;
+    const double om_ref = std::max(o.omega_max_radps, 1.0);
+    return o.torque_penalty > 0 ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
+                                : 3 * ke * o.torque_max_Nm * om_ref;
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    const NodeObjective& f = f_;
+    const int iw = f.i_omega, it = f.i_theta, jt = f.i_tau, jb = f.i_beta;
+    const double tau = f.Tau(x[0]), beta = f.Beta(x[0]);
+    const double om = f.Omega(x[0]), th = f.Theta(x[0]);
+    const double w = f.w, ke = f.ke;
     const int nz = t_.nz;
     if (J && J[0]) std::fill(J[0], J[0] + num_residuals() * nz, 0.0);
-    auto jx = [&](int row, int col, double v) {
+    auto jac = [&](int row, int col, double v) {
       if (J && J[0]) J[0][row * nz + col] = v;
     };
-    auto ju = [&](int row, int col, double v) {
-      if (J && J[0]) J[0][row * nz + n_ + col] = v;
-    };
-    const double qt = std::sqrt(2 * w_ * o.torque_penalty);
-    const double qb = std::sqrt(2 * w_ * o.pitch_penalty);
-    const double qh = std::sqrt(2 * w_ * o.platform_pitch_penalty);
-    if (o.torque_penalty > 0) {
+    const double qt = std::sqrt(2 * w * f.a_tau);
+    const double qb = std::sqrt(2 * w * f.a_beta);
+    const double qh = std::sqrt(2 * w * f.a_theta);
+    if (f.a_tau > 0) {
       // a tau^2 - ke tau om = a (tau - kappa om)^2 - beta om^2: a linear
       // residual with exact curvature plus a small concave remainder, shifted.
-      const double kappa = ke / (2 * o.torque_penalty);
-      const double bq = ke * ke / (4 * o.torque_penalty);
+      const double kappa = ke / (2 * f.a_tau);
+      const double bq = ke * ke / (4 * f.a_tau);
       const double arg = std::max(shift_ - bq * om * om, 1e-12 * shift_);
-      r[0] = std::sqrt(2 * w_ * arg);
-      jx(0, iw, -2 * w_ * bq * om / r[0] * sx(iw));
+      r[0] = std::sqrt(2 * w * arg);
+      jac(0, iw, -2 * w * bq * om / r[0] * f.s_omega);
       r[1] = qt * (tau - kappa * om);
-      ju(1, 0, qt * su(0));
-      jx(1, iw, -qt * kappa * sx(iw));
+      jac(1, jt, qt * f.s_tau);
+      jac(1, iw, -qt * kappa * f.s_omega);
     } else {
       // Power alone, shifted so the argument stays positive.
       const double arg = std::max(shift_ - ke * tau * om, 1e-12 * shift_);
-      r[0] = std::sqrt(2 * w_ * arg);
-      const double dr = -w_ * ke / r[0];  // d r0 / d(tau omega)
-      jx(0, iw, dr * tau * sx(iw));
-      ju(0, 0, dr * om * su(0));
+      r[0] = std::sqrt(2 * w * arg);
+      const double dr = -w * ke / r[0];  // d r0 / d(tau omega)
+      jac(0, iw, dr * tau * f.s_omega);
+      jac(0, jt, dr * om * f.s_tau);
       r[1] = 0;
     }
     r[2] = qb * beta;
-    ju(2, 1, qb * su(1));
+    jac(2, jb, qb * f.s_beta);
     r[3] = qh * th;
-    jx(3, it, qh * sx(it));
+    jac(3, it, qh * f.s_theta);
     // Hinges: sqrt(mu) max(0, g + lambda/mu), each g linear in z_k with the
-    // gradient dg/dz below (a signed unit vector for the simple bounds).
+    // gradient dg/dz (side times a unit vector for the simple bounds).
     const double mu = al_->mu_hinge, s = std::sqrt(mu);
     const double* lam = al_->lambda_hinge.data() + k_ * al_->hinges_per_node;
-    double g[kSimpleHinges + kMaxOutputs];
+    double g[kNumSimpleHinges + kMaxOutputs];
     Hinges(x[0], g);
-    const int var[kSimpleHinges] = {iw, iw, it, n_, n_, n_ + 1, n_ + 1};
-    const double sign[kSimpleHinges] = {-1, 1, 1, -1, 1, -1, 1};
-    for (int h = 0; h < kSimpleHinges + nb_; ++h) {
-      const int row = 4 + h;
+    for (int h = 0; h < kNumSimpleHinges + nb_; ++h) {
+      const int row = kObjectiveResiduals + h;
       const double a = g[h] + lam[h] / mu;
       r[row] = a > 0 ? s * a : 0;
       if (a <= 0 || !J || !J[0]) continue;
-      if (h < kSimpleHinges) {
-        J[0][row * nz + var[h]] = s * sign[h];
+      if (h < kNumSimpleHinges) {
+        J[0][row * nz + kSimpleHinges[h].Index(p_)] = s * kSimpleHinges[h].side;
       } else {
-        for (int i = 0; i < nz; ++i) J[0][row * nz + i] = s * t_.G[k_](h - kSimpleHinges, i);
+        for (int i = 0; i < nz; ++i) J[0][row * nz + i] = s * t_.G[k_](h - kNumSimpleHinges, i);
       }
     }
     return true;
   }
 
   // The raw hinge values g (<= 0 when satisfied; -1e30 where a bound does
-  // not apply), in residual order.
+  // not apply), in the order of internal/hinge_layout.h.
   void Hinges(const double* zk, double* g) const {
-    const int iw = p_.omega_index(), it = p_.theta_index(), n = n_;
     const auto& lo = t_.lo[k_];
     const auto& hi = t_.hi[k_];
     const bool states = p_.StateBoundsAt(k_);
-    g[0] = states ? lo(iw) - zk[iw] : -1e30;
-    g[1] = states ? zk[iw] - hi(iw) : -1e30;
-    g[2] = states ? zk[it] - hi(it) : -1e30;
-    g[3] = lo(n) - zk[n];
-    g[4] = zk[n] - hi(n);
-    g[5] = lo(n + 1) - zk[n + 1];
-    g[6] = zk[n + 1] - hi(n + 1);
+    for (int h = 0; h < kNumSimpleHinges; ++h) {
+      const SimpleHinge& sh = kSimpleHinges[h];
+      const int i = sh.Index(p_);
+      if (sh.is_state() && !states) {
+        g[h] = -1e30;
+      } else {
+        g[h] = sh.side < 0 ? lo(i) - zk[i] : zk[i] - hi(i);
+      }
+    }
     for (int j = 0; j < nb_; ++j) {
-      g[kSimpleHinges + j] = states ? t_.OutputBound(k_, j, zk) : -1e30;
+      g[HingeLayout::Output(j)] = states ? t_.OutputBound(k_, j, zk) : -1e30;
     }
   }
-
-  static constexpr int kMaxOutputs = 16;
 
  private:
   const OcpProblem& p_;
   const ScaledTranscription& t_;
-  int k_, n_, nb_;
+  NodeObjective f_;
+  int k_, nb_;
   AlState* al_;
-  double shift_, w_;
+  double shift_;
 };
 
 }  // namespace fowtccd::internal

@@ -4,16 +4,16 @@
 // bilinear power term) under linear defects, simple bounds and linear output
 // bounds. Its first-order (KKT) conditions, with the bounds written through
 // the projection (natural-residual) and min complementarity functions, are a
-// square, piecewise-linear system F(z, lambda, nu) = 0. Ceres minimizes
-// 1/2 |F|^2; Gauss-Newton on a square system is (semismooth) Newton, the
-// primal-dual active-set method, and its exact solution is a KKT point of
-// (OC). Unknowns: node vectors z_k (scaled, as everywhere), defect
+// square, piecewise-linear system F(z, lambda, nu) = 0, solved by the
+// primal-dual active-set sweep of kkt_newton.cc (Newton steps J dx = -F with
+// the active sets decided at each iterate); its exact solution is a KKT
+// point of (OC). Unknowns: node vectors z_k (scaled, as everywhere), defect
 // multipliers lambda_k (one per defect row), output-bound multipliers nu_k.
 //
 // Lagrangian: L = f(z) + sum_k lambda_k' c_k(z) + sum_k nu_k' g_k(z), with
-// f = sum_k w_k (a_tau tau^2 + a_beta beta^2 + a_theta theta^2 - k eta tau
-// omega), w_k the trapezoid weight / h (f = J / h), c_k the scaled defects and
-// g_k <= 0 the scaled output bounds.
+// f = J / h = sum_k f_k (internal/node_objective.h, through the Hessian H_k
+// and gradient l_k of internal/scaled_transcription.h), c_k the scaled
+// defects and g_k <= 0 the scaled output bounds.
 #ifndef FOWTCCD_CORE_OCP_INTERNAL_KKT_COSTS_H_
 #define FOWTCCD_CORE_OCP_INTERNAL_KKT_COSTS_H_
 
@@ -30,7 +30,8 @@
 namespace fowtccd::internal {
 
 // Both bound-handling residuals below take an optional ActiveSetSweep
-// (internal/active_set_sweep.h): primal-dual active-set mode.
+// (internal/active_set_sweep.h), which counts their changed decisions and
+// records |F| at each iterate of a sweep.
 //
 // Stationarity of node k, projected on the simple bounds:
 //   s = H_k z_k + l_k + M1[k-1]' lambda_{k-1} + M0[k]' lambda_k + G_k' nu_k
@@ -40,7 +41,7 @@ namespace fowtccd::internal {
 class StationarityCost : public ceres::CostFunction {
  public:
   static constexpr int kMaxNodeVars = 64;
-  // sweep: PDAS mode (see above), or null for the semismooth residual.
+  // sweep: the sweep that records this residual's decisions, or null.
   // with_nu false: node k's output-bound multipliers are held at zero and
   // are not a parameter block.
   StationarityCost(const ScaledTranscription& d, int k, double c,
