@@ -17,7 +17,6 @@ environment:
   gravity_mps2: 9.80665            # ED Gravity
   air_density_kgpm3: 1.225         # RAFT site.rho_air
   water_density_kgpm3: 1025.0      # RAFT site.rho_water
-  water_depth_m: 200.0             # RAFT site.water_depth
 
 turbine:
   rotor:
@@ -98,7 +97,6 @@ platform:
 
 mooring:
   pitch_stiffness_nominal_Nmprad: 2.6e8  # FACTS mooring pitch stiffness
-  fairlead_depth_m: 14.0                 # RAFT line*_vessel z
 
 plant_grid:                        # PAPER Sec. 3.4: 7 x 7 full factorial
   column_spacing_m: {min: 36.0, max: 78.0, count: 7}
@@ -137,6 +135,8 @@ objective:                         # PAPER Eq. (OC), (powerCor), (pitchPen)
   pitch_penalty: 10.0
   platform_pitch_penalty: 1.0
 
+# Read by the economics of the outer loop (AEP, LCOE; issue 12); validated
+# but not yet used by any command.
 cost:
   fixed_charge_rate: 0.056         # PAPER Table 1
   wake_loss_factor: 0.15           # PAPER Table 1
@@ -148,6 +148,6 @@ cost:
 
 solver:
   nodes: 2500                      # PAPER Sec. 5 (2,500 equidistant points)
+  # Each backend keeps its own stopping rules (CeresOcpOptions,
+  # IpoptOptions; docs/ocp.md): there is no shared iteration limit or tolerance.
   backend: ceres
-  max_iterations: 500
-  tolerance: 1.0e-8

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
 #include "tests/test_util.h"
 
@@ -129,6 +130,73 @@ TEST(StudyConfig, CrossFieldChecks) {
                    "min_gen_speed_radps: 0.9");
       },
       "min_gen_speed_radps: must be below rated_gen_speed_radps"));
+}
+
+// Keys that nothing reads are not accepted: a config still holding one gets
+// the unknown-key error with its file and line.
+TEST(StudyConfig, UnusedKeysAreUnknown) {
+  struct Case {
+    std::string anchor, added, key;
+  } cases[] = {
+      {"  backend: ceres", "  max_iterations: 500", "solver.max_iterations"},
+      {"  backend: ceres", "  tolerance: 1.0e-8", "solver.tolerance"},
+      {"  pitch_stiffness_nominal_Nmprad: 2.6e8", "  fairlead_depth_m: 14.0",
+       "mooring.fairlead_depth_m"},
+      {"  water_density_kgpm3: 1025.0", "  water_depth_m: 200.0",
+       "environment.water_depth_m"},
+  };
+  for (const Case& c : cases) {
+    const std::string line = std::to_string(LineOf(DefaultText(), c.anchor) + 1);
+    EXPECT_TRUE(ThrowsWith([&] { LoadEdited(c.anchor, c.anchor + "\n" + c.added); },
+                           "study.yaml:" + line + ":"))
+        << c.key;
+    EXPECT_TRUE(ThrowsWith([&] { LoadEdited(c.anchor, c.anchor + "\n" + c.added); },
+                           c.key + ": unknown key"))
+        << c.key;
+  }
+}
+
+// The bounds and weights of Problem (OC) come from the config alone.
+TEST(StudyConfig, OcpOptionsAreTheConfigValues) {
+  const StudyConfig& c = testing::DefaultConfig();
+  const OcpOptions o = OcpOptionsFromConfig(c);
+  std::string err;
+  EXPECT_TRUE(o.IsValid(&err)) << err;
+  EXPECT_EQ(o.omega_max_radps, c.constraints.gen_speed_max_radps);
+  EXPECT_DOUBLE_EQ(o.theta_max_rad, c.constraints.platform_pitch_max_deg * M_PI / 180);
+  EXPECT_EQ(o.torque_max_Nm, c.constraints.gen_torque_max_Nm);
+  EXPECT_EQ(o.pitch_max_rad, c.constraints.blade_pitch_max_rad);
+  EXPECT_EQ(o.bounds_start_s, c.constraints.bounds_start_s);
+  EXPECT_EQ(o.power_weight, c.objective.power_weight);
+  EXPECT_EQ(o.torque_penalty, c.objective.torque_penalty);
+  EXPECT_EQ(o.pitch_penalty, c.objective.pitch_penalty);
+  EXPECT_EQ(o.platform_pitch_penalty, c.objective.platform_pitch_penalty);
+  EXPECT_EQ(o.gen_efficiency, c.drivetrain.generator_efficiency);
+  ASSERT_EQ(o.output_bounds.size(), 2u);
+  EXPECT_EQ(o.output_bounds[0].name, "twr_bs_fxt_N");
+  EXPECT_EQ(o.output_bounds[0].max, c.constraints.tower_base_shear_max_N);
+  EXPECT_EQ(o.output_bounds[1].name, "twr_bs_mxt_Nm");
+  EXPECT_EQ(o.output_bounds[1].max, c.constraints.tower_base_ss_moment_max_Nm);
+
+  const OcpOptions given = OcpOptionsFromConfig(c, 4.0, 0.7);
+  EXPECT_DOUBLE_EQ(given.theta_max_rad, 4.0 * M_PI / 180);
+  EXPECT_EQ(given.omega_max_radps, 0.7);
+  EXPECT_FALSE(OcpOptionsFromConfig(c, std::nullopt, 0.0).IsValid(nullptr));
+}
+
+// OcpOptions has no values of its own: every member left unset is invalid.
+TEST(StudyConfig, UnsetOcpOptionIsInvalid) {
+  EXPECT_FALSE(OcpOptions{}.IsValid(nullptr));
+  const OcpOptions good = OcpOptionsFromConfig(testing::DefaultConfig());
+  for (double OcpOptions::*m :
+       {&OcpOptions::omega_max_radps, &OcpOptions::theta_max_rad, &OcpOptions::torque_max_Nm,
+        &OcpOptions::pitch_max_rad, &OcpOptions::power_weight, &OcpOptions::torque_penalty,
+        &OcpOptions::pitch_penalty, &OcpOptions::platform_pitch_penalty,
+        &OcpOptions::gen_efficiency, &OcpOptions::bounds_start_s}) {
+    OcpOptions o = good;
+    o.*m = OcpOptions::kUnset;
+    EXPECT_FALSE(o.IsValid(nullptr));
+  }
 }
 
 }  // namespace

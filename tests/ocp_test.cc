@@ -36,7 +36,7 @@ WindOnMesh ShortCase(int index, double horizon, int nodes) {
       nodes, horizon);
 }
 
-OcpOptions Options(double theta_deg, double omega_max = 0) {
+OcpOptions Options(double theta_deg, std::optional<double> omega_max = std::nullopt) {
   OcpOptions o = OcpOptionsFromConfig(testing::DefaultConfig(), theta_deg, omega_max);
   return o;
 }

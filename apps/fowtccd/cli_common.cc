@@ -22,6 +22,10 @@ DEFINE_string(reduction, "truncate",
 
 namespace fowtccd::cli {
 
+bool FlagGiven(const char* name) {
+  return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
+}
+
 LpvOptions LpvOptionsFromFlags() {
   LpvOptions lo;
   lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);

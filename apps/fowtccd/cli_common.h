@@ -23,6 +23,10 @@ DECLARE_string(reduction);
 
 namespace fowtccd::cli {
 
+// Whether flag `name` (gflags spelling, e.g. "theta_max_deg") was set on the
+// command line, whatever its value.
+bool FlagGiven(const char* name);
+
 // --config, or the shipped default.
 StudyConfig LoadConfigFromFlags();
 

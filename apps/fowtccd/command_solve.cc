@@ -55,9 +55,12 @@ int RunSolve() {
   const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
   const WindOnMesh mesh = ResampleWind(wind, nodes, horizon, wind.t_s.front());
 
-  if (FLAGS_theta_max_deg < 0) throw InputError("--theta-max-deg: expected > 0");
-  if (FLAGS_omega_max_radps < 0) throw InputError("--omega-max-radps: expected > 0");
-  OcpOptions oo = OcpOptionsFromConfig(config, FLAGS_theta_max_deg, FLAGS_omega_max_radps);
+  std::optional<double> theta_max_deg, omega_max_radps;
+  if (FlagGiven("theta_max_deg")) theta_max_deg = FLAGS_theta_max_deg;
+  if (FlagGiven("omega_max_radps")) omega_max_radps = FLAGS_omega_max_radps;
+  if (theta_max_deg && !(*theta_max_deg > 0)) throw InputError("--theta-max-deg: expected > 0");
+  if (omega_max_radps && !(*omega_max_radps > 0)) throw InputError("--omega-max-radps: expected > 0");
+  OcpOptions oo = OcpOptionsFromConfig(config, theta_max_deg, omega_max_radps);
   std::vector<OutputBound> kept;
   const std::vector<std::string> wanted = Split(FLAGS_output_constraints);
   for (const std::string& name : wanted) {

@@ -60,8 +60,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     const YamlSection s = root.Section("environment");
     c.environment = {s.Number("gravity_mps2", Range::Closed(9, 10.5)),
                      s.Number("air_density_kgpm3", Range::Closed(0.5, 2)),
-                     s.Number("water_density_kgpm3", Range::Closed(900, 1100)),
-                     s.Number("water_depth_m", kPos)};
+                     s.Number("water_density_kgpm3", Range::Closed(900, 1100))};
     s.Finish();
   }
   const YamlSection turbine = root.Section("turbine");
@@ -185,8 +184,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   }
   {
     const YamlSection s = root.Section("mooring");
-    c.mooring = {s.Number("pitch_stiffness_nominal_Nmprad", kNonNeg),
-                 s.Number("fairlead_depth_m", kNonNeg)};
+    c.mooring = {s.Number("pitch_stiffness_nominal_Nmprad", kNonNeg)};
     s.Finish();
   }
   {
@@ -226,7 +224,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   {
     const YamlSection s = root.Section("constraints");
     c.constraints = {s.Number("gen_speed_max_radps", kPos),
-                     s.Number("platform_pitch_max_deg", Range::Closed(0, 45)),
+                     s.Number("platform_pitch_max_deg", Range::Positive(45)),
                      s.Number("gen_torque_max_Nm", kPos),
                      s.Number("blade_pitch_max_rad", Range::Closed(0, 1.6)),
                      s.Number("tower_base_shear_max_N", kPos),
@@ -256,9 +254,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   {
     const YamlSection s = root.Section("solver");
     c.solver = {s.Integer("nodes", 3, 1000000),
-                s.Choice("backend", {"ceres", "ipopt"}),
-                s.Integer("max_iterations", 1, 1000000),
-                s.Number("tolerance", Range::Positive(1))};
+                s.Choice("backend", {"ceres", "ipopt"})};
     s.Finish();
   }
   root.Finish();

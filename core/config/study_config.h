@@ -17,7 +17,6 @@ struct EnvironmentConfig {
   double gravity_mps2;
   double air_density_kgpm3;
   double water_density_kgpm3;
-  double water_depth_m;
 };
 
 struct RotorConfig {
@@ -105,7 +104,6 @@ struct PlatformConfig {
 
 struct MooringConfig {
   double pitch_stiffness_nominal_Nmprad;
-  double fairlead_depth_m;
 };
 
 struct AxisGrid {
@@ -151,6 +149,8 @@ struct ObjectiveConfig {
   double platform_pitch_penalty; // Pi_p, per rad^2
 };
 
+// The economics of the outer loop (AEP, LCOE; issue 12). Read and validated
+// today, not yet used by any command.
 struct CostConfig {
   double fixed_charge_rate;
   double wake_loss_factor;
@@ -161,11 +161,12 @@ struct CostConfig {
   double weibull_scale_mps;
 };
 
+// Problem (OC)'s mesh and backend. Each backend keeps its own stopping
+// rules (CeresOcpOptions, IpoptOptions): one tolerance would not mean the
+// same for both.
 struct SolverConfig {
   int nodes;
   std::string backend;  // "ceres" or "ipopt"
-  int max_iterations;
-  double tolerance;
 };
 
 struct StudyConfig {

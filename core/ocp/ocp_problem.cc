@@ -18,6 +18,7 @@ bool OcpOptions::IsValid(std::string* e) const {
     if (e) *e = m;
     return false;
   };
+  // Every test is written so that NaN (unset) fails it.
   if (!(omega_max_radps > 0)) return bad("omega_max_radps must be positive");
   if (!std::isfinite(theta_max_rad)) return bad("theta_max_rad must be finite");
   if (!(bounds_start_s >= 0) || !std::isfinite(bounds_start_s)) {
@@ -26,8 +27,11 @@ bool OcpOptions::IsValid(std::string* e) const {
   if (!(torque_max_Nm > 0)) return bad("torque_max_Nm must be positive");
   if (!(pitch_max_rad > 0)) return bad("pitch_max_rad must be positive");
   if (!(power_weight > 0)) return bad("power_weight must be positive");
-  if (torque_penalty < 0 || pitch_penalty < 0 || platform_pitch_penalty < 0) {
+  if (!(torque_penalty >= 0) || !(pitch_penalty >= 0) || !(platform_pitch_penalty >= 0)) {
     return bad("penalties must be >= 0");
+  }
+  if (!(gen_efficiency > 0 && gen_efficiency <= 1)) {
+    return bad("gen_efficiency must be in (0, 1]");
   }
   for (const auto& b : output_bounds) {
     if (!std::isfinite(b.max)) return bad("output bound " + b.name + " must be finite");
@@ -35,13 +39,12 @@ bool OcpOptions::IsValid(std::string* e) const {
   return true;
 }
 
-OcpOptions OcpOptionsFromConfig(const StudyConfig& c, double theta_max_deg,
-                                double omega_max) {
+OcpOptions OcpOptionsFromConfig(const StudyConfig& c, std::optional<double> theta_max_deg,
+                                std::optional<double> omega_max_radps) {
   OcpOptions o;
   const ConstraintsConfig& k = c.constraints;
-  o.omega_max_radps = omega_max > 0 ? omega_max : k.gen_speed_max_radps;
-  o.theta_max_rad =
-      (theta_max_deg > 0 ? theta_max_deg : k.platform_pitch_max_deg) * M_PI / 180;
+  o.omega_max_radps = omega_max_radps.value_or(k.gen_speed_max_radps);
+  o.theta_max_rad = theta_max_deg.value_or(k.platform_pitch_max_deg) * M_PI / 180;
   o.torque_max_Nm = k.gen_torque_max_Nm;
   o.pitch_max_rad = k.blade_pitch_max_rad;
   o.output_bounds = {{"twr_bs_fxt_N", k.tower_base_shear_max_N},

@@ -28,6 +28,8 @@
 #define FOWTCCD_CORE_OCP_OCP_PROBLEM_H_
 
 #include <Eigen/Core>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,32 +46,37 @@ struct OutputBound {
   double max = 0;    // SI
 };
 
+// The bounds and weights of Problem (OC). The study config is their one
+// source: every member starts unset (NaN) and IsValid rejects an unset one,
+// so build them with OcpOptionsFromConfig and change what a study varies.
 struct OcpOptions {
-  double omega_max_radps = 0.7850;
-  double theta_max_rad = 6 * 3.14159265358979323846 / 180;
-  double torque_max_Nm = 19.8e6;
-  double pitch_max_rad = 0.3948;
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  double omega_max_radps = kUnset;
+  double theta_max_rad = kUnset;
+  double torque_max_Nm = kUnset;
+  double pitch_max_rad = kUnset;
   std::vector<OutputBound> output_bounds;
-  double power_weight = 1e-8;            // k
-  double torque_penalty = 1e-16;         // a_tau
-  double pitch_penalty = 10;             // a_beta
-  double platform_pitch_penalty = 1;     // a_theta
-  double gen_efficiency = 0.9655;
+  double power_weight = kUnset;            // k
+  double torque_penalty = kUnset;          // a_tau
+  double pitch_penalty = kUnset;           // a_beta
+  double platform_pitch_penalty = kUnset;  // a_theta
+  double gen_efficiency = kUnset;          // eta
   // State and output bounds hold from this time on (and never at node 0).
   // The initial operating point can violate the speed bound (rated speed
   // 0.7917 rad/s > 0.7850 rad/s); a few seconds let the controls bring the
   // turbine within it, so an infeasible verdict is about the case, not the
   // start.
-  double bounds_start_s = 0;
+  double bounds_start_s = kUnset;
   bool IsValid(std::string* error) const;
 };
 
-// Table 1 of the paper from the config (output bounds on tower-base
-// fore-aft shear and side-to-side moment), with theta_max and omega_max
-// from the arguments when positive.
+// Table 1 of the paper from the config (constraints, objective, drivetrain
+// efficiency; output bounds on tower-base fore-aft shear and side-to-side
+// moment). theta_max_deg and omega_max_radps replace the config's
+// constraints.platform_pitch_max_deg and gen_speed_max_radps when given.
 OcpOptions OcpOptionsFromConfig(const StudyConfig& config,
-                                double theta_max_deg = 0,
-                                double omega_max_radps = 0);
+                                std::optional<double> theta_max_deg = std::nullopt,
+                                std::optional<double> omega_max_radps = std::nullopt);
 
 class OcpProblem {
  public:
