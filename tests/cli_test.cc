@@ -4,6 +4,9 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/util/paths.h"
@@ -18,8 +21,8 @@ struct CliRun {
   std::string out;  // stdout and stderr together
 };
 
-CliRun Cli(const std::string& args) {
-  const std::string cmd = std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
+CliRun RunProgram(const std::string& program, const std::string& args) {
+  const std::string cmd = program + " " + args + " 2>&1";
   CliRun r{0, ""};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -29,6 +32,8 @@ CliRun Cli(const std::string& args) {
   return r;
 }
 
+CliRun Cli(const std::string& args) { return RunProgram(FOWTCCD_CLI_PATH, args); }
+
 int CountFiles(const std::string& dir) {
   if (!fs::exists(dir)) return 0;
   int n = 0;
@@ -36,14 +41,160 @@ int CountFiles(const std::string& dir) {
   return n;
 }
 
-TEST(Cli, HelpForEveryCommandExitsZero) {
-  for (const char* c : {"trim", "linearize", "validate-lpv", "lpv-eval", "wind", "solve"}) {
-    const CliRun r = Cli(std::string(c) + " --help");
-    EXPECT_EQ(r.code, 0) << c;
-    EXPECT_NE(r.out.find(std::string("fowtccd ") + c), std::string::npos) << r.out;
+// The flags each command takes (docs/cli.md).
+const std::map<std::string, std::set<std::string>>& CommandFlags() {
+  static const std::map<std::string, std::set<std::string>> m = {
+      {"trim", {"--config", "--cs", "--cd", "--out"}},
+      {"linearize", {"--config", "--threads", "--out"}},
+      {"validate-lpv", {"--source", "--config", "--extrapolation", "--reduction", "--out"}},
+      {"lpv-eval",
+       {"--source", "--config", "--wind", "--cs", "--cd", "--plant-interp", "--extrapolation",
+        "--reduction", "--out"}},
+      {"wind", {"--config", "--case", "--out"}},
+      {"solve",
+       {"--config", "--source", "--case", "--wind-file", "--theta-max-deg", "--omega-max-radps",
+        "--cs", "--cd", "--solver", "--nodes", "--output-constraints", "--trace",
+        "--extrapolation", "--plant-interp", "--reduction", "--out"}},
+  };
+  return m;
+}
+
+// A well-formed value of every flag of the CLI (and of two that only the
+// libraries define: glog's --v and gflags' --helpfull).
+const std::map<std::string, std::string>& FlagSamples() {
+  static const std::map<std::string, std::string> m = {
+      {"--config", "--config=" + DefaultConfigPath()},
+      {"--cs", "--cs=50"},
+      {"--cd", "--cd=12"},
+      {"--threads", "--threads=1"},
+      {"--source", "--source=rom"},
+      {"--extrapolation", "--extrapolation=clamp"},
+      {"--reduction", "--reduction=residualize"},
+      {"--plant-interp", "--plant-interp=cubic"},
+      {"--wind", "--wind=13"},
+      {"--case", "--case=3"},
+      {"--wind-file", "--wind-file=w.wnd"},
+      {"--theta-max-deg", "--theta-max-deg=5"},
+      {"--omega-max-radps", "--omega-max-radps=0.8"},
+      {"--solver", "--solver=ipopt"},
+      {"--nodes", "--nodes=121"},
+      {"--output-constraints", "--output-constraints=twr_bs_fxt_N"},
+      {"--trace", "--trace"},
+      {"--v", "--v=1"},
+      {"--helpfull", "--helpfull"},
+  };
+  return m;
+}
+
+TEST(Cli, HelpOfEveryCommandListsExactlyItsFlags) {
+  for (const auto& [command, flags] : CommandFlags()) {
+    const CliRun r = Cli(command + " --help");
+    EXPECT_EQ(r.code, 0) << command;
+    EXPECT_EQ(r.out.rfind("fowtccd " + command, 0), 0u) << r.out;
+    const size_t at = r.out.find("\nflags:\n");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    std::istringstream lines(r.out.substr(at + 8));
+    std::set<std::string> listed;
+    for (std::string line; std::getline(lines, line);) {
+      ASSERT_EQ(line.rfind("  --", 0), 0u) << line;
+      listed.insert(line.substr(2, line.find(' ', 2) - 2));
+    }
+    EXPECT_EQ(listed, flags) << command;
   }
   EXPECT_EQ(Cli("help").code, 0);
   EXPECT_NE(Cli("frobnicate").code, 0);
+}
+
+// Every command runs with every flag it does not take (one at a time, with
+// valid values otherwise): non-zero exit, one line naming the flag, before
+// any work (no output folder).
+TEST(Cli, EveryCommandRejectsEveryForeignFlag) {
+  const std::string base = testing::TempDir("cli") + "/foreign";
+  int runs = 0;
+  for (const auto& [command, flags] : CommandFlags()) {
+    for (const auto& [flag, sample] : FlagSamples()) {
+      if (flags.count(flag)) continue;
+      const std::string dir = base + "/" + command + std::to_string(runs++);
+      const CliRun r = Cli(command + " " + sample + " --out=" + dir);
+      EXPECT_NE(r.code, 0) << command << " " << sample;
+      EXPECT_NE(r.out.find("fowtccd " + command + ": " + flag + " is not a flag of '" +
+                           command + "'"),
+                std::string::npos)
+          << command << " " << sample << " -> " << r.out;
+      EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+      EXPECT_FALSE(fs::exists(dir)) << dir;
+    }
+  }
+  EXPECT_GT(runs, 60);
+  // Several foreign flags are named together, in command-line order.
+  const CliRun r = Cli("trim --solver=ipopt --wind=13 --out=" + base + "/several");
+  EXPECT_NE(r.out.find("--solver, --wind are not flags of 'trim' (it takes --config, --cs, "
+                       "--cd, --out)"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, BenchRejectsAnUnknownSuite) {
+  const fs::path bench = fs::path(FOWTCCD_CLI_PATH).parent_path() / "fowtccd_bench";
+  if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
+  const CliRun r = RunProgram(bench.string(), "--suite=nope");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe or all, got 'nope'"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
+// Values out of range, and flags given in a combination where they would
+// be ignored: a one-line error naming the flag, no output folder.
+TEST(Cli, BadFlagValuesNameTheFlag) {
+  const std::string base = testing::TempDir("cli") + "/range";
+  fs::create_directories(base);
+  testing::WriteFile(base + "/file", "x");
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"solve --case=3 --nodes=-5", "--nodes: expected 3..1000000"},
+      {"solve --case=3 --nodes=0", "--nodes: expected 3..1000000"},
+      {"solve --case=3 --theta-max-deg=0", "--theta-max-deg: expected a bound in (0, 45]"},
+      {"solve --case=3 --theta-max-deg=90", "--theta-max-deg: expected a bound in (0, 45]"},
+      {"solve --case=3 --omega-max-radps=0", "--omega-max-radps: expected a positive"},
+      {"solve --case=3 --omega-max-radps=-1", "--omega-max-radps: expected a positive"},
+      {"solve --case=0", "--case: expected a wind case 1..11"},
+      {"solve --case=12", "--case: expected a wind case 1..11"},
+      {"solve --case=3 --wind-file=w.wnd", "--case and --wind-file exclude each other"},
+      {"solve --case=3 --solver=ipopt --trace", "--trace: traces the Ceres backend only"},
+      {"solve --case=3 --cs=50", "--cs and --cd go together"},
+      {"solve --case=3 --cs=0 --cd=10", "--cs: expected a positive"},
+      {"solve --case=3 --source=mat:/x.mat --cs=50 --cd=10", "--cs/--cd: source mat:/x.mat"},
+      {"solve --case=3 --plant-interp=cubic", "--plant-interp: interpolates over the plant grid"},
+      {"solve --case=3 --reduction=residualize", "--reduction: applies to lin:DIR"},
+      {"solve --case=3 --source=rom5", "--source: "},
+      {"solve --case=3 --extrapolation=spline", "--extrapolation: "},
+      {"linearize --threads=-1", "--threads: expected 0"},
+      {"linearize --threads=5000", "--threads: expected 0"},
+      {"lpv-eval --wind=0", "--wind: expected a positive"},
+      {"lpv-eval --wind=-3", "--wind: expected a positive"},
+      {"lpv-eval --wind=5 --cs=50 --cd=10 --plant-interp=quadratic", "--plant-interp: "},
+      {"validate-lpv --source=mat:/x.mat --reduction=truncate", "--reduction: applies to lin:DIR"},
+      {"wind --case=0", "--case: expected a wind case 1..11"},
+      {"wind --case=12", "--case: expected a wind case 1..11"},
+      {"trim --cs=50 --cd=-1", "--cd: expected a positive"},
+      {"trim --config=", "--config: expected a study YAML file"},
+  };
+  int i = 0;
+  for (const Case& c : cases) {
+    const std::string dir = base + "/o" + std::to_string(i++);
+    const CliRun r = Cli(c.args + " --out=" + dir);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << " -> " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(fs::exists(dir)) << c.args;
+  }
+  const CliRun r = Cli("trim --out=" + base + "/file");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--out: " + base + "/file exists and is not a folder"), std::string::npos)
+      << r.out;
 }
 
 TEST(Cli, TrimWritesOperatingPointsAndSummary) {
@@ -172,7 +323,7 @@ TEST(Cli, WindCaseSeries) {
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   EXPECT_DOUBLE_EQ(s["mean_speed_mps"].get<double>(), 12.0);
   EXPECT_NEAR(s["series_mean_mps"].get<double>(), 12.0, 0.01);
-  const CliRun bad = Cli("wind --case=0 --out=" + dir + "2");
+  const CliRun bad = Cli("wind --out=" + dir + "2");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
 }
@@ -184,10 +335,13 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
     wnd += std::to_string(k) + " " + std::to_string(13.0 + 2.0 * k / 60) + "\n";
   }
   testing::WriteFile(base + "/w.wnd", wnd);
+  // The bound flags are used when given; the config's bounds otherwise.
   for (const char* solver : {"ceres", "ipopt"}) {
+    const bool ceres = std::string(solver) == "ceres";
     const std::string dir = base + "/" + solver;
-    const CliRun r = Cli(std::string("solve --wind-file=") + base + "/w.wnd --nodes=121 "
-                         "--theta-max-deg=6 --solver=" + solver + " --out=" + dir);
+    const CliRun r = Cli(std::string("solve --wind-file=") + base + "/w.wnd --nodes=121 " +
+                         (ceres ? "" : "--theta-max-deg=7 --omega-max-radps=0.79 ") +
+                         "--solver=" + solver + " --out=" + dir);
     ASSERT_EQ(r.code, 0) << r.out;
     const std::string csv = testing::ReadFile(dir + "/trajectory.csv");
     EXPECT_EQ(csv.rfind("t_s,wind_mps,platform_pitch_rate_radps,platform_pitch_rad,"
@@ -197,6 +351,13 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 122);
     const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
     EXPECT_EQ(s["status"].get<std::string>(), "optimal") << solver;
+    EXPECT_EQ(s["backend"].get<std::string>(), solver);
+    EXPECT_EQ(s["nodes"].get<int>(), 121);
+    const StudyConfig& config = testing::DefaultConfig();
+    EXPECT_DOUBLE_EQ(s["theta_max_deg"].get<double>(),
+                     ceres ? config.constraints.platform_pitch_max_deg : 7.0);
+    EXPECT_DOUBLE_EQ(s["omega_max_radps"].get<double>(),
+                     ceres ? config.constraints.gen_speed_max_radps : 0.79);
     for (const char* k : {"avg_power_W", "objective", "max_defect", "max_violation",
                           "iterations", "solve_time_s", "active_constraints"}) {
       EXPECT_TRUE(s.contains(k)) << k;

@@ -80,7 +80,7 @@ TEST(Turbulence, DefaultCasesFromConfig) {
   EXPECT_DOUBLE_EQ(o.mean_speed_mps, 16.0);
   EXPECT_EQ(o.seed, 1007u);
   EXPECT_TRUE(testing::ThrowsWith([&] { WindCaseOptions(c, 12); },
-                                  "--case: expected 1..11, got 12"));
+                                  "wind case: expected 1..11, got 12"));
   o.IsValid(nullptr);
   TurbulenceOptions bad = o;
   bad.time_step_s = 0;

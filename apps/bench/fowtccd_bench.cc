@@ -362,6 +362,12 @@ int DoMain() {
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
+  const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "all"};
+  if (std::find(suites.begin(), suites.end(), FLAGS_suite) == suites.end()) {
+    std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe or all, got '"
+              << FLAGS_suite << "'\n";
+    return 2;
+  }
   try {
     return DoMain();
   } catch (const std::exception& e) {

@@ -2,23 +2,25 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
-#include "core/util/error.h"
 #include "core/io/openfast_lin.h"
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML file (default: data/iea15-volturnus-s.yaml)");
-DEFINE_double(cs, 0.0, "column spacing c_s, m (default: the nominal design)");
-DEFINE_double(cd, 0.0, "outer column diameter c_d, m (default: nominal)");
-DEFINE_string(out, "", "output folder (created if needed)");
-DEFINE_int32(threads, -1, "worker threads (default: the config's setting)");
-DEFINE_string(source, "rom", "linear models: rom, lin:DIR or mat:FILE");
+DEFINE_double(cs, 0.0, "column spacing c_s, m, with --cd (default: the nominal design)");
+DEFINE_double(cd, 0.0, "outer column diameter c_d, m, with --cs (default: the nominal design)");
+DEFINE_string(out, "", "output folder (created if needed), required");
+DEFINE_int32(case, 0,
+             "DLC 1.1 wind case, 1..11 with the shipped config (mean wind 4, 6, ..., 24 m/s)");
+DEFINE_string(source, "rom", "linear models: rom, lin:DIR or mat:FILE (default: rom)");
 DEFINE_string(extrapolation, "linear",
-              "outside the training winds: linear, pchip, clamp or error");
-DEFINE_string(plant_interp, "linear", "over the plant grid: linear or cubic");
+              "outside the training winds: linear, pchip, clamp or error (default: linear)");
+DEFINE_string(plant_interp, "linear",
+              "over the plant grid, with --cs/--cd: linear or cubic (default: linear)");
 DEFINE_string(reduction, "truncate",
-              "dropped .lin states: truncate (as WEIS) or residualize");
-
+              "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
+              "(default: truncate)");
 
 namespace fowtccd::cli {
 
@@ -26,65 +28,98 @@ bool FlagGiven(const char* name) {
   return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
 }
 
+std::string FlagName(const std::string& gflags_name) {
+  std::string s = "--" + gflags_name;
+  for (char& c : s) {
+    if (c == '_') c = '-';
+  }
+  return s;
+}
+
+InputError FlagError(const char* name, const std::string& message) {
+  return InputError(FlagName(name) + ": " + message);
+}
+
 LpvOptions LpvOptionsFromFlags() {
   LpvOptions lo;
-  lo.extrapolation = ParseExtrapolation(FLAGS_extrapolation);
+  lo.extrapolation =
+      ForFlag("extrapolation", [] { return ParseExtrapolation(FLAGS_extrapolation); });
   return lo;
 }
 
 StudyConfig LoadConfigFromFlags() {
+  if (FlagGiven("config") && FLAGS_config.empty()) {
+    throw FlagError("config", "expected a study YAML file, got an empty path");
+  }
   return LoadStudyConfig(FLAGS_config.empty() ? DefaultConfigPath()
                                               : FLAGS_config);
 }
 
 void PlantFromFlags(const StudyConfig& config, double* cs, double* cd) {
-  gflags::CommandLineFlagInfo ics, icd;
-  gflags::GetCommandLineFlagInfo("cs", &ics);
-  gflags::GetCommandLineFlagInfo("cd", &icd);
-  if (ics.is_default != icd.is_default) {
+  if (FlagGiven("cs") != FlagGiven("cd")) {
     throw InputError("--cs and --cd go together: give both or neither");
   }
-  if (ics.is_default) {
+  if (!FlagGiven("cs")) {
     *cs = config.platform.nominal_column_spacing_m;
     *cd = config.platform.nominal_column_diameter_m;
     return;
   }
   if (!(FLAGS_cs > 0) || !std::isfinite(FLAGS_cs)) {
-    throw InputError("--cs: expected a positive length in m, got " +
-                     Num(FLAGS_cs));
+    throw FlagError("cs", "expected a positive length in m, got " + Num(FLAGS_cs));
   }
   if (!(FLAGS_cd > 0) || !std::isfinite(FLAGS_cd)) {
-    throw InputError("--cd: expected a positive length in m, got " +
-                     Num(FLAGS_cd));
+    throw FlagError("cd", "expected a positive length in m, got " + Num(FLAGS_cd));
   }
   *cs = FLAGS_cs;
   *cd = FLAGS_cd;
 }
 
-SourceOptions SourceOptionsFromFlags(const StudyConfig& config) {
+int CaseFromFlags(const StudyConfig& config) {
+  const int n = static_cast<int>(config.wind_cases.mean_speeds_mps.size());
+  if (FLAGS_case < 1 || FLAGS_case > n) {
+    throw FlagError("case", "expected a wind case 1.." + std::to_string(n) +
+                                " (the config's wind_cases), got " + std::to_string(FLAGS_case));
+  }
+  return FLAGS_case;
+}
+
+LpvSource SourceFromFlags() {
+  return ForFlag("source", [] { return ParseLpvSource(FLAGS_source); });
+}
+
+SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource& source) {
   SourceOptions o;
-  gflags::CommandLineFlagInfo ics, icd;
-  gflags::GetCommandLineFlagInfo("cs", &ics);
-  gflags::GetCommandLineFlagInfo("cd", &icd);
-  if (!ics.is_default || !icd.is_default) {
+  if (FlagGiven("cs") || FlagGiven("cd")) {
     double cs, cd;
     PlantFromFlags(config, &cs, &cd);
+    if (source.kind != LpvSource::Kind::kRom) {
+      throw InputError("--cs/--cd: source " + source.Describe() +
+                       " holds one design; a plant design needs --source=rom");
+    }
     o.plant = std::make_pair(cs, cd);
+  } else if (FlagGiven("plant_interp")) {
+    throw FlagError("plant_interp", "interpolates over the plant grid; give --cs and --cd");
   }
-  o.plant_interpolation = ParsePlantInterpolation(FLAGS_plant_interp);
+  o.plant_interpolation =
+      ForFlag("plant_interp", [] { return ParsePlantInterpolation(FLAGS_plant_interp); });
+  if (FlagGiven("reduction") && source.kind != LpvSource::Kind::kLin) {
+    throw FlagError("reduction", "applies to lin:DIR sources only, not " + source.Describe());
+  }
   if (FLAGS_reduction == "truncate") {
     o.reduction = StateReduction::kTruncate;
   } else if (FLAGS_reduction == "residualize") {
     o.reduction = StateReduction::kResidualize;
   } else {
-    throw InputError("--reduction: expected truncate or residualize, got '" +
-                     FLAGS_reduction + "'");
+    throw FlagError("reduction", "expected truncate or residualize, got '" + FLAGS_reduction + "'");
   }
   return o;
 }
 
 std::string OutFromFlags() {
   if (FLAGS_out.empty()) throw InputError("--out=DIR is required");
+  if (std::filesystem::exists(FLAGS_out) && !std::filesystem::is_directory(FLAGS_out)) {
+    throw FlagError("out", FLAGS_out + " exists and is not a folder");
+  }
   return FLAGS_out;
 }
 

@@ -1,4 +1,9 @@
 // Shared pieces of the fowtccd commands: flags, config loading, JSON helpers.
+//
+// gflags are process-global: every command sees every flag. main.cc rejects
+// a flag a command does not take; the helpers here read and range-check the
+// ones it does, before any expensive work. "Given or not" is gflags'
+// is_default (FlagGiven), never a magic value.
 #ifndef FOWTCCD_APPS_FOWTCCD_CLI_COMMON_H_
 #define FOWTCCD_APPS_FOWTCCD_CLI_COMMON_H_
 
@@ -10,12 +15,13 @@
 #include "core/config/study_config.h"
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/lpv_source.h"
+#include "core/util/error.h"
 
 DECLARE_string(config);
 DECLARE_double(cs);
 DECLARE_double(cd);
 DECLARE_string(out);
-DECLARE_int32(threads);
+DECLARE_int32(case);
 DECLARE_string(source);
 DECLARE_string(extrapolation);
 DECLARE_string(plant_interp);
@@ -27,6 +33,22 @@ namespace fowtccd::cli {
 // command line, whatever its value.
 bool FlagGiven(const char* name);
 
+// "--theta-max-deg" for "theta_max_deg".
+std::string FlagName(const std::string& gflags_name);
+
+// An InputError "--flag: message".
+InputError FlagError(const char* name, const std::string& message);
+
+// Runs f; an InputError from it is rethrown as FlagError(name, its message).
+template <class F>
+auto ForFlag(const char* name, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw FlagError(name, e.what());
+  }
+}
+
 // --config, or the shipped default.
 StudyConfig LoadConfigFromFlags();
 
@@ -34,13 +56,20 @@ StudyConfig LoadConfigFromFlags();
 // Throws InputError for one without the other or non-positive values.
 void PlantFromFlags(const StudyConfig& config, double* cs, double* cd);
 
-// --cs/--cd (optional plant), --plant-interp and --reduction.
-SourceOptions SourceOptionsFromFlags(const StudyConfig& config);
+// --case, checked against the config's wind_cases (1..N).
+int CaseFromFlags(const StudyConfig& config);
+
+// --source.
+LpvSource SourceFromFlags();
+
+// --cs/--cd (optional plant; rom only), --plant-interp (only with a plant)
+// and --reduction (lin:DIR only) for `source`.
+SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource& source);
 
 // --extrapolation.
 LpvOptions LpvOptionsFromFlags();
 
-// --out, required.
+// --out, required; an existing path must be a folder.
 std::string OutFromFlags();
 
 // A JSON number, or null when not finite (JSON has no NaN).

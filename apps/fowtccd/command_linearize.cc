@@ -7,13 +7,21 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
+DEFINE_int32(threads, 0,
+             "worker threads, 0 = all hardware threads (default: the config's "
+             "linearization.threads)");
+
 namespace fowtccd::cli {
 
 int RunLinearize() {
+  if (FlagGiven("threads") && !(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
+    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
+                                   std::to_string(FLAGS_threads));
+  }
   const StudyConfig config = LoadConfigFromFlags();
   StagedOutput out(OutFromFlags());
   BuildOptions options;
-  options.threads = FLAGS_threads >= 0 ? FLAGS_threads : config.linearization.threads;
+  options.threads = FlagGiven("threads") ? FLAGS_threads : config.linearization.threads;
   const auto t0 = std::chrono::steady_clock::now();
   const ModelDatabase db =
       BuildModelDatabase(config, LoadRotorPerformance(config), options);

@@ -9,7 +9,7 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
-DEFINE_double(wind, 0.0, "wind speed for lpv-eval, m/s");
+DEFINE_double(wind, 0.0, "wind speed, m/s, required");
 
 namespace fowtccd::cli {
 
@@ -33,15 +33,13 @@ std::vector<double> Vec(const Eigen::VectorXd& v) {
 
 int RunLpvEval() {
   const StudyConfig config = LoadConfigFromFlags();
-  const LpvSource src = ParseLpvSource(FLAGS_source);
+  const LpvSource src = SourceFromFlags();
   StagedOutput out(OutFromFlags());
-  gflags::CommandLineFlagInfo iw;
-  gflags::GetCommandLineFlagInfo("wind", &iw);
-  if (iw.is_default) throw InputError("--wind=W (m/s) is required");
+  if (!FlagGiven("wind")) throw InputError("--wind=W (m/s) is required");
   if (!(FLAGS_wind > 0) || !std::isfinite(FLAGS_wind)) {
-    throw InputError("--wind: expected a positive speed in m/s, got " + Num(FLAGS_wind));
+    throw FlagError("wind", "expected a positive speed in m/s, got " + Num(FLAGS_wind));
   }
-  const SourceOptions so = SourceOptionsFromFlags(config);
+  const SourceOptions so = SourceOptionsFromFlags(config, src);
   const LpvOptions lo = LpvOptionsFromFlags();
   const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
   Eigen::VectorXd dxop;
@@ -76,13 +74,9 @@ int RunLpvEval() {
 
 int RunValidateLpv() {
   const StudyConfig config = LoadConfigFromFlags();
-  const LpvSource src = ParseLpvSource(FLAGS_source);
+  const LpvSource src = SourceFromFlags();
   StagedOutput out(OutFromFlags());
-  const SourceOptions so = SourceOptionsFromFlags(config);
-  if (so.plant) {
-    throw InputError("--cs/--cd: validate-lpv checks the nominal design "
-                     "(the plant direction is checked at 12 m/s for rom)");
-  }
+  const SourceOptions so = SourceOptionsFromFlags(config, src);  // nominal design
   ValidationOptions vo;
   vo.lpv = LpvOptionsFromFlags();
   const LinearModelSet set = LoadModelSet(src, config, so);

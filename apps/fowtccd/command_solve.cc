@@ -11,15 +11,21 @@
 #include "core/util/staged_output.h"
 #include "core/wind/turbulence.h"
 
-DECLARE_int32(case);
-DEFINE_double(theta_max_deg, 0.0, "platform pitch bound Theta_p,max, deg (default: config)");
-DEFINE_double(omega_max_radps, 0.0, "generator speed bound, rad/s (default: config)");
-DEFINE_string(solver, "", "ceres or ipopt (default: config solver.backend)");
-DEFINE_int32(nodes, 0, "mesh points (default: config solver.nodes)");
-DEFINE_string(wind_file, "", "use this .wnd/.mat wind series instead of --case");
-DEFINE_bool(trace, false, "ceres: print every augmented-Lagrangian iteration to stderr");
+// A flag whose default comes from the config is read only when given
+// (FlagGiven); its gflags default is never used.
+DEFINE_double(theta_max_deg, 0,
+              "platform pitch bound Theta_p,max, deg, in (0, 45] (default: the config's "
+              "constraints.platform_pitch_max_deg)");
+DEFINE_double(omega_max_radps, 0,
+              "generator speed bound, rad/s, > 0 (default: the config's "
+              "constraints.gen_speed_max_radps)");
+DEFINE_string(solver, "", "ceres or ipopt (default: the config's solver.backend)");
+DEFINE_int32(nodes, 0, "mesh points, 3..1000000 (default: the config's solver.nodes)");
+DEFINE_string(wind_file, "", "an OpenFAST .wnd or WEIS .mat wind series instead of --case");
+DEFINE_bool(trace, false, "ceres only: print every augmented-Lagrangian iteration to stderr");
 DEFINE_string(output_constraints, "twr_bs_fxt_N,twr_bs_mxt_Nm",
-              "bounded outputs, comma separated (empty: none)");
+              "bounded outputs, comma separated, empty for none "
+              "(default: twr_bs_fxt_N,twr_bs_mxt_Nm)");
 
 namespace fowtccd::cli {
 
@@ -33,65 +39,95 @@ std::vector<std::string> Split(const std::string& s) {
   }
   return out;
 }
-}  // namespace
 
-int RunSolve() {
-  const StudyConfig config = LoadConfigFromFlags();
-  StagedOutput out(OutFromFlags());
-  const LpvSource src = ParseLpvSource(FLAGS_source);
-  const SourceOptions so = SourceOptionsFromFlags(config);
-  const LpvOptions lo = LpvOptionsFromFlags();
-  const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
-
-  WindSeries wind;
-  if (!FLAGS_wind_file.empty()) {
-    wind = ReadWindFile(FLAGS_wind_file);
-  } else {
-    if (FLAGS_case == 0) throw InputError("--case=N (1..11) or --wind-file=F is required");
-    wind = GenerateRotorEffectiveWind(WindCaseOptions(config, FLAGS_case));
-  }
-  const int nodes = FLAGS_nodes > 0 ? FLAGS_nodes : config.solver.nodes;
-  if (nodes < 3) throw InputError("--nodes: expected >= 3");
-  const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
-  const WindOnMesh mesh = ResampleWind(wind, nodes, horizon, wind.t_s.front());
-
+// The bounds and weights from the config, with the bound flags given and
+// the output bounds --output-constraints keeps (*disabled: the others).
+OcpOptions OcpOptionsFromFlags(const StudyConfig& config, std::vector<std::string>* disabled) {
   std::optional<double> theta_max_deg, omega_max_radps;
-  if (FlagGiven("theta_max_deg")) theta_max_deg = FLAGS_theta_max_deg;
-  if (FlagGiven("omega_max_radps")) omega_max_radps = FLAGS_omega_max_radps;
-  if (theta_max_deg && !(*theta_max_deg > 0)) throw InputError("--theta-max-deg: expected > 0");
-  if (omega_max_radps && !(*omega_max_radps > 0)) throw InputError("--omega-max-radps: expected > 0");
+  if (FlagGiven("theta_max_deg")) {
+    if (!(FLAGS_theta_max_deg > 0 && FLAGS_theta_max_deg <= 45)) {
+      throw FlagError("theta_max_deg",
+                      "expected a bound in (0, 45] deg, got " + Num(FLAGS_theta_max_deg));
+    }
+    theta_max_deg = FLAGS_theta_max_deg;
+  }
+  if (FlagGiven("omega_max_radps")) {
+    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
+      throw FlagError("omega_max_radps",
+                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
+    }
+    omega_max_radps = FLAGS_omega_max_radps;
+  }
   OcpOptions oo = OcpOptionsFromConfig(config, theta_max_deg, omega_max_radps);
   std::vector<OutputBound> kept;
-  const std::vector<std::string> wanted = Split(FLAGS_output_constraints);
-  for (const std::string& name : wanted) {
+  for (const std::string& name : Split(FLAGS_output_constraints)) {
     bool found = false;
     for (const OutputBound& b : oo.output_bounds) {
       if (b.name == name) kept.push_back(b), found = true;
     }
     if (!found) {
-      throw InputError("--output-constraints: unknown constraint '" + name +
-                       "' (known: twr_bs_fxt_N, twr_bs_mxt_Nm)");
+      throw FlagError("output_constraints", "unknown constraint '" + name +
+                                                "' (known: twr_bs_fxt_N, twr_bs_mxt_Nm)");
     }
   }
-  std::vector<std::string> disabled;
   for (const OutputBound& b : oo.output_bounds) {
     bool on = false;
     for (const auto& k : kept) on |= k.name == b.name;
-    if (!on) disabled.push_back(b.name);
+    if (!on) disabled->push_back(b.name);
   }
   oo.output_bounds = kept;
+  return oo;
+}
+}  // namespace
+
+int RunSolve() {
+  // Everything the flags say is checked before the models are built.
+  const StudyConfig config = LoadConfigFromFlags();
+  StagedOutput out(OutFromFlags());
+  const LpvSource src = SourceFromFlags();
+  const SourceOptions so = SourceOptionsFromFlags(config, src);
+  const LpvOptions lo = LpvOptionsFromFlags();
+
+  const std::string backend = FlagGiven("solver") ? FLAGS_solver : config.solver.backend;
+  if (backend != "ceres" && backend != "ipopt") {
+    throw FlagError("solver", "expected ceres or ipopt, got '" + backend + "'");
+  }
+  if (FlagGiven("trace") && backend != "ceres") {
+    throw FlagError("trace", "traces the Ceres backend only, not " + backend);
+  }
+  if (FlagGiven("nodes") && !(FLAGS_nodes >= 3 && FLAGS_nodes <= 1000000)) {
+    throw FlagError("nodes", "expected 3..1000000 mesh points, got " + std::to_string(FLAGS_nodes));
+  }
+  const int nodes = FlagGiven("nodes") ? FLAGS_nodes : config.solver.nodes;
+  std::vector<std::string> disabled;
+  OcpOptions oo = OcpOptionsFromFlags(config, &disabled);
+
+  if (FlagGiven("case") == FlagGiven("wind_file")) {
+    throw InputError(FlagGiven("case")
+                         ? "--case and --wind-file exclude each other: give one"
+                         : "--case=N (1.." + std::to_string(config.wind_cases.seeds.size()) +
+                               ") or --wind-file=F is required");
+  }
+  WindSeries wind;
+  if (FlagGiven("wind_file")) {
+    if (FLAGS_wind_file.empty()) throw FlagError("wind_file", "expected a file, got an empty path");
+    wind = ReadWindFile(FLAGS_wind_file);
+  } else {
+    wind = GenerateRotorEffectiveWind(WindCaseOptions(config, CaseFromFlags(config)));
+  }
+  const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
+  const WindOnMesh mesh = ResampleWind(wind, nodes, horizon, wind.t_s.front());
+
+  const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
   const OcpProblem problem(lpv, mesh, oo);
 
-  const std::string backend = FLAGS_solver.empty() ? config.solver.backend : FLAGS_solver;
   OcpResult r;
   if (backend == "ipopt") {
     r = SolveWithIpopt(problem);
-  } else if (backend == "ceres") {
+  } else {
     CeresOcpOptions co;
     if (FLAGS_trace) co.trace = &std::cerr;
     r = SolveWithCeres(problem, co);
-  } else {
-    throw InputError("--solver: expected ceres or ipopt, got '" + backend + "'");
   }
   const OcpSummary& s = r.summary;
   nlohmann::json j = {

@@ -7,15 +7,13 @@
 #include "core/util/staged_output.h"
 #include "core/wind/turbulence.h"
 
-DEFINE_int32(case, 0, "wind case, 1..11 (mean wind 4, 6, ..., 24 m/s)");
-
 namespace fowtccd::cli {
 
 int RunWind() {
   const StudyConfig config = LoadConfigFromFlags();
   StagedOutput out(OutFromFlags());
-  if (FLAGS_case == 0) throw InputError("--case=N is required");
-  const TurbulenceOptions o = WindCaseOptions(config, FLAGS_case);
+  if (!FlagGiven("case")) throw InputError("--case=N is required");
+  const TurbulenceOptions o = WindCaseOptions(config, CaseFromFlags(config));
   const WindSeries w = GenerateRotorEffectiveWind(o);
   std::ostringstream csv;
   csv << "t_s,wind_mps\n";

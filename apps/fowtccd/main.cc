@@ -1,8 +1,10 @@
 // fowtccd: control co-design of floating offshore wind turbines.
 //   fowtccd <command> [--flags]     (fowtccd help for the list)
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
@@ -10,14 +12,19 @@
 
 namespace {
 
+// A command: its entry, the flags it takes (gflags names; any other flag set
+// on the command line is an error) and its usage text (synopsis and what it
+// does; --help appends the flags).
 struct Command {
   const char* name;
   int (*run)();
+  std::vector<std::string> flags;
   const char* usage;
 };
 
 const Command kCommands[] = {
     {"trim", fowtccd::cli::RunTrim,
+     {"config", "cs", "cd", "out"},
      "fowtccd trim [--config=F] [--cs=M --cd=M] --out=DIR\n"
      "  Trims the reduced-order model at the config's linearization winds\n"
      "  (default 3..25 m/s) for one plant design (default: nominal).\n"
@@ -26,13 +33,15 @@ const Command kCommands[] = {
      "  static stability). A statically unstable design writes summary.json\n"
      "  only, with statically_stable=false and the reason.\n"},
     {"linearize", fowtccd::cli::RunLinearize,
+     {"config", "threads", "out"},
      "fowtccd linearize [--config=F] [--threads=N] --out=DIR\n"
      "  Trims and linearizes every plant design of the config's grid at\n"
      "  every linearization wind, in parallel. Writes linear_models.json\n"
      "  (docs/database-format.md) and summary.json (n_models, n_unstable,\n"
      "  the unstable designs by name, elapsed_s).\n"},
     {"validate-lpv", fowtccd::cli::RunValidateLpv,
-     "fowtccd validate-lpv --source=rom|lin:DIR|mat:FILE [--config=F]\n"
+     {"source", "config", "extrapolation", "reduction", "out"},
+     "fowtccd validate-lpv [--source=rom|lin:DIR|mat:FILE] [--config=F]\n"
      "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
      "    --out=DIR\n"
      "  The paper's LPV checks P1-P6 on one design's linear models: structure,\n"
@@ -43,22 +52,29 @@ const Command kCommands[] = {
      "  alternate_points.csv, time_domain.csv and plant_hinf.csv (rom),\n"
      "  summary.json.\n"},
     {"lpv-eval", fowtccd::cli::RunLpvEval,
-     "fowtccd lpv-eval --source=rom|lin:DIR|mat:FILE --wind=W [--cs=M --cd=M]\n"
-     "    [--plant-interp=linear|cubic] [--extrapolation=...] --out=DIR\n"
+     {"source", "config", "wind", "cs", "cd", "plant_interp", "extrapolation", "reduction", "out"},
+     "fowtccd lpv-eval [--source=rom|lin:DIR|mat:FILE] [--config=F] --wind=W\n"
+     "    [--cs=M --cd=M [--plant-interp=linear|cubic]]\n"
+     "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
+     "    --out=DIR\n"
      "  The interpolated A, B, C, D, operating points and d xop/dw at wind W\n"
      "  (and, for rom, at a plant design interpolated over the plant grid),\n"
      "  as lpv_model.json.\n"},
     {"wind", fowtccd::cli::RunWind,
+     {"config", "case", "out"},
      "fowtccd wind [--config=F] --case=N --out=DIR\n"
      "  The rotor-effective turbulent wind of DLC 1.1 case N (1..11: mean 4, 6,\n"
      "  ..., 24 m/s; IEC class I/B NTM, Kaimal spectrum, rotor-disk averaging,\n"
      "  one fixed seed per case). Writes wind.csv (t_s, wind_mps) and\n"
      "  summary.json.\n"},
     {"solve", fowtccd::cli::RunSolve,
-     "fowtccd solve [--config=F] [--source=rom|lin:DIR|mat:FILE] --case=N\n"
-     "    --theta-max-deg=X [--omega-max-radps=Y] [--cs=M --cd=M]\n"
-     "    [--solver=ceres|ipopt] [--nodes=2500] [--wind-file=F]\n"
-     "    [--output-constraints=twr_bs_fxt_N,twr_bs_mxt_Nm] --out=DIR\n"
+     {"config", "source", "case", "wind_file", "theta_max_deg", "omega_max_radps", "cs", "cd",
+      "solver", "nodes", "output_constraints", "trace", "extrapolation", "plant_interp",
+      "reduction", "out"},
+     "fowtccd solve [--config=F] [--source=rom|lin:DIR|mat:FILE] (--case=N | --wind-file=F)\n"
+     "    [--theta-max-deg=X] [--omega-max-radps=Y] [--cs=M --cd=M [--plant-interp=...]]\n"
+     "    [--solver=ceres|ipopt [--trace]] [--nodes=N] [--extrapolation=...]\n"
+     "    [--reduction=...] [--output-constraints=twr_bs_fxt_N,twr_bs_mxt_Nm] --out=DIR\n"
      "  Problem (OC) of the paper for one design and wind case: maximum power\n"
      "  under bounds on generator speed, platform pitch, torque, blade pitch\n"
      "  and tower-base loads, by direct transcription (trapezoidal, equidistant\n"
@@ -75,6 +91,48 @@ void PrintOverview() {
   std::cout << "\ncommon flags: --config=F (study YAML; default "
                "data/iea15-volturnus-s.yaml), --out=DIR\n"
                "docs/cli.md has the full reference.\n";
+}
+
+bool Takes(const Command& cmd, const std::string& flag) {
+  return std::find(cmd.flags.begin(), cmd.flags.end(), flag) != cmd.flags.end();
+}
+
+// The usage text and every flag the command takes, with its help text.
+void PrintUsage(const Command& cmd) {
+  std::cout << cmd.usage << "\nflags:\n";
+  size_t width = 0;
+  for (const std::string& f : cmd.flags) {
+    width = std::max(width, fowtccd::cli::FlagName(f).size());
+  }
+  for (const std::string& f : cmd.flags) {
+    const std::string name = fowtccd::cli::FlagName(f);
+    std::cout << "  " << name << std::string(width + 2 - name.size(), ' ')
+              << gflags::GetCommandLineFlagInfoOrDie(f.c_str()).description << "\n";
+  }
+}
+
+// The flags set on the command line that `cmd` does not take, in the order
+// the command line names them.
+std::vector<std::string> ForeignFlags(const Command& cmd, int argc, char** argv) {
+  std::vector<gflags::CommandLineFlagInfo> all;
+  gflags::GetAllFlags(&all);
+  std::vector<std::pair<int, std::string>> found;
+  for (const gflags::CommandLineFlagInfo& f : all) {
+    if (f.is_default || Takes(cmd, f.name)) continue;
+    int at = argc;  // set another way (e.g. by --flagfile): last
+    for (int i = argc - 1; i >= 0; --i) {
+      std::string a = argv[i];
+      a = a.substr(std::min(a.find_first_not_of('-'), a.size()));
+      a = a.substr(0, a.find('='));
+      std::replace(a.begin(), a.end(), '-', '_');
+      if (a == f.name || a == "no" + f.name) at = i;
+    }
+    found.emplace_back(at, f.name);
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> names;
+  for (const auto& f : found) names.push_back(f.second);
+  return names;
 }
 
 }  // namespace
@@ -97,18 +155,33 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h") ||
         !std::strcmp(argv[i], "-help")) {
-      std::cout << cmd->usage;
+      PrintUsage(*cmd);
       return 0;
     }
   }
-  // Parse the flags after the command name.
+  // Parse the flags after the command name (gflags' own help flags are
+  // ordinary flags here: no command takes them).
   int sub_argc = argc - 1;
   char** sub_argv = argv + 1;
   gflags::SetUsageMessage(cmd->usage);
-  gflags::ParseCommandLineFlags(&sub_argc, &sub_argv, true);
+  gflags::ParseCommandLineNonHelpFlags(&sub_argc, &sub_argv, true);
   if (sub_argc > 1) {
     std::cerr << "fowtccd " << cmd->name << ": unexpected argument '"
               << sub_argv[1] << "'\n";
+    return 2;
+  }
+  const std::vector<std::string> foreign = ForeignFlags(*cmd, argc, argv);
+  if (!foreign.empty()) {
+    std::string names, takes;
+    for (const std::string& f : foreign) {
+      names += (names.empty() ? "" : ", ") + fowtccd::cli::FlagName(f);
+    }
+    for (const std::string& f : cmd->flags) {
+      takes += (takes.empty() ? "" : ", ") + fowtccd::cli::FlagName(f);
+    }
+    std::cerr << "fowtccd " << cmd->name << ": " << names
+              << (foreign.size() == 1 ? " is not a flag of '" : " are not flags of '")
+              << cmd->name << "' (it takes " << takes << ")\n";
     return 2;
   }
   try {

@@ -31,13 +31,13 @@ LpvSource ParseLpvSource(const std::string& spec) {
     s.path = spec.substr(4);
     return s;
   }
-  throw InputError("--source: expected rom, lin:DIR or mat:FILE, got '" + spec + "'");
+  throw InputError("LPV source: expected rom, lin:DIR or mat:FILE, got '" + spec + "'");
 }
 
 LinearModelSet LoadModelSet(const LpvSource& src, const StudyConfig& config,
                             const SourceOptions& opt) {
   if (src.kind != LpvSource::Kind::kRom && opt.plant) {
-    throw InputError("--cs/--cd: plant interpolation needs a plant grid of "
+    throw InputError("plant design: interpolation needs a plant grid of "
                      "models; source " + src.Describe() + " holds one design");
   }
   switch (src.kind) {

@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 StagedOutput::StagedOutput(std::string directory)
     : directory_(std::move(directory)) {
-  if (directory_.empty()) throw InputError("--out: an output folder is required");
+  if (directory_.empty()) throw InputError("output: a folder is required");
 }
 
 void StagedOutput::Add(const std::string& name, std::string content) {
@@ -25,7 +25,7 @@ void StagedOutput::Commit() {
   std::error_code ec;
   const fs::path dir(directory_);
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw InputError(directory_ + ": --out exists and is not a folder");
+    throw InputError(directory_ + ": exists and is not a folder");
   }
   fs::create_directories(dir, ec);
   if (ec) {

@@ -141,7 +141,7 @@ WindSeries GenerateRotorEffectiveWind(const TurbulenceOptions& o) {
 TurbulenceOptions WindCaseOptions(const StudyConfig& c, int index) {
   const int n = static_cast<int>(c.wind_cases.mean_speeds_mps.size());
   if (index < 1 || index > n) {
-    throw InputError("--case: expected 1.." + std::to_string(n) + ", got " +
+    throw InputError("wind case: expected 1.." + std::to_string(n) + ", got " +
                      std::to_string(index));
   }
   TurbulenceOptions o;
