@@ -55,8 +55,14 @@ target_link_libraries(fowtccd_ocp
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres LAPACK::LAPACK PkgConfig::IPOPT)
 
+fowtccd_add_layer(economics DIR core/economics
+  SOURCES economics/weibull.cc economics/aep.cc economics/capital_cost.cc
+          economics/lcoe.cc
+  PUBLIC config
+  PRIVATE model util)
+
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)
 target_link_libraries(fowtccd_core INTERFACE
   fowtccd_util fowtccd_config fowtccd_model fowtccd_linear fowtccd_io
-  fowtccd_lpv fowtccd_wind fowtccd_ocp)
+  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_economics)

@@ -141,10 +141,21 @@ cost:
   fixed_charge_rate: 0.056         # PAPER Table 1
   wake_loss_factor: 0.15           # PAPER Table 1
   opex_per_kw_yr: 137.0            # FACTS (WISDEM default)
-  capital_base_per_kw: 4378.1      # FACTS linear fit through PAPER end points
-  hull_cost_per_kg: 2.254          # FACTS (implied hull cost ~2,254 $/t)
+  # Capital cost, linear in the hull steel mass of core/model/platform.h,
+  # through these values at the plant grid's corners (PAPER Sec. 5.4).
+  capital_at_min_plant_per_kw: 4740.7   # PAPER Sec. 5.4, at (36, 6)
+  capital_at_max_plant_per_kw: 5407.2   # PAPER Sec. 5.4, at (78, 24)
+  # F_s, F_d of PAPER Eq. (capital-cost-sens); 1 = the nominal cost model.
+  # They scale only what c_s and c_d add over the lower corner's cost.
+  spacing_cost_factor: 1.0
+  diameter_cost_factor: 1.0
   weibull_shape: 2.0               # PAPER Fig. (DLC weights)
   weibull_scale_mps: 11.28         # PAPER Fig. (DLC weights)
+  # Case weights in the AEP (core/economics/aep.h): trapezoid (the authors'
+  # code: trapezoid of P f over the case means, which covers only the 4-24
+  # m/s mass, ~87 %), trapezoid_normalized, or pdf_normalized (WEIS-like,
+  # f(W_i) / sum f(W_j)). The choice moves AEP and LCOE by ~15 % (OUTER-LOOP).
+  aep_weighting: trapezoid
 
 solver:
   nodes: 2500                      # PAPER Sec. 5 (2,500 equidistant points)

@@ -20,6 +20,7 @@ set(FOWTCCD_TESTS
   wind_test
   ocp_test
   banded_lu_test
+  economics_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)

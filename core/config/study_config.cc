@@ -244,13 +244,31 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   }
   {
     const YamlSection s = root.Section("cost");
-    c.cost = {s.Number("fixed_charge_rate", Range::Closed(0, 1)),
-              s.Number("wake_loss_factor", {0, 1, false, true}),
-              s.Number("opex_per_kw_yr", kNonNeg),
-              s.Number("capital_base_per_kw", kNonNeg),
-              s.Number("hull_cost_per_kg", kNonNeg),
-              s.Number("weibull_shape", kPos),
-              s.Number("weibull_scale_mps", kPos)};
+    CostConfig& k = c.cost;
+    k.fixed_charge_rate = s.Number("fixed_charge_rate", Range::Closed(0, 1));
+    k.wake_loss_factor = s.Number("wake_loss_factor", {0, 1, false, true});
+    k.opex_per_kw_yr = s.Number("opex_per_kw_yr", kNonNeg);
+    k.capital_at_min_plant_per_kw =
+        s.Number("capital_at_min_plant_per_kw", kPos);
+    k.capital_at_max_plant_per_kw =
+        s.Number("capital_at_max_plant_per_kw", kPos);
+    if (!(k.capital_at_max_plant_per_kw > k.capital_at_min_plant_per_kw)) {
+      throw InputError(s.Where(
+          "capital_at_max_plant_per_kw",
+          "must be greater than capital_at_min_plant_per_kw (" +
+              Num(k.capital_at_min_plant_per_kw) + ")"));
+    }
+    k.spacing_cost_factor = s.Number("spacing_cost_factor", kPos);
+    k.diameter_cost_factor = s.Number("diameter_cost_factor", kPos);
+    k.weibull_shape = s.Number("weibull_shape", kPos);
+    k.weibull_scale_mps = s.Number("weibull_scale_mps", kPos);
+    const std::string w = s.Choice(
+        "aep_weighting",
+        {"trapezoid", "trapezoid_normalized", "pdf_normalized"});
+    k.aep_weighting = w == "trapezoid" ? AepWeighting::kTrapezoid
+                      : w == "trapezoid_normalized"
+                          ? AepWeighting::kTrapezoidNormalized
+                          : AepWeighting::kPdfNormalized;
     s.Finish();
   }
   {

@@ -151,14 +151,30 @@ struct ObjectiveConfig {
   double platform_pitch_penalty; // Pi_p, per rad^2
 };
 
+// How the wind cases' average powers are weighted into the AEP
+// (core/economics/aep.h gives the maths).
+enum class AepWeighting {
+  kTrapezoid,            // trapezoid of P f over the case means (unnormalized)
+  kTrapezoidNormalized,  // the same weights divided by their sum
+  kPdfNormalized,        // f(W_i) / sum_j f(W_j)
+};
+
 struct CostConfig {
-  double fixed_charge_rate;
-  double wake_loss_factor;
+  double fixed_charge_rate;          // per year
+  double wake_loss_factor;           // f_wl in [0, 1)
   double opex_per_kw_yr;
-  double capital_base_per_kw;        // capital cost at zero hull steel
-  double hull_cost_per_kg;           // $ per kg of hull steel
+  // Capital cost at the plant grid's lower (min, min) and upper (max, max)
+  // corners; core/economics/capital_cost.h interpolates linearly in the
+  // hull steel mass between them.
+  double capital_at_min_plant_per_kw;
+  double capital_at_max_plant_per_kw;
+  // F_s, F_d: scale the part of the capital cost that column spacing and
+  // column diameter add over the lower corner (cost-sensitivity study).
+  double spacing_cost_factor;
+  double diameter_cost_factor;
   double weibull_shape;
   double weibull_scale_mps;
+  AepWeighting aep_weighting;
 };
 
 struct SolverConfig {

@@ -1,0 +1,107 @@
+#include "core/economics/capital_cost.h"
+
+#include <cmath>
+#include <memory>
+#include <utility>
+
+#include "core/model/platform.h"
+#include "core/util/error.h"
+
+namespace fowtccd {
+
+namespace {
+
+std::string At(double cs, double cd) {
+  return "(c_s=" + Num(cs) + " m, c_d=" + Num(cd) + " m)";
+}
+
+}  // namespace
+
+double CapitalCostSplit::Scaled(const CostFactors& f) const {
+  if (!(std::isfinite(f.spacing) && f.spacing > 0)) {
+    throw InputError("capital cost: spacing cost factor F_s must be > 0, got " +
+                     Num(f.spacing));
+  }
+  if (!(std::isfinite(f.diameter) && f.diameter > 0)) {
+    throw InputError(
+        "capital cost: diameter cost factor F_d must be > 0, got " +
+        Num(f.diameter));
+  }
+  return base_per_kw + f.spacing * spacing_per_kw +
+         f.diameter * diameter_per_kw + interaction_per_kw;
+}
+
+CapitalCostModel::CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower,
+                                   Corner upper)
+    : steel_mass_kg_(std::move(steel_mass_kg)), lower_(lower), upper_(upper) {
+  if (!(std::isfinite(lower.capital_per_kw) &&
+        std::isfinite(upper.capital_per_kw))) {
+    throw InputError(
+        "capital cost calibration: corner costs must be finite, "
+        "got " +
+        Num(lower.capital_per_kw) + " and " + Num(upper.capital_per_kw) +
+        " $/kW");
+  }
+  mass_lower_kg_ = SteelMassKg(lower.column_spacing_m, lower.column_diameter_m);
+  const double mass_upper_kg =
+      SteelMassKg(upper.column_spacing_m, upper.column_diameter_m);
+  if (!(mass_upper_kg > mass_lower_kg_)) {
+    throw InputError(
+        "capital cost calibration: hull steel mass at the upper corner " +
+        At(upper.column_spacing_m, upper.column_diameter_m) + ", " +
+        Num(mass_upper_kg) + " kg, must exceed that at the lower corner " +
+        At(lower.column_spacing_m, lower.column_diameter_m) + ", " +
+        Num(mass_lower_kg_) + " kg");
+  }
+  slope_ = (upper.capital_per_kw - lower.capital_per_kw) /
+           (mass_upper_kg - mass_lower_kg_);
+}
+
+CapitalCostModel CapitalCostModel::FromConfig(const StudyConfig& config) {
+  auto copy = std::make_shared<const StudyConfig>(config);
+  const PlantGridConfig& g = config.plant_grid;
+  return CapitalCostModel(
+      [copy](double cs, double cd) {
+        return ComputePlatform(*copy, cs, cd).hull_steel_mass_kg;
+      },
+      {g.column_spacing_m.min, g.column_diameter_m.min,
+       config.cost.capital_at_min_plant_per_kw},
+      {g.column_spacing_m.max, g.column_diameter_m.max,
+       config.cost.capital_at_max_plant_per_kw});
+}
+
+double CapitalCostModel::SteelMassKg(double cs, double cd) const {
+  const double m = steel_mass_kg_(cs, cd);
+  if (!std::isfinite(m)) {
+    throw InputError("capital cost: hull steel mass at " + At(cs, cd) +
+                     " is not finite (" + Num(m) + ")");
+  }
+  return m;
+}
+
+double CapitalCostModel::PerKw(double cs, double cd) const {
+  return lower_.capital_per_kw +
+         slope_ * (SteelMassKg(cs, cd) - mass_lower_kg_);
+}
+
+CapitalCostSplit CapitalCostModel::Split(double cs, double cd) const {
+  const double cs0 = lower_.column_spacing_m, cd0 = lower_.column_diameter_m;
+  CapitalCostSplit s;
+  s.base_per_kw = lower_.capital_per_kw;
+  s.spacing_per_kw = PerKw(cs, cd0) - s.base_per_kw;
+  s.diameter_per_kw = PerKw(cs0, cd) - s.base_per_kw;
+  s.interaction_per_kw =
+      PerKw(cs, cd) - s.base_per_kw - s.spacing_per_kw - s.diameter_per_kw;
+  return s;
+}
+
+double CapitalCostModel::ScaledPerKw(double cs, double cd,
+                                     const CostFactors& f) const {
+  return Split(cs, cd).Scaled(f);
+}
+
+CostFactors ConfiguredCostFactors(const CostConfig& cost) {
+  return {cost.spacing_cost_factor, cost.diameter_cost_factor};
+}
+
+}  // namespace fowtccd

@@ -1,0 +1,100 @@
+// Capital cost of a plant design x_p = (c_s, c_d) [$/kW], from the hull
+// steel mass m(c_s, c_d) of the platform model (core/model/platform.h).
+//
+// Linear in the steel mass, through two given corner values:
+//   C(c_s, c_d) = a + b m(c_s, c_d),
+//   b = (C_hi - C_lo) / (m_hi - m_lo),   a = C_lo - b m_lo,
+// with (C_lo, m_lo) at the lower corner (c_s0, c_d0) and (C_hi, m_hi) at the
+// upper corner. FromConfig takes the plant grid's (min, min) and (max, max)
+// corners and cost.capital_at_{min,max}_plant_per_kw (PAPER Sec. 5.4:
+// 4,740.7 $/kW at (36, 6), 5,407.2 $/kW at (78, 24)). C is evaluated as
+// C_lo + b (m - m_lo), so the lower corner is reproduced exactly.
+//
+// Separable split for the cost-sensitivity study, PAPER Eq.
+// (capital-cost-sep, capital-cost-sens), referenced to the lower corner:
+//   C_0       = C(c_s0, c_d0)                    cost of the cheapest design
+//   C_s(c_s)  = C(c_s, c_d0) - C_0               what c_s adds
+//   C_d(c_d)  = C(c_s0, c_d) - C_0               what c_d adds
+//   I         = C - C_0 - C_s - C_d              interaction, unscaled
+//   C_F       = C_0 + F_s C_s + F_d C_d + I,     F_s, F_d > 0.
+// F scales only what the plant adds over the cheapest design, not the whole
+// capital cost: the paper's F = (0.8, 0.8) optimum, 84.79 against 86.27
+// $/MWh at F = 1, is 1.7 % lower, while scaling all of C (~4,900 $/kW,
+// ~2/3 of the annual cost) by 0.8 would lower LCOE by ~13 %. The turbine,
+// mooring and the rest of the balance of system are in C_0. I = 0 when m is
+// additively separable in c_s and c_d (the shell-area model is: pontoon
+// length c_s - r_in - c_d/2, column shells in c_d alone), so C_F = C at
+// F = (1, 1) for any steel model.
+#ifndef FOWTCCD_CORE_ECONOMICS_CAPITAL_COST_H_
+#define FOWTCCD_CORE_ECONOMICS_CAPITAL_COST_H_
+
+#include <functional>
+
+#include "core/config/study_config.h"
+
+namespace fowtccd {
+
+// F = (F_s, F_d); both must be > 0.
+struct CostFactors {
+  double spacing = 1;
+  double diameter = 1;
+};
+
+// C = C_0 + C_s + C_d + I at one design, all $/kW.
+struct CapitalCostSplit {
+  double base_per_kw = 0;                     // C_0
+  double spacing_per_kw = 0;                  // C_s(c_s)
+  double diameter_per_kw = 0;                 // C_d(c_d)
+  double interaction_per_kw = 0;              // I
+  double Scaled(const CostFactors& f) const;  // C_F; throws unless F > 0
+};
+
+class CapitalCostModel {
+ public:
+  using SteelMassFn =
+      std::function<double(double column_spacing_m, double column_diameter_m)>;
+  struct Corner {
+    double column_spacing_m;
+    double column_diameter_m;
+    double capital_per_kw;
+  };
+
+  // Throws InputError unless m is finite at both corners and
+  // m(upper) > m(lower), and the corner costs are finite.
+  CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower, Corner upper);
+
+  // Steel mass from ComputePlatform(config, c_s, c_d).hull_steel_mass_kg
+  // (a copy of config is kept), corners as described above.
+  static CapitalCostModel FromConfig(const StudyConfig& config);
+
+  double SteelMassKg(double column_spacing_m, double column_diameter_m) const;
+  // C at F = (1, 1).
+  double PerKw(double column_spacing_m, double column_diameter_m) const;
+  CapitalCostSplit Split(double column_spacing_m,
+                         double column_diameter_m) const;
+  // C_F.
+  double ScaledPerKw(double column_spacing_m, double column_diameter_m,
+                     const CostFactors& f) const;
+
+  // a [$/kW] and b [$/kW per kg of hull steel].
+  double intercept_per_kw() const {
+    return lower_.capital_per_kw - slope_ * mass_lower_kg_;
+  }
+  double per_kg_per_kw() const { return slope_; }
+  const Corner& lower() const { return lower_; }
+  const Corner& upper() const { return upper_; }
+
+ private:
+  SteelMassFn steel_mass_kg_;
+  Corner lower_;
+  Corner upper_;
+  double mass_lower_kg_;
+  double slope_;
+};
+
+// cost.spacing_cost_factor and cost.diameter_cost_factor.
+CostFactors ConfiguredCostFactors(const CostConfig& cost);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_ECONOMICS_CAPITAL_COST_H_
