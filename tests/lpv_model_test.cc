@@ -36,11 +36,41 @@ TEST(LpvModel, StructuralZerosStayZeroAndAreCounted) {
   const SparsityReport& s = lpv.sparsity();
   EXPECT_EQ(s.entries, 25 + 15 + 50 + 30);
   EXPECT_LT(s.nonzero_union, s.entries);
-  EXPECT_GE(s.mismatch(), 0);
   const LinearPoint q = lpv.Evaluate(12.3);
   EXPECT_EQ(q.A(kPitch, kGenSpeed), 0.0);  // kinematic row: only the rate
   EXPECT_EQ(q.A(kPitch, kPitchRate), 1.0);
   EXPECT_EQ(q.D(kOutTwrBsMxt, 1), 1.0);
+}
+
+// The counts follow the pattern: changing one entry at one or every wind
+// moves nonzero_union / nonzero_all (and so mismatch) by exactly one.
+TEST(LpvModel, SparsityCountsMoveWithOneEntry) {
+  const LinearModelSet set = NominalSet();
+  const SparsityReport s0 = LpvModel::Build(set).sparsity();
+  ASSERT_GE(set.points.size(), 3u);
+  // Nonzero at every wind (kinematic row) -> zero at one wind.
+  LinearModelSet a = set;
+  ASSERT_EQ(a.points[1].A(kPitch, kPitchRate), 1.0);
+  a.points[1].A(kPitch, kPitchRate) = 0.0;
+  const SparsityReport sa = LpvModel::Build(a).sparsity();
+  EXPECT_EQ(sa.nonzero_union, s0.nonzero_union);
+  EXPECT_EQ(sa.nonzero_all, s0.nonzero_all - 1);
+  EXPECT_EQ(sa.mismatch(), s0.mismatch() + 1);
+  // Structural zero -> nonzero at one wind.
+  LinearModelSet b = set;
+  for (const auto& p : b.points) ASSERT_EQ(p.A(kPitch, kGenSpeed), 0.0);
+  b.points[1].A(kPitch, kGenSpeed) = 0.5;
+  const SparsityReport sb = LpvModel::Build(b).sparsity();
+  EXPECT_EQ(sb.nonzero_union, s0.nonzero_union + 1);
+  EXPECT_EQ(sb.nonzero_all, s0.nonzero_all);
+  EXPECT_EQ(sb.mismatch(), s0.mismatch() + 1);
+  // Structural zero -> nonzero at every wind: no new mismatch.
+  for (auto& p : b.points) p.A(kPitch, kGenSpeed) = 0.5;
+  const SparsityReport sc = LpvModel::Build(b).sparsity();
+  EXPECT_EQ(sc.nonzero_union, s0.nonzero_union + 1);
+  EXPECT_EQ(sc.nonzero_all, s0.nonzero_all + 1);
+  EXPECT_EQ(sc.mismatch(), s0.mismatch());
+  EXPECT_EQ(sc.entries, s0.entries);
 }
 
 TEST(LpvModel, OperatingPointDerivativeMatchesDifferences) {

@@ -72,8 +72,8 @@ std::string WriteSyntheticMat(const std::string& path, int b_cols, bool with_out
       std::vector<double> v(r * c);
       const double offset = std::string(f) == "WindSpeed" ? 0.0 : k;
       for (int i = 0; i < r * c; ++i) v[i] = base + 0.01 * i + offset;
-      if (std::string(f) == "A" && r == c) {  // stable: -I on the diagonal
-        for (int i = 0; i < r; ++i) v[i * r + i] = -1.0;
+      if (std::string(f) == "A" && r == c) {  // distinct diagonal -1..-r
+        for (int i = 0; i < r; ++i) v[i * r + i] = -(i + 1.0);
       }
       size_t d[2] = {size_t(r), size_t(c)};
       Mat_VarSetStructFieldByName(
@@ -112,8 +112,29 @@ TEST(MatlabLpv, SyntheticFileRoundTripsAndMalformedOnesAreNamed) {
   const LinearModelSet s = ReadWeisMat(WriteSyntheticMat(dir + "/ok.mat", 3, true));
   ASSERT_EQ(s.points.size(), 2u);
   EXPECT_DOUBLE_EQ(s.points[1].wind_mps, 12.0);
-  // Paper state 0 (pitch rate) is file state 2: A(0,0) = A_file(2,2) = -1.
-  EXPECT_DOUBLE_EQ(s.points[0].A(0, 0), -1.0);
+  // Every entry of A is distinct, so a wrong permutation is seen: paper
+  // state i is file state perm[i] and A(i, j) = A_file(perm[i], perm[j]),
+  // B(i, :) = B_file(perm[i], :), xop(i) = xop_file(perm[i]), C(:, j) scaled
+  // C_file(:, perm[j]).
+  const int perm[5] = {2, 0, 3, 1, 4};  // pitch rate, pitch, tower vel, defl, gen
+  for (int k = 0; k < 2; ++k) {
+    const LinearPoint& q = s.points[k];
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        const int fi = perm[i], fj = perm[j];
+        const double a = fi == fj ? -(fi + 1.0) : 0.01 * (fj * 5 + fi) + k;
+        EXPECT_DOUBLE_EQ(q.A(i, j), a) << k << ": A(" << i << "," << j << ")";
+      }
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_DOUBLE_EQ(q.B(i, c), 0.1 + 0.01 * (c * 5 + perm[i]) + k);
+      }
+      EXPECT_DOUBLE_EQ(q.xop(i), 0.4 + 0.01 * perm[i] + k);
+      // Output 0 is ED GenSpeed (file output 0, rpm -> rad/s).
+      EXPECT_NEAR(q.C(s.OutputIndex("gen_speed_radps"), i),
+                  (0.2 + 0.01 * (perm[i] * 9 + 0) + k) * M_PI / 30, 1e-12);
+    }
+  }
+  EXPECT_DOUBLE_EQ(s.points[0].A(0, 0), -3.0);  // file state 2
   // yop of ED TwrBsFxt (file output 3, kN) is converted to N.
   EXPECT_NEAR(s.points[0].yop(s.OutputIndex("twr_bs_fxt_N")), (0.6 + 0.03) * 1e3, 1e-9);
   const std::string b = WriteSyntheticMat(dir + "/b.mat", 2, true);

@@ -1,5 +1,6 @@
-// Platform scaling with c_s and c_d: nominal calibration, a hand-checked
-// hydrostatics case, the FACTS.md table, and trends.
+// Platform scaling with c_s and c_d: nominal calibration (by construction),
+// hand-checked hydrostatics at the nominal design and at (36, 24), external
+// references, the FACTS.md table, and trends.
 #include "core/model/platform.h"
 
 #include <gtest/gtest.h>
@@ -13,27 +14,89 @@ namespace {
 
 const StudyConfig& C() { return testing::DefaultConfig(); }
 
-TEST(Platform, NominalDesignHitsItsReferenceValues) {
+// Calibration check only: these are YAML inputs (hull_steel_mass_nominal_kg,
+// platform_mass_nominal_kg, pitch_inertia_cg_nominal_kgm2,
+// added_pitch_inertia_nominal_kgm2; the junction volume is chosen so V is
+// FACTS' 20,206 m^3) that ComputePlatform fits at the nominal design, so
+// they hold by construction and guard only the wiring of the calibration.
+TEST(Platform, NominalCalibrationReproducesItsInputs) {
+  const PlatformConfig& pc = C().platform;
   const PlatformProperties p = ComputePlatform(C(), 51.75, 12.5);
-  EXPECT_NEAR(p.displaced_volume_m3, 20206, 1.0);           // FACTS
-  EXPECT_NEAR(p.hull_steel_mass_kg, 3.914e6, 1.0);           // calibrated
-  EXPECT_NEAR(p.mass_kg, 1.7838e7, 1.0);                     // ED PtfmMass
-  EXPECT_NEAR(p.pitch_inertia_cg_kgm2, 1.2507e10, 1e3);      // ED PtfmPIner
-  EXPECT_NEAR(p.added_pitch_inertia_kgm2, 1.25e10, 1e3);     // FACTS A55
-  EXPECT_NEAR(p.buoyancy_center_z_m, -13.63, 0.01);          // FACTS
-  EXPECT_NEAR(p.cg_z_m, -14.4, 0.6);                         // ED PtfmCMzt
-  EXPECT_NEAR(p.seawater_ballast_mass_kg, 11.284e6, 1e3);
-  // FACTS: hydrostatic 2.19e9 (WAMIT), gravity ~+3e8, mooring 2.6e8,
-  // total ~2.75e9 (FACTS table 2.86e9).
-  EXPECT_NEAR(p.hydrostatic_pitch_stiffness_Nmprad, 2.19e9, 0.06e9);
-  EXPECT_NEAR(p.gravity_pitch_stiffness_Nmprad, 3e8, 0.5e8);
+  EXPECT_NEAR(p.hull_steel_mass_kg, pc.hull_steel_mass_nominal_kg, 1.0);
+  EXPECT_NEAR(p.mass_kg, pc.platform_mass_nominal_kg, 1.0);
+  EXPECT_NEAR(p.pitch_inertia_cg_kgm2, pc.pitch_inertia_cg_nominal_kgm2, 1e3);
+  EXPECT_NEAR(p.added_pitch_inertia_kgm2, pc.added_pitch_inertia_nominal_kgm2, 1e3);
+  EXPECT_NEAR(p.displaced_volume_m3, 20206, 1.0);
+  // Mass bookkeeping: platform = steel + fixed ballast + transition piece +
+  // seawater ballast.
+  EXPECT_NEAR(p.seawater_ballast_mass_kg,
+              pc.platform_mass_nominal_kg - pc.hull_steel_mass_nominal_kg -
+                  pc.fixed_ballast_mass_kg - pc.transition_piece_mass_kg,
+              1.0);
   EXPECT_DOUBLE_EQ(p.mooring_pitch_stiffness_Nmprad, 2.6e8);
-  EXPECT_NEAR(p.pitch_stiffness_Nmprad, 2.8e9, 0.1e9);
   EXPECT_TRUE(p.ballast_feasible);
   // Calibration factors stay close to one: the raw model is sound.
   EXPECT_NEAR(p.steel_calibration, 1.0, 0.15);
   EXPECT_NEAR(p.inertia_calibration, 1.0, 0.3);
   EXPECT_NEAR(p.added_mass_calibration, 1.0, 0.6);
+}
+
+// Hydrostatics of the nominal hull from the YAML geometry and first
+// principles, written independently of platform.cc (each body summed at its
+// own position instead of the closed forms): V = sum of submerged volumes,
+// z_B = sum V_i z_i / V, I_wp = sum (pi D^4/64 + A x^2) over the waterplane
+// areas (x = distance from the pitch axis, outer columns at c_s cos(heading)),
+// and the hydrostatic pitch stiffness C55_hs = rho g (I_wp + V z_B)
+// (e.g. Faltinsen, Sea Loads on Ships and Offshore Structures, eq. 2.97,
+// without the weight term, which fowtccd keeps separately).
+TEST(Platform, NominalHydrostaticsByHand) {
+  const PlatformConfig& pc = C().platform;
+  const double rho = C().environment.water_density_kgpm3;
+  const double g = C().environment.gravity_mps2;
+  const double cs = 51.75, cd = 12.5, pi = M_PI;
+  const double T = pc.draft_m;
+  double v = 0, vz = 0, iwp = 0;
+  auto column = [&](double d, double x) {
+    const double area = pi * d * d / 4;
+    v += area * T;
+    vz += area * T * (-T / 2);
+    iwp += pi * std::pow(d, 4) / 64 + area * x * x;
+  };
+  column(pc.central_column_diameter_m, 0.0);
+  for (double heading_deg : {60.0, 180.0, 300.0}) {
+    column(cd, cs * std::cos(heading_deg * pi / 180));
+  }
+  const double lp = cs - pc.pontoon_inner_radius_m - cd / 2;  // 40.5 m
+  for (int k = 0; k < 3; ++k) {
+    const double vp = pc.pontoon_width_m * pc.pontoon_height_m * lp;
+    v += vp;
+    vz += vp * -pc.pontoon_center_depth_m;
+  }
+  v += pc.junction_volume_m3;  // the pontoon/column junctions, at pontoon depth
+  vz += pc.junction_volume_m3 * -pc.pontoon_center_depth_m;
+  const double zb = vz / v;
+  const double c_hs = rho * g * (iwp + v * zb);
+  const PlatformProperties p = ComputePlatform(C(), cs, cd);
+  EXPECT_NEAR(p.displaced_volume_m3, v, 1e-6);
+  EXPECT_NEAR(p.buoyancy_center_z_m, zb, 1e-9);
+  EXPECT_NEAR(p.waterplane_inertia_m4, iwp, 1e-4);
+  EXPECT_NEAR(p.hydrostatic_pitch_stiffness_Nmprad, c_hs, 1.0);
+  // The same by the numbers, for the reader: V = 1570.80 + 7363.11 +
+  // 10631.25 + 641 m^3, I_wp = 490.87 + 3595.27 + 492971.57 m^4.
+  EXPECT_NEAR(v, 20206.15, 0.01);
+  EXPECT_NEAR(iwp, 497057.71, 0.01);
+}
+
+// Numbers the model does not take as input: FACTS' centre of buoyancy, the
+// WAMIT hydrostatic pitch stiffness 2.19e9, ElastoDyn's platform CG
+// (PtfmCMzt -14.4 m), FACTS' gravity term ~+3e8 and total ~2.75e9-2.86e9.
+TEST(Platform, NominalAgreesWithExternalReferences) {
+  const PlatformProperties p = ComputePlatform(C(), 51.75, 12.5);
+  EXPECT_NEAR(p.buoyancy_center_z_m, -13.63, 0.01);
+  EXPECT_NEAR(p.hydrostatic_pitch_stiffness_Nmprad, 2.19e9, 0.06e9);
+  EXPECT_NEAR(p.cg_z_m, -14.4, 0.6);
+  EXPECT_NEAR(p.gravity_pitch_stiffness_Nmprad, 3e8, 0.5e8);
+  EXPECT_NEAR(p.pitch_stiffness_Nmprad, 2.8e9, 0.1e9);
 }
 
 // Hand check at (c_s, c_d) = (36, 24): every term from the formulas in

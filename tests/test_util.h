@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <exception>
 #include <string>
+#include <typeinfo>
 
 #include "core/config/study_config.h"
+#include "core/util/error.h"
 
 namespace fowtccd::testing {
 
@@ -32,17 +35,22 @@ std::string SharedData(const std::string& relative);
                     "project, or FOWTCCD_SHARED_DATA): skipping";          \
   }
 
-// Checks that `fn` throws InputError whose message contains `needle`.
+// Checks that `fn` throws InputError (not merely some std::exception) whose
+// message contains `needle`.
 template <class Fn>
 ::testing::AssertionResult ThrowsWith(Fn&& fn, const std::string& needle) {
   try {
     fn();
-  } catch (const std::exception& e) {
+  } catch (const InputError& e) {
     if (std::string(e.what()).find(needle) != std::string::npos) {
       return ::testing::AssertionSuccess();
     }
     return ::testing::AssertionFailure()
            << "message '" << e.what() << "' lacks '" << needle << "'";
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure()
+           << "threw " << typeid(e).name() << " '" << e.what()
+           << "', not InputError (wanted '" << needle << "')";
   }
   return ::testing::AssertionFailure() << "no exception (wanted '" << needle
                                        << "')";

@@ -81,7 +81,8 @@ TEST(Turbulence, DefaultCasesFromConfig) {
   EXPECT_EQ(o.seed, 1007u);
   EXPECT_TRUE(testing::ThrowsWith([&] { WindCaseOptions(c, 12); },
                                   "--case: expected 1..11, got 12"));
-  o.IsValid(nullptr);
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
   TurbulenceOptions bad = o;
   bad.time_step_s = 0;
   std::string e;
