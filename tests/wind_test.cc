@@ -2,7 +2,11 @@
 // and determinism, readers for .wnd and WEIS .mat series, resampling.
 #include <gtest/gtest.h>
 
+#include <matio.h>
+
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "core/wind/turbulence.h"
 #include "core/wind/wind_series.h"
@@ -110,11 +114,21 @@ TEST(WindFiles, MalformedWndNamesTheLine) {
     std::string text, needle;
   } cases[] = {
       {"! c\n0 5 0\n1 6 0\n1 7 0\n", "x.wnd:4: time 1 s does not increase"},
-      {"0 5\n1 nan\n", "x.wnd:2: non-finite"},
+      {"0 5\n1 nan\n", "x.wnd:2: column 2: expected a finite number, got 'nan'"},
       {"0 5\n1 -2\n", "x.wnd:2: negative wind speed -2"},
       {"0 5\n1 250\n", "x.wnd:2: wind speed 250 m/s is not plausible"},
-      {"0 5\n1 fast\n", "x.wnd:2: expected 'time speed ...' numbers"},
+      {"0 5\n1 fast\n", "x.wnd:2: column 2: expected a finite number, got 'fast'"},
       {"! only comments\n", "fewer than two wind samples"},
+      {"0\n1\n", "x.wnd:1: expected 'time speed ...' (two or more columns), got 1"},
+      // A row missing one column (here the speed) is not a 0 m/s sample.
+      {"! t v dir vz\n778.0 16.0 0.00 0.00\n779.0  0.00 0.00\n780.0 16.0 0.00 0.00\n",
+       "x.wnd:3: expected 4 columns (as on line 2), got 3"},
+      {"0 5 0\n1 6 0 0\n", "x.wnd:2: expected 3 columns (as on line 1), got 4"},
+      // Columns the reader does not use must still be finite numbers.
+      {"0 5 0 0\n1 6 inf 0\n", "x.wnd:2: column 3: expected a finite number, got 'inf'"},
+      {"0 5 0 0\n1 6 0 -inf\n", "x.wnd:2: column 4: expected a finite number, got '-inf'"},
+      {"0 5 0 0\n1 6 0 1e999\n", "x.wnd:2: column 4: expected a finite number"},
+      {"0 5 north 0\n1 6 0 0\n", "x.wnd:1: column 3: expected a finite number, got 'north'"},
   };
   for (const Case& c : cases) {
     testing::WriteFile(dir + "/x.wnd", c.text);
@@ -122,6 +136,40 @@ TEST(WindFiles, MalformedWndNamesTheLine) {
   }
   EXPECT_TRUE(testing::ThrowsWith([&] { ReadWindFile(dir + "/x.csv"); },
                                   "expected .wnd or .mat"));
+}
+
+// Writes a WEIS wind file: struct Chan with vectors tt and RtVAvgxh.
+void WriteWeisWind(const std::string& path, std::vector<double> t,
+                   std::vector<double> v) {
+  mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+  const char* fields[] = {"tt", "RtVAvgxh"};
+  size_t one[2] = {1, 1};
+  matvar_t* chan = Mat_VarCreateStruct("Chan", 2, one, fields, 2);
+  size_t dt[2] = {t.size(), 1}, dv[2] = {v.size(), 1};
+  Mat_VarSetStructFieldByName(
+      chan, "tt", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dt, t.data(), 0));
+  Mat_VarSetStructFieldByName(
+      chan, "RtVAvgxh", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dv, v.data(), 0));
+  Mat_VarWrite(mat, chan, MAT_COMPRESSION_NONE);
+  Mat_VarFree(chan);
+  Mat_Close(mat);
+}
+
+TEST(WindFiles, MatSeriesRejectsNonFiniteSamples) {
+  const std::string dir = testing::TempDir("windmat");
+  const double inf = std::numeric_limits<double>::infinity();
+  WriteWeisWind(dir + "/ok.mat", {0, 1, 2}, {5, 6, 7});
+  EXPECT_DOUBLE_EQ(ReadWindFile(dir + "/ok.mat").speed_mps[2], 7.0);
+  WriteWeisWind(dir + "/v.mat", {0, 1, 2}, {5, inf, 7});
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReadWindFile(dir + "/v.mat"); },
+                                  "v.mat: sample 1: non-finite"));
+  WriteWeisWind(dir + "/t.mat", {0, std::nan(""), 2}, {5, 6, 7});
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReadWindFile(dir + "/t.mat"); },
+                                  "t.mat: sample 1: non-finite"));
+  WriteWeisWind(dir + "/n.mat", {0, 1, 2}, {5, 6});
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReadWindFile(dir + "/n.mat"); },
+                                  "differ in length"));
 }
 
 TEST(WindFiles, ResampleIsExactOnLinearWind) {

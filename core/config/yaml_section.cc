@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "core/util/error.h"
 
@@ -25,6 +27,35 @@ bool Range::Contains(double v) const {
 
 namespace {
 int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
+
+// Throws for a key given twice in one mapping anywhere below `node` (yaml-cpp
+// keeps both entries; a lookup would silently take one). `depth` bounds the
+// walk, since aliases may make the graph cyclic.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
+                         const std::string& path, int depth) {
+  if (depth > 64) return;
+  if (node.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line of its first occurrence
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : "";
+      const std::string dotted = path.empty() ? key : path + "." + key;
+      if (it->first.IsScalar()) {
+        const auto [first, inserted] = seen.emplace(key, LineOf(it->first));
+        if (!inserted) {
+          throw InputError(Located(file, LineOf(it->first),
+                                   dotted + ": key given twice (first on line " +
+                                       std::to_string(first->second) + ")"));
+        }
+      }
+      RejectDuplicateKeys(it->second, file, dotted, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], file, path + "[" + std::to_string(i) + "]",
+                          depth + 1);
+    }
+  }
+}
 }  // namespace
 
 YamlSection::YamlSection(std::unique_ptr<YAML::Node> node, std::string file,
@@ -46,6 +77,7 @@ YamlSection YamlSection::LoadFile(const std::string& path) {
   if (!root.IsMap()) {
     throw InputError(Located(path, 1, "expected a mapping at the top level"));
   }
+  RejectDuplicateKeys(root, path, "", 0);
   return YamlSection(std::make_unique<YAML::Node>(root), path, "");
 }
 

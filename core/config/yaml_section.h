@@ -4,7 +4,9 @@
 // failure throws InputError "file:line: dotted.key: what was expected, what was
 // found": a missing key names the mapping's line, a bad value its own line.
 // Finish() rejects keys that were never asked for, so a misspelt key is an
-// error instead of a silently ignored setting.
+// error instead of a silently ignored setting; LoadFile() rejects a key given
+// twice in one mapping (naming the second occurrence), so one of two values
+// never wins silently.
 #ifndef FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 #define FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 
@@ -34,8 +36,8 @@ struct Range {
 
 class YamlSection {
  public:
-  // Loads a file; throws InputError if it cannot be read or parsed, or if its
-  // top level is not a mapping.
+  // Loads a file; throws InputError if it cannot be read or parsed, if its
+  // top level is not a mapping, or if any mapping in it repeats a key.
   static YamlSection LoadFile(const std::string& path);
 
   YamlSection(const YamlSection&) = delete;

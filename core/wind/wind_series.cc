@@ -7,6 +7,8 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/io/matio_util.h"
 #include "core/util/error.h"
@@ -70,23 +72,44 @@ WindSeries ReadWndFile(const std::string& path) {
   w.source = path;
   std::string line;
   int n = 0;
+  size_t columns = 0;  // of the first data row; every row must match
+  int first_row = 0;
   while (std::getline(in, line)) {
     ++n;
     const std::string_view text = TrimBlanks(line);
     if (text.empty() || text[0] == '!' || text[0] == '#') continue;
     std::istringstream ss(line);
-    std::string a, c;
-    ss >> a >> c;
-    double t = 0, v = 0;
-    if (!ParseDouble(a, &t) || !ParseDouble(c, &v)) {
-      throw InputError(Located(path, n,
-                               "expected 'time speed ...' numbers, got '" +
-                                   std::string(text.substr(0, 60)) + "'"));
+    std::vector<double> row;
+    std::string token;
+    while (ss >> token) {
+      double x = 0;
+      if (!ParseDouble(token, &x) || !std::isfinite(x)) {
+        throw InputError(Located(path, n,
+                                 "column " + std::to_string(row.size() + 1) +
+                                     ": expected a finite number, got '" +
+                                     token.substr(0, 40) + "'"));
+      }
+      row.push_back(x);
     }
-    CheckSample(path + ":" + std::to_string(n), t, v,
+    if (columns == 0) {
+      if (row.size() < 2) {
+        throw InputError(Located(path, n,
+                                 "expected 'time speed ...' (two or more "
+                                 "columns), got " + std::to_string(row.size())));
+      }
+      columns = row.size();
+      first_row = n;
+    } else if (row.size() != columns) {
+      throw InputError(Located(path, n,
+                               "expected " + std::to_string(columns) +
+                                   " columns (as on line " +
+                                   std::to_string(first_row) + "), got " +
+                                   std::to_string(row.size())));
+    }
+    CheckSample(path + ":" + std::to_string(n), row[0], row[1],
                 w.t_s.empty() ? 0 : w.t_s.back(), w.t_s.empty());
-    w.t_s.push_back(t);
-    w.speed_mps.push_back(v);
+    w.t_s.push_back(row[0]);
+    w.speed_mps.push_back(row[1]);
   }
   if (w.t_s.size() < 2) throw InputError(path + ": fewer than two wind samples");
   return w;

@@ -2,13 +2,15 @@
 //
 // A WindSeries is a time grid t_s (strictly increasing) and the
 // rotor-effective longitudinal wind speed w(t) (m/s). Sources:
-//   - OpenFAST/InflowWind uniform-wind `.wnd` text files (`!` comments; the
-//     first two columns are time (s) and horizontal wind speed (m/s));
+//   - OpenFAST/InflowWind uniform-wind `.wnd` text files (`!` or `#`
+//     comments; the first two columns are time (s) and horizontal wind speed
+//     (m/s); every data row has as many columns as the first, each a finite
+//     number, used or not);
 //   - the WEIS `.mat` series (struct `Chan` with vectors `tt` and
 //     `RtVAvgxh`, the rotor-disk average from OpenFAST);
 //   - fowtccd's own turbulence generator (turbulence.h).
 // Readers reject non-monotonic time, non-finite values, negative speeds and
-// speeds above 100 m/s, naming the file and the line (or index).
+// speeds above 100 m/s, naming the file and the line (or sample index).
 #ifndef FOWTCCD_CORE_WIND_WIND_SERIES_H_
 #define FOWTCCD_CORE_WIND_WIND_SERIES_H_
 
