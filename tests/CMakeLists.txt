@@ -20,6 +20,7 @@ set(FOWTCCD_TESTS
   wind_test
   ocp_test
   banded_lu_test
+  reader_mutation_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -31,3 +32,4 @@ foreach(t ${FOWTCCD_TESTS})
 endforeach()
 add_dependencies(cli_test fowtccd)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
+target_link_libraries(wind_test PRIVATE PkgConfig::MATIO)
