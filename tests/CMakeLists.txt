@@ -21,6 +21,7 @@ set(FOWTCCD_TESTS
   ocp_test
   banded_lu_test
   economics_test
+  reader_mutation_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -41,3 +42,4 @@ add_test(NAME include_layering
           -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/include_layering
           -P ${CMAKE_CURRENT_SOURCE_DIR}/include_layering_test.cmake)
+target_link_libraries(wind_test PRIVATE PkgConfig::MATIO)
