@@ -136,6 +136,12 @@ objective:                         # PAPER Eq. (OC), (powerCor), (pitchPen)
   torque_penalty: 1.0e-16
   pitch_penalty: 10.0
   platform_pitch_penalty: 1.0
+  # What Pi_c weighs: `deviation` from the operating schedule, u - u_o(w)
+  # (the paper's subproblem variables (xi_Delta, u_Delta), and its authors'
+  # code, which poses the subproblem in deviation variables and expands only
+  # the power term about the operating point: FORMULATION.md), or the
+  # `absolute` controls u (the paper's equation read literally).
+  control_penalty: deviation
 
 cost:
   fixed_charge_rate: 0.056         # PAPER Table 1

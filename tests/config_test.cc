@@ -50,6 +50,7 @@ TEST(StudyConfig, DefaultLoadsWithPaperValues) {
   EXPECT_DOUBLE_EQ(c.constraints.gen_speed_max_radps, 0.7850);
   EXPECT_DOUBLE_EQ(c.cost.fixed_charge_rate, 0.056);
   EXPECT_DOUBLE_EQ(c.platform.nominal_column_spacing_m, 51.75);
+  EXPECT_EQ(c.objective.control_penalty, ControlPenalty::kDeviation);
 }
 
 TEST(StudyConfig, UnknownKeyNamesFileLineAndKey) {
@@ -97,6 +98,13 @@ TEST(StudyConfig, OutOfRangeNamed) {
   EXPECT_TRUE(ThrowsWith(
       [] { LoadEdited("backend: ceres", "backend: osqp"); },
       "solver.backend: expected one of {ceres, ipopt}, got 'osqp'"));
+  const std::string edit2 = "  control_penalty: deviation";
+  EXPECT_TRUE(ThrowsWith(
+      [&] { LoadEdited(edit2, "  control_penalty: relative"); },
+      "study.yaml:" + std::to_string(LineOf(DefaultText(), edit2)) +
+          ": objective.control_penalty: expected one of {deviation, absolute}, got 'relative'"));
+  EXPECT_EQ(LoadEdited(edit2, "  control_penalty: absolute").objective.control_penalty,
+            ControlPenalty::kAbsolute);
 }
 
 TEST(StudyConfig, ListErrorsNamed) {

@@ -153,8 +153,10 @@ TEST(Transcription, ActiveConstraintsNameEveryBoundThatIsMet) {
 }
 
 // With the dynamics switched off (A = B = 0, d = 0) the problem decouples by
-// node: minimize -k eta tau omega_o + a_tau tau^2 + a_beta beta^2 with
-// 0 <= beta: tau* = k eta omega_o / (2 a_tau), beta* = 0 (at its bound).
+// node: minimize -k eta tau omega_o + a_tau (tau - r_tau)^2 +
+// a_beta (beta - r_beta)^2 with 0 <= beta: tau* = r_tau + k eta omega_o /
+// (2 a_tau), beta* = max(r_beta, 0); r = u_o(w_k) for the deviation form,
+// r = 0 for the absolute form (then beta* = 0 is at its bound).
 TEST(Solvers, ClosedFormStaticOptimum) {
   LinearModelSet s = RomLpv().training();
   for (LinearPoint& q : s.points) {
@@ -163,27 +165,38 @@ TEST(Solvers, ClosedFormStaticOptimum) {
   }
   for (LinearPoint& q : s.points) q.xop = s.points[10].xop;  // no dxo/dw
   const LpvModel lpv = LpvModel::Build(s);
-  OcpOptions o = Options(10, 2.0);
-  o.torque_penalty = 1e-15;
-  o.output_bounds.clear();
-  const OcpProblem p(lpv, ShortCase(5, 30, 61), o);
   const double omega = s.points[10].xop(kGenSpeed);
-  const double tau_star = o.power_weight * o.gen_efficiency * omega / (2 * o.torque_penalty);
-  ASSERT_LT(tau_star, o.torque_max_Nm);
-  for (int b = 0; b < 2; ++b) {
-    const OcpResult r = b ? SolveWithIpopt(p) : SolveWithCeres(p);
-    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << r.summary.BriefReport();
-    Eigen::VectorXd x;
-    Eigen::Vector2d v;
-    for (int k = 1; k < p.nodes(); k += 7) {
-      p.Unscale(r.z.data(), k, &x, &v);
-      EXPECT_NEAR(p.uo(k)(0) + v(0), tau_star, 1e-4 * tau_star) << r.summary.backend;
-      // beta* = 0 is a degenerate bound (zero multiplier, gradient 20 beta
-      // vanishing at it): 1e-4 rad is 0.006 deg.
-      EXPECT_NEAR(p.uo(k)(1) + v(1), 0.0, 1e-4) << r.summary.backend;
+  for (ControlPenalty form : {ControlPenalty::kDeviation, ControlPenalty::kAbsolute}) {
+    const bool dev = form == ControlPenalty::kDeviation;
+    OcpOptions o = Options(10, 2.0);
+    o.torque_penalty = 1e-15;
+    o.torque_max_Nm = 40e6;  // tau* inside the bounds for both forms
+    o.control_penalty = form;
+    o.output_bounds.clear();
+    const OcpProblem p(lpv, ShortCase(5, 30, 61), o);
+    const double dtau = o.power_weight * o.gen_efficiency * omega / (2 * o.torque_penalty);
+    for (int b = 0; b < 2; ++b) {
+      const OcpResult r = b ? SolveWithIpopt(p) : SolveWithCeres(p);
+      const std::string what = r.summary.backend + (dev ? " deviation" : " absolute");
+      ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << what << ": " << r.summary.BriefReport();
+      Eigen::VectorXd x;
+      Eigen::Vector2d v;
+      double energy = 0;
+      for (int k = 0; k < p.nodes(); ++k) {
+        const double tau_star = (dev ? p.uo(k)(0) : 0) + dtau;
+        const double beta_star = dev ? std::max(p.uo(k)(1), 0.0) : 0;
+        ASSERT_LT(tau_star, o.torque_max_Nm);
+        energy += p.Weight(k) * o.gen_efficiency * tau_star * omega;
+        if (k == 0 || k % 7) continue;
+        p.Unscale(r.z.data(), k, &x, &v);
+        EXPECT_NEAR(p.uo(k)(0) + v(0), tau_star, 1e-4 * tau_star) << what << " node " << k;
+        // beta* = 0 is a degenerate bound (zero multiplier, gradient 20 beta
+        // vanishing at it): 1e-4 rad is 0.006 deg.
+        EXPECT_NEAR(p.uo(k)(1) + v(1), beta_star, 1e-4) << what << " node " << k;
+      }
+      const double power = energy / p.horizon();
+      EXPECT_NEAR(r.summary.avg_power_W, power, 1e-4 * power) << what;
     }
-    EXPECT_NEAR(r.summary.avg_power_W, o.gen_efficiency * tau_star * omega,
-                1e-4 * o.gen_efficiency * tau_star * omega);
   }
 }
 
@@ -206,41 +219,52 @@ TEST(CeresCosts, AnalyticJacobiansMatchCentralDifferences) {
   for (int k : {0, 10, 80, 120}) {
     ExpectJacobianMatchesDifferences(internal::NodeCost(p, t, k, &al, 0.6), {z0.data()});
   }
+  OcpOptions o = Options(4);
+  o.control_penalty = ControlPenalty::kAbsolute;
+  const OcpProblem q(RomLpv(), ShortCase(5, 60, 121), o);
+  const internal::ScaledTranscription tq(q);
+  for (int k : {0, 10, 80, 120}) {
+    ExpectJacobianMatchesDifferences(internal::NodeCost(q, tq, k, &al, 0.6), {z0.data()});
+  }
 }
 
 TEST(CeresCosts, ObjectiveResidualsAreTheNodeObjective) {
   // NodeCost's first four residuals write f_k = J_k / h as squares:
   // 1/2 |r|^2 = f_k + w C, and their Jacobian gives f_k's gradient, J' r =
   // df_k/dz (internal/node_objective.h). Hinges off (large negative
-  // multipliers), points generic.
-  const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), Options(4));
-  const internal::ScaledTranscription t(p);
-  internal::AlState al;
-  al.hinges_per_node = internal::HingeLayout(p).per_node;
-  al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
-  al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, -1e9);
-  const int nz = p.vars_per_node();
-  const double shift = internal::NodeCost::Shift(p);
-  std::vector<double> z(nz);
-  for (int i = 0; i < nz; ++i) z[i] = 0.3 * std::sin(0.9 * i + 0.4);
-  for (int k : {0, 17, 120}) {
-    const internal::NodeCost cost(p, t, k, &al, shift);
-    const internal::NodeObjective f(p, k, p.Weight(k) / p.h());
-    std::vector<double> r(cost.num_residuals()), J(cost.num_residuals() * nz);
-    const double* blocks[1] = {z.data()};
-    double* jac[1] = {J.data()};
-    ASSERT_TRUE(cost.Evaluate(blocks, r.data(), jac));
-    double half_sq = 0;
-    std::vector<double> jr(nz, 0.0), grad(nz, 0.0);
-    for (int i = 0; i < 4; ++i) {
-      half_sq += 0.5 * r[i] * r[i];
-      for (int c = 0; c < nz; ++c) jr[c] += J[i * nz + c] * r[i];
-    }
-    for (size_t i = 4; i < r.size(); ++i) EXPECT_EQ(r[i], 0.0) << "hinge " << i - 4;
-    EXPECT_NEAR(half_sq - f.w * shift, f.Value(z.data()), 1e-9 * f.w * shift) << k;
-    f.AddGradient(z.data(), grad.data());
-    for (int c = 0; c < nz; ++c) {
-      EXPECT_NEAR(jr[c], grad[c], 1e-9 * std::max(1.0, std::abs(grad[c]))) << k << " " << c;
+  // multipliers), points generic; both forms of the control penalty.
+  for (ControlPenalty form : {ControlPenalty::kDeviation, ControlPenalty::kAbsolute}) {
+    OcpOptions o = Options(4);
+    o.control_penalty = form;
+    const OcpProblem p(RomLpv(), ShortCase(5, 60, 121), o);
+    const internal::ScaledTranscription t(p);
+    internal::AlState al;
+    al.hinges_per_node = internal::HingeLayout(p).per_node;
+    al.lambda_defect.assign((p.nodes() - 1) * p.num_states(), 0.0);
+    al.lambda_hinge.assign(p.nodes() * al.hinges_per_node, -1e9);
+    const int nz = p.vars_per_node();
+    const double shift = internal::NodeCost::Shift(p);
+    std::vector<double> z(nz);
+    for (int i = 0; i < nz; ++i) z[i] = 0.3 * std::sin(0.9 * i + 0.4);
+    for (int k : {0, 17, 120}) {
+      const internal::NodeCost cost(p, t, k, &al, shift);
+      const internal::NodeObjective f(p, k, p.Weight(k) / p.h());
+      std::vector<double> r(cost.num_residuals()), J(cost.num_residuals() * nz);
+      const double* blocks[1] = {z.data()};
+      double* jac[1] = {J.data()};
+      ASSERT_TRUE(cost.Evaluate(blocks, r.data(), jac));
+      double half_sq = 0;
+      std::vector<double> jr(nz, 0.0), grad(nz, 0.0);
+      for (int i = 0; i < 4; ++i) {
+        half_sq += 0.5 * r[i] * r[i];
+        for (int c = 0; c < nz; ++c) jr[c] += J[i * nz + c] * r[i];
+      }
+      for (size_t i = 4; i < r.size(); ++i) EXPECT_EQ(r[i], 0.0) << "hinge " << i - 4;
+      EXPECT_NEAR(half_sq - f.w * shift, f.Value(z.data()), 1e-9 * f.w * shift) << k;
+      f.AddGradient(z.data(), grad.data());
+      for (int c = 0; c < nz; ++c) {
+        EXPECT_NEAR(jr[c], grad[c], 1e-9 * std::max(1.0, std::abs(grad[c]))) << k << " " << c;
+      }
     }
   }
 }
@@ -395,10 +419,10 @@ TEST(Solvers, WarmStartFromAnotherProblemReachesItsOptimum) {
 }
 
 TEST(Solvers, LazyOutputMultipliersReachTheOptimumWhenABoundTurnsActive) {
-  // Warm start from the solution with a loose shear bound (4.6 MN, above the
-  // peak of ~4.5 MN: no output bound active) onto a tight one (3.5 MN): the
+  // Warm start from the solution with a loose shear bound (3.2 MN, above the
+  // peak of ~3.0 MN: no output bound active) onto a tight one (2.7 MN): the
   // sweep gets output multipliers only where the start's shear is within
-  // 10 % of 3.5 MN (the final check covers every node); whether it
+  // 10 % of 2.7 MN (the final check covers every node); whether it
   // converges or falls back, the result is the tight problem's optimum.
   OcpOptions o = Options(6);
   auto with_shear_max = [&](double max) {
@@ -407,12 +431,18 @@ TEST(Solvers, LazyOutputMultipliersReachTheOptimumWhenABoundTurnsActive) {
     }
     return OcpProblem(RomLpv(), ShortCase(3, 120, 481), o);
   };
-  const OcpProblem loose = with_shear_max(4.6e6);
-  const OcpProblem tight = with_shear_max(3.5e6);
+  const OcpProblem loose = with_shear_max(3.2e6);
+  const OcpProblem tight = with_shear_max(2.7e6);
   const OcpResult a = SolveWithCeres(loose);
   ASSERT_EQ(a.summary.status, OcpStatus::kOptimal);
   const OcpResult cold = SolveWithCeres(tight), warm = SolveWithCeres(tight, CeresOcpOptions{}, a);
   ASSERT_EQ(cold.summary.status, OcpStatus::kOptimal);
+  const auto shear_active = [](const OcpResult& r) {
+    const auto& c = r.summary.active_constraints;
+    return std::find(c.begin(), c.end(), "twr_bs_fxt_N_max") != c.end();
+  };
+  EXPECT_FALSE(shear_active(a));
+  EXPECT_TRUE(shear_active(cold));
   ASSERT_EQ(warm.summary.status, OcpStatus::kOptimal) << warm.summary.BriefReport();
   EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
               1e-6 * std::abs(cold.summary.objective));
@@ -446,27 +476,88 @@ void ExpectBackendsAgree(const OcpProblem& p, const std::string& what) {
 }
 
 TEST(Solvers, CeresMatchesIpoptOnTheRomLpv) {
-  for (int c : {2, 5, 7, 10}) {
-    for (double theta : {4.0, 6.0}) {
-      const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), Options(theta));
-      if (c != 10) {  // case 10 may be infeasible: then both must say so
-        ASSERT_EQ(SolveWithIpopt(p).summary.status, OcpStatus::kOptimal) << c << " " << theta;
+  // Both forms of the control penalty, on 120 s (481 nodes) of each case.
+  for (ControlPenalty form : {ControlPenalty::kDeviation, ControlPenalty::kAbsolute}) {
+    const std::string name = form == ControlPenalty::kDeviation ? "deviation" : "absolute";
+    for (int c : {2, 5, 7, 10}) {
+      for (double theta : {4.0, 6.0}) {
+        OcpOptions o = Options(theta);
+        o.control_penalty = form;
+        const OcpProblem p(RomLpv(), ShortCase(c, 120, 481), o);
+        const std::string what =
+            name + ", case " + std::to_string(c) + ", " + std::to_string(theta) + " deg";
+        if (c != 10) {  // case 10 may be infeasible: then both must say so
+          ASSERT_EQ(SolveWithIpopt(p).summary.status, OcpStatus::kOptimal) << what;
+        }
+        ExpectBackendsAgree(p, what);
       }
-      ExpectBackendsAgree(p, "case " + std::to_string(c) + ", " + std::to_string(theta) + " deg");
+    }
+  }
+}
+
+// Generator torque over the bounded part of the horizon: the fraction of
+// nodes within 0.1 % of tau_max and the mean.
+void TorqueAtBound(const OcpProblem& p, const OcpResult& r, double* at_max, double* mean) {
+  Eigen::VectorXd x;
+  Eigen::Vector2d v;
+  int n = 0, at = 0;
+  double sum = 0;
+  for (int k = 0; k < p.nodes(); ++k) {
+    if (!p.StateBoundsAt(k)) continue;
+    p.Unscale(r.z.data(), k, &x, &v);
+    const double tau = p.uo(k)(0) + v(0);
+    at += tau > (1 - 1e-3) * p.options().torque_max_Nm;
+    sum += tau;
+    ++n;
+  }
+  *at_max = static_cast<double>(at) / n;
+  *mean = sum / n;
+}
+
+TEST(Solvers, DeviationPenaltyHoldsTorqueAtItsBound) {
+  // Case 8 (18 m/s), 120 s. Above rated the schedule's torque is rated
+  // torque, so the deviation penalty costs nothing at tau_max and the power
+  // term holds torque there; the absolute penalty's marginal cost 2 a_tau tau
+  // is, with ten times the paper's torque weight, more than the marginal
+  // power k eta omega at tau_max (2e-15 x 19.8e6 = 4e-8 > 7.6e-9), and holds
+  // torque well below. At the paper's weight the deviation form does the same.
+  for (double a : {1e-16, 1e-15}) {
+    for (ControlPenalty form : {ControlPenalty::kDeviation, ControlPenalty::kAbsolute}) {
+      const bool dev = form == ControlPenalty::kDeviation;
+      if (!dev && a < 1e-15) continue;
+      OcpOptions o = Options(6);
+      o.control_penalty = form;
+      o.torque_penalty = a;
+      const OcpProblem p(RomLpv(), ShortCase(8, 120, 481), o);
+      for (int b = 0; b < 2; ++b) {
+        const OcpResult r = b ? SolveWithIpopt(p) : SolveWithCeres(p);
+        const std::string what = r.summary.backend + (dev ? " deviation" : " absolute") +
+                                 ", a_tau " + std::to_string(a);
+        ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << what << ": " << r.summary.BriefReport();
+        double at_max, mean;
+        TorqueAtBound(p, r, &at_max, &mean);
+        if (dev) {
+          EXPECT_GE(at_max, 0.95) << what;
+          EXPECT_GT(mean, 0.999 * o.torque_max_Nm) << what;
+        } else {
+          EXPECT_LE(at_max, 0.5) << what;
+          EXPECT_LT(mean, 0.9 * o.torque_max_Nm) << what;
+        }
+      }
     }
   }
 }
 
 TEST(Solvers, CeresMatchesIpoptWithAnActiveTowerLoadBound) {
-  // Case 3 (8 m/s) peaks at ~4.5 MN tower-base shear: a 3.5 MN bound is active
-  // in the gusts, which exercises the output-bound multipliers of both
+  // Case 3 (8 m/s, 120 s) peaks at ~3.0 MN tower-base shear: a 2.7 MN bound is
+  // active in the gusts, which exercises the output-bound multipliers of both
   // Ceres formulations (hinges and the KKT complementarity).
   OcpOptions o = Options(6);
   for (OutputBound& b : o.output_bounds) {
-    if (b.name == "twr_bs_fxt_N") b.max = 3.5e6;
+    if (b.name == "twr_bs_fxt_N") b.max = 2.7e6;
   }
   const OcpProblem p(RomLpv(), ShortCase(3, 120, 481), o);
-  ExpectBackendsAgree(p, "case 3, F_s <= 3.5 MN");
+  ExpectBackendsAgree(p, "case 3, F_s <= 2.7 MN");
   const OcpResult a = SolveWithCeres(p);
   bool active = false;
   for (const std::string& c : a.summary.active_constraints) {
@@ -476,7 +567,7 @@ TEST(Solvers, CeresMatchesIpoptWithAnActiveTowerLoadBound) {
   // A warm start from this solution on a slightly tighter bound goes
   // through Newton with active output bounds.
   for (OutputBound& b : o.output_bounds) {
-    if (b.name == "twr_bs_fxt_N") b.max = 3.45e6;
+    if (b.name == "twr_bs_fxt_N") b.max = 2.65e6;
   }
   const OcpProblem q(RomLpv(), ShortCase(3, 120, 481), o);
   const OcpResult cold = SolveWithCeres(q), warm = SolveWithCeres(q, CeresOcpOptions{}, a);
@@ -573,7 +664,7 @@ TEST(Solvers, InvalidCeresOptionsAreRejectedByName) {
 }
 
 TEST(Trends, TighterPitchBoundLowersPower) {
-  // Case 5 (12 m/s), the full 600 s: 14.68, 14.67, 14.65, 14.43, 13.38 MW.
+  // Case 5 (12 m/s), the full 600 s: 14.65, 14.65, 14.64, 14.42, 13.37 MW.
   double prev = 1e300, first = 0;
   for (double theta : {7.0, 6.0, 5.0, 4.0, 3.0}) {
     const OcpProblem p(RomLpv(), ShortCase(5, 600, 1201), Options(theta));

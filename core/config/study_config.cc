@@ -239,7 +239,10 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     c.objective = {s.Number("power_weight", kPos),
                    s.Number("torque_penalty", kNonNeg),
                    s.Number("pitch_penalty", kNonNeg),
-                   s.Number("platform_pitch_penalty", kNonNeg)};
+                   s.Number("platform_pitch_penalty", kNonNeg),
+                   s.Choice("control_penalty", {"deviation", "absolute"}) == "absolute"
+                       ? ControlPenalty::kAbsolute
+                       : ControlPenalty::kDeviation};
     s.Finish();
   }
   {

@@ -144,11 +144,16 @@ struct ConstraintsConfig {
   double bounds_start_s;  // state/output bounds hold from this time on
 };
 
+// What the control penalty Pi_c weighs: the deviation from the operating
+// schedule, u - u_o(w) (kDeviation), or the absolute control u (kAbsolute).
+enum class ControlPenalty { kDeviation, kAbsolute };
+
 struct ObjectiveConfig {
   double power_weight;           // k in -k P
   double torque_penalty;         // Pi_c (1,1), per N^2 m^2
   double pitch_penalty;          // Pi_c (2,2), per rad^2
   double platform_pitch_penalty; // Pi_p, per rad^2
+  ControlPenalty control_penalty;  // "deviation" or "absolute"
 };
 
 struct CostConfig {

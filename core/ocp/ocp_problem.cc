@@ -51,6 +51,7 @@ OcpOptions OcpOptionsFromConfig(const StudyConfig& c, double theta_max_deg,
   o.torque_penalty = c.objective.torque_penalty;
   o.pitch_penalty = c.objective.pitch_penalty;
   o.platform_pitch_penalty = c.objective.platform_pitch_penalty;
+  o.control_penalty = c.objective.control_penalty;
   o.gen_efficiency = c.drivetrain.generator_efficiency;
   o.bounds_start_s = k.bounds_start_s;
   return o;
@@ -143,7 +144,8 @@ OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
     sx_(i) = sc;
   }
   // Controls: scaled so their quadratic penalty has unit curvature
-  // (su = 1/sqrt(a)): 1e8 N m for a_tau = 1e-16 and 0.32 rad for a_beta = 10.
+  // (su = 1/sqrt(a), the same for either penalty form: only the reference
+  // differs): 1e8 N m for a_tau = 1e-16 and 0.32 rad for a_beta = 10.
   // Measured: 3x fewer LM iterations than 1 MN m / 0.05 rad.
   su_ << (options.torque_penalty > 0 ? 1 / std::sqrt(options.torque_penalty) : 1e6),
       (options.pitch_penalty > 0 ? 1 / std::sqrt(options.pitch_penalty) : 0.05);

@@ -11,12 +11,15 @@
 //   c_k = x_{k+1} - x_k - h/2 (f_k + f_{k+1}) = 0,   f_k = A_k x_k + B_k v_k - d_k,
 // initial condition x_0 = 0 (xi(0) = xi_o(w(0))).
 //
-// Objective, composite trapezoid on the original variables:
-//   J = int_0^tf ( -k eta tau_g omega_g + a_tau tau_g^2 + a_beta beta^2
-//                  + a_theta Theta_p^2 ) dt
+// Objective, composite trapezoid:
+//   J = int_0^tf ( -k eta tau_g omega_g + a_tau (tau_g - r_tau)^2
+//                  + a_beta (beta - r_beta)^2 + a_theta Theta_p^2 ) dt
 // with tau_g = tau_o + v_0, omega_g = omega_o + x_iw, etc. (the bilinear
-// power term expanded exactly about the operating point). The solvers
-// minimize J / tf.
+// power term expanded exactly about the operating point). The control
+// penalty's reference r = (r_tau, r_beta) is the operating schedule u_o(w)
+// for ControlPenalty::kDeviation, i.e. a_tau v_0^2 + a_beta v_1^2 in the
+// deviation variables, and 0 for kAbsolute (a_tau tau_g^2 + a_beta beta^2).
+// The solvers minimize J / tf.
 //
 // Bounds (absolute): 0 <= omega_g <= omega_max, Theta_p <= Theta_max,
 // 0 <= tau_g <= tau_max, 0 <= beta <= beta_max, and upper bounds on the
@@ -54,6 +57,7 @@ struct OcpOptions {
   double torque_penalty = 1e-16;         // a_tau
   double pitch_penalty = 10;             // a_beta
   double platform_pitch_penalty = 1;     // a_theta
+  ControlPenalty control_penalty = ControlPenalty::kDeviation;  // what a_tau, a_beta weigh
   double gen_efficiency = 0.9655;
   // State and output bounds hold from this time on (and never at node 0).
   // The initial operating point can violate the speed bound (rated speed

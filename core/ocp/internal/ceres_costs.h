@@ -64,15 +64,17 @@ class DefectCost : public ceres::CostFunction {
 
 // Objective terms and PHR hinges of node k (one parameter block, the node
 // vector z_k = [x~_k, v~_k]). The objective f_k = J_k / h
-// (internal/node_objective.h) as squares, 1/2 (r0^2 + r1^2 + r2^2 + r3^2) =
-// f_k + w C (C the shift, a constant):
+// (internal/node_objective.h, r the control penalty's reference) as
+// squares, 1/2 (r0^2 + r1^2 + r2^2 + r3^2) = f_k + w C (C the shift, a
+// constant):
 //   residuals 0, 1: the torque penalty and the power term together,
-//     a tau^2 - k eta tau omega = a (tau - kappa omega)^2 - b omega^2 with
-//     kappa = k eta / (2 a), b = (k eta)^2 / (4 a):
-//     r1 = sqrt(2 w a) (tau - kappa omega)   (linear: exact curvature)
-//     r0 = sqrt(2 w (C - b omega^2))         (the small concave rest, shifted)
+//     a (tau - r_tau)^2 - k eta tau omega
+//       = a (tau - r_tau - kappa omega)^2 - b omega^2 - k eta r_tau omega
+//     with kappa = k eta / (2 a), b = (k eta)^2 / (4 a):
+//     r1 = sqrt(2 w a) (tau - r_tau - kappa omega)   (linear: exact curvature)
+//     r0 = sqrt(2 w (C - b omega^2 - k eta r_tau omega))  (the rest, shifted)
 //     With a = 0: r0 = sqrt(2 w (C - k eta tau omega)), r1 = 0.
-//   residuals 2, 3: sqrt(2 w a) * (beta, theta)
+//   residuals 2, 3: sqrt(2 w a) * (beta - r_beta, theta)
 //   then the hinges g <= 0 of internal/hinge_layout.h as
 //   sqrt(mu) max(0, g + lambda/mu).
 class NodeCost : public ceres::CostFunction {
@@ -88,13 +90,18 @@ class NodeCost : public ceres::CostFunction {
   }
 
   // The shift C of p: it keeps r0's argument positive with a margin of 3x
-  // its largest value within the bounds.
+  // its largest value within the bounds (omega up to max(omega_max, 1),
+  // r_tau up to the largest scheduled torque).
   static double Shift(const OcpProblem& p) {
     const OcpOptions& o = p.options();
     const double ke = o.power_weight * o.gen_efficiency;
     const double om_ref = std::max(o.omega_max_radps, 1.0);
-    return o.torque_penalty > 0 ? 3 * ke * ke / (4 * o.torque_penalty) * om_ref * om_ref
-                                : 3 * ke * o.torque_max_Nm * om_ref;
+    if (o.torque_penalty == 0) return 3 * ke * o.torque_max_Nm * om_ref;
+    double r_ref = 0;
+    if (o.control_penalty == ControlPenalty::kDeviation) {
+      for (int k = 0; k < p.nodes(); ++k) r_ref = std::max(r_ref, std::abs(p.uo(k)(0)));
+    }
+    return 3 * (ke * ke / (4 * o.torque_penalty) * om_ref + ke * r_ref) * om_ref;
   }
 
   bool Evaluate(double const* const* x, double* r, double** J) const override {
@@ -112,14 +119,15 @@ class NodeCost : public ceres::CostFunction {
     const double qb = std::sqrt(2 * w * f.a_beta);
     const double qh = std::sqrt(2 * w * f.a_theta);
     if (f.a_tau > 0) {
-      // a tau^2 - ke tau om = a (tau - kappa om)^2 - beta om^2: a linear
-      // residual with exact curvature plus a small concave remainder, shifted.
+      // a (tau - r)^2 - ke tau om = a (tau - r - kappa om)^2 - bq om^2 - ke r om:
+      // a linear residual with exact curvature plus a remainder in om alone,
+      // shifted.
       const double kappa = ke / (2 * f.a_tau);
       const double bq = ke * ke / (4 * f.a_tau);
-      const double arg = std::max(shift_ - bq * om * om, 1e-12 * shift_);
+      const double arg = std::max(shift_ - bq * om * om - ke * f.r_tau * om, 1e-12 * shift_);
       r[0] = std::sqrt(2 * w * arg);
-      jac(0, iw, -2 * w * bq * om / r[0] * f.s_omega);
-      r[1] = qt * (tau - kappa * om);
+      jac(0, iw, -w * (2 * bq * om + ke * f.r_tau) / r[0] * f.s_omega);
+      r[1] = qt * (tau - f.r_tau - kappa * om);
       jac(1, jt, qt * f.s_tau);
       jac(1, iw, -qt * kappa * f.s_omega);
     } else {
@@ -131,7 +139,7 @@ class NodeCost : public ceres::CostFunction {
       jac(0, jt, dr * om * f.s_tau);
       r[1] = 0;
     }
-    r[2] = qb * beta;
+    r[2] = qb * (beta - f.r_beta);
     jac(2, jb, qb * f.s_beta);
     r[3] = qh * th;
     jac(3, it, qh * f.s_theta);

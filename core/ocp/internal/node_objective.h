@@ -9,15 +9,20 @@
 //   omega = omega_o + s_omega z_omega, theta = theta_o + s_theta z_theta
 // (generator torque, blade pitch, generator speed, platform pitch; s the
 // scales of OcpProblem), node k contributes
-//   f_k = w (a_tau tau^2 + a_beta beta^2 + a_theta theta^2 - ke tau omega),
+//   f_k = w (a_tau (tau - r_tau)^2 + a_beta (beta - r_beta)^2
+//            + a_theta theta^2 - ke tau omega),
 // ke = k eta, w a weight the caller chooses (the trapezoid weight of the
-// node, divided by h or by the horizon). Gradient:
-//   df/dz_tau   = w (2 a_tau tau - ke omega) s_tau
-//   df/dz_beta  = w 2 a_beta beta s_beta
+// node, divided by h or by the horizon), and the control penalty's
+// reference r = (tau_o, beta_o) for ControlPenalty::kDeviation (then
+// tau - r_tau = s_tau z_tau: the penalty weighs the deviation variables),
+// r = 0 for kAbsolute. Gradient:
+//   df/dz_tau   = w (2 a_tau (tau - r_tau) - ke omega) s_tau
+//   df/dz_beta  = w 2 a_beta (beta - r_beta) s_beta
 //   df/dz_theta = w 2 a_theta theta s_theta
 //   df/dz_omega = -w ke tau s_omega
-// Hessian (constant): 2 w a s^2 on the diagonal entries of tau, beta and
-// theta, -w ke s_tau s_omega at (tau, omega) and (omega, tau).
+// Hessian (constant, the same for both forms): 2 w a s^2 on the diagonal
+// entries of tau, beta and theta, -w ke s_tau s_omega at (tau, omega) and
+// (omega, tau).
 #ifndef FOWTCCD_CORE_OCP_INTERNAL_NODE_OBJECTIVE_H_
 #define FOWTCCD_CORE_OCP_INTERNAL_NODE_OBJECTIVE_H_
 
@@ -33,6 +38,8 @@ struct NodeObjective {
         s_omega(p.state_scale()(i_omega)), s_theta(p.state_scale()(i_theta)),
         tau0(p.uo(k)(0)), beta0(p.uo(k)(1)), omega0(p.xo(k)(i_omega)),
         theta0(p.xo(k)(i_theta)),
+        r_tau(p.options().control_penalty == ControlPenalty::kDeviation ? tau0 : 0),
+        r_beta(p.options().control_penalty == ControlPenalty::kDeviation ? beta0 : 0),
         a_tau(p.options().torque_penalty), a_beta(p.options().pitch_penalty),
         a_theta(p.options().platform_pitch_penalty),
         ke(p.options().power_weight * p.options().gen_efficiency), w(weight) {}
@@ -44,14 +51,14 @@ struct NodeObjective {
 
   double Value(const double* zk) const {
     const double tau = Tau(zk), beta = Beta(zk), omega = Omega(zk), theta = Theta(zk);
-    return w * (-ke * tau * omega + a_tau * tau * tau + a_beta * beta * beta +
-                a_theta * theta * theta);
+    return w * (-ke * tau * omega + a_tau * (tau - r_tau) * (tau - r_tau) +
+                a_beta * (beta - r_beta) * (beta - r_beta) + a_theta * theta * theta);
   }
   // g[i] += df/dz_i.
   void AddGradient(const double* zk, double* g) const {
     const double tau = Tau(zk), omega = Omega(zk);
-    g[i_tau] += w * (2 * a_tau * tau - ke * omega) * s_tau;
-    g[i_beta] += w * 2 * a_beta * Beta(zk) * s_beta;
+    g[i_tau] += w * (2 * a_tau * (tau - r_tau) - ke * omega) * s_tau;
+    g[i_beta] += w * 2 * a_beta * (Beta(zk) - r_beta) * s_beta;
     g[i_theta] += w * 2 * a_theta * Theta(zk) * s_theta;
     g[i_omega] += -w * ke * tau * s_omega;
   }
@@ -63,6 +70,7 @@ struct NodeObjective {
   int i_tau, i_beta, i_omega, i_theta;  // indices in z_k
   double s_tau, s_beta, s_omega, s_theta;
   double tau0, beta0, omega0, theta0;  // the operating point
+  double r_tau, r_beta;                // the control penalty's reference
   double a_tau, a_beta, a_theta, ke, w;
 };
 
