@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev libgoogle-glog-dev
-  liblapack-dev
+  liblapack-dev libopenblas0-serial
   libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
   coinor-libipopt-dev
 )
