@@ -139,7 +139,7 @@ TEST(Cli, BenchRejectsAnUnknownSuite) {
   if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
   const CliRun r = RunProgram(bench.string(), "--suite=nope");
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe or all, got 'nope'"),
+  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py or all, got 'nope'"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;

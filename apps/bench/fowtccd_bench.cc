@@ -34,7 +34,7 @@
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
-DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe or all");
+DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe, ss2py or all (all: database, lpv, ocp, warm)");
 DEFINE_bool(trace, false, "probe and warm suites: print the Ceres iterations to stderr");
 DEFINE_int32(case, 5, "warm and probe suites: wind case");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
@@ -213,6 +213,52 @@ void ProbeOcp(const fowtccd::StudyConfig& config) {
             << std::endl;
 }
 
+// Ceres and Ipopt on the WEIS export SS2py.mat with the measured wind series
+// 072720_183300.mat (../shared/data), no output bounds, at 3, 4 and 6 deg:
+// a real OpenFAST-derived LPV model instead of the ROM. One line per pitch
+// bound, best of --repeats for each backend.
+void BenchSs2py(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const std::string shared = SharedDataDir();
+  const std::string mat = shared + "/weis-lpv/SS2py.mat";
+  const std::string wind_file = shared + "/wind/072720_183300.mat";
+  if (!std::filesystem::exists(mat) || !std::filesystem::exists(wind_file)) {
+    std::cout << nlohmann::json{{"bench", "ss2py"}, {"skipped", "no " + mat + " or " + wind_file}}
+                     .dump()
+              << std::endl;
+    return;
+  }
+  const LpvModel lpv = LpvModel::Build(LoadModelSet(ParseLpvSource("mat:" + mat), config, {}));
+  const WindSeries wind = ReadWindFile(wind_file);
+  const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
+  const WindOnMesh mesh = ResampleWind(wind, config.solver.nodes, horizon, wind.t_s.front());
+  for (double theta : {3.0, 4.0, 6.0}) {
+    OcpOptions opt = OcpOptionsFromConfig(config, theta);
+    opt.output_bounds.clear();
+    const OcpProblem p(lpv, mesh, opt);
+    const OcpResult a = BestOf([&] { return SolveWithCeres(p, CeresOcpOptions{}); });
+    nlohmann::json line{{"bench", "ss2py"},
+                        {"theta_max_deg", theta},
+                        {"nodes", p.nodes()},
+                        {"states", p.num_states()},
+                        {"horizon_s", horizon},
+                        {"ceres_status", OcpStatusName(a.summary.status)},
+                        {"ceres_s", a.summary.solve_time_s},
+                        {"ceres_iterations", a.summary.iterations},
+                        {"ceres_outer", a.summary.outer_iterations},
+                        {"ceres_method", OcpMethodName(a.summary.method)}};
+    if (FLAGS_ipopt) {
+      const OcpResult b = BestOf([&] { return SolveWithIpopt(p); });
+      line["ipopt_status"] = OcpStatusName(b.summary.status);
+      line["ipopt_s"] = b.summary.solve_time_s;
+      line["ipopt_iterations"] = b.summary.iterations;
+      line["ipopt_over_ceres"] = b.summary.solve_time_s / a.summary.solve_time_s;
+      line["objective_rel_diff"] = std::abs(a.summary.objective / b.summary.objective - 1);
+    }
+    std::cout << line.dump() << std::endl;
+  }
+}
+
 int DoMain() {
   const fowtccd::StudyConfig config = fowtccd::LoadStudyConfig(
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
@@ -227,6 +273,10 @@ int DoMain() {
   }
   if (FLAGS_suite == "warm") {
     BenchWarmStart(config);
+    return 0;
+  }
+  if (FLAGS_suite == "ss2py") {
+    BenchSs2py(config);
     return 0;
   }
   const auto rotor = fowtccd::LoadRotorPerformance(config);
@@ -327,9 +377,9 @@ int DoMain() {
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
-  const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "all"};
+  const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "ss2py", "all"};
   if (std::find(suites.begin(), suites.end(), FLAGS_suite) == suites.end()) {
-    std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe or all, got '"
+    std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe, ss2py or all, got '"
               << FLAGS_suite << "'\n";
     return 2;
   }
