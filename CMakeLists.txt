@@ -17,6 +17,7 @@ find_package(nlohmann_json 3 REQUIRED)    # summaries and the model database
 find_package(gflags REQUIRED)             # CLI flags (apps/ only)
 find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)             # banded LU of the KKT matrix (dgbtrf)
+find_package(SQLite3 REQUIRED)            # the outer loop's results store
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)    # .mat files
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)    # reference solver

@@ -22,6 +22,7 @@ set(FOWTCCD_TESTS
   banded_lu_test
   economics_test
   reader_mutation_test
+  results_store_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -33,6 +34,14 @@ foreach(t ${FOWTCCD_TESTS})
 endforeach()
 add_dependencies(cli_test fowtccd)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
+
+# The results store's kill -9 test runs this writer as a child process.
+add_executable(store_writer store_writer_main.cc)
+target_link_libraries(store_writer PRIVATE fowtccd_core)
+target_link_libraries(results_store_test PRIVATE SQLite::SQLite3)
+target_compile_definitions(results_store_test PRIVATE
+  FOWTCCD_STORE_WRITER_PATH="$<TARGET_FILE:store_writer>")
+add_dependencies(results_store_test store_writer)
 
 # The include layering of core/, surrogate/ and apps/common/ (and that its
 # check rejects upward includes).

@@ -1,0 +1,528 @@
+#include "core/outer/results_store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+
+#include "core/util/error.h"
+
+namespace fowtccd {
+namespace {
+
+// PRAGMA application_id of a fowtccd store ("FOWT") and the schema version
+// in PRAGMA user_version this code reads and writes.
+constexpr int kApplicationId = 0x464F5754;
+constexpr int kSchemaVersion = 1;
+constexpr int kBusyTimeoutMs = 5000;
+
+// docs/store-format.md quotes this schema; keep the two in step.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE settings (
+  hash TEXT PRIMARY KEY NOT NULL CHECK (length(hash) = 16),
+  text TEXT NOT NULL
+) STRICT;
+CREATE TABLE plants (
+  id INTEGER PRIMARY KEY,
+  settings_hash TEXT NOT NULL REFERENCES settings(hash),
+  cs_m REAL NOT NULL,
+  cd_m REAL NOT NULL,
+  theta_max_deg REAL NOT NULL,
+  omega_max_radps REAL NOT NULL,
+  design_feasible INTEGER NOT NULL CHECK (design_feasible IN (0, 1)),
+  reason TEXT NOT NULL,
+  n_solves INTEGER NOT NULL CHECK (n_solves >= 0),
+  elapsed_s REAL,
+  aep_net_MWh REAL,
+  capital_per_kw REAL,
+  lcoe_per_MWh REAL,
+  infeasible_cases INTEGER NOT NULL CHECK (infeasible_cases >= 0),
+  UNIQUE (settings_hash, cs_m, cd_m, theta_max_deg, omega_max_radps),
+  CHECK (design_feasible = 1 OR n_solves = 0)
+) STRICT;
+CREATE TABLE solves (
+  plant_id INTEGER NOT NULL REFERENCES plants(id) ON DELETE CASCADE,
+  wind_case INTEGER NOT NULL CHECK (wind_case >= 1),
+  wind_mean_mps REAL NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('optimal', 'infeasible', 'failed')),
+  avg_power_W REAL,
+  objective REAL,
+  iterations INTEGER NOT NULL CHECK (iterations >= 0),
+  solve_time_s REAL,
+  PRIMARY KEY (plant_id, wind_case)
+) STRICT, WITHOUT ROWID;
+CREATE VIEW solve_rows AS
+  SELECT p.settings_hash, p.cs_m, p.cd_m, p.theta_max_deg, p.omega_max_radps,
+         s.wind_case, s.wind_mean_mps, s.status, s.avg_power_W, s.objective,
+         s.iterations, s.solve_time_s
+  FROM solves AS s JOIN plants AS p ON p.id = s.plant_id;
+)sql";
+
+constexpr const char* kPlantColumns =
+    "id, cs_m, cd_m, theta_max_deg, omega_max_radps, design_feasible, "
+    "reason, elapsed_s";
+constexpr const char* kKeyMatch =
+    "settings_hash = ?1 AND cs_m = ?2 AND cd_m = ?3 AND theta_max_deg = ?4 "
+    "AND omega_max_radps = ?5";
+
+// What an SQLite result code means for the user, in a few words.
+std::string Meaning(int code) {
+  switch (code & 0xff) {
+    case SQLITE_NOTADB:
+      return "not an SQLite database";
+    case SQLITE_CORRUPT:
+      return "the database file is corrupt";
+    case SQLITE_FULL:
+      return "the disk or the database is full";
+    case SQLITE_IOERR:
+      return "I/O error";
+    case SQLITE_CANTOPEN:
+      return "cannot open or create it (no such folder, or a read-only "
+             "file or folder?)";
+    case SQLITE_READONLY:
+    case SQLITE_PERM:
+      return "cannot write it (read-only file or folder?)";
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      return "locked by another process (a store has one writer)";
+    case SQLITE_CONSTRAINT:
+      return "record rejected by the schema";
+    default:
+      return "SQLite error";
+  }
+}
+
+// The plant key for messages.
+std::string KeyText(const PlantKey& k) {
+  return "plant (cs=" + Num(k.cs_m) + " m, cd=" + Num(k.cd_m) +
+         " m, theta_max=" + Num(k.theta_max_deg) +
+         " deg, omega_max=" + Num(k.omega_max_radps) + " rad/s)";
+}
+
+// A short, one-line excerpt of `text` around position `at`.
+std::string Excerpt(const std::string& text, size_t at) {
+  const size_t begin = at > 24 ? at - 24 : 0;
+  std::string out = text.substr(begin, 48);
+  for (char& c : out) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  return (begin > 0 ? "..." : "") + out +
+         (begin + 48 < text.size() ? "..." : "");
+}
+
+// One prepared statement; finalized on destruction.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql, const std::string& path)
+      : db_(db), path_(path) {
+    const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr);
+    if (rc != SQLITE_OK) Throw(rc, "reading the store");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& Text(int i, const std::string& v) {
+    Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()),
+                            SQLITE_TRANSIENT));
+    return *this;
+  }
+  Statement& Int(int i, long long v) {
+    Check(sqlite3_bind_int64(stmt_, i, v));
+    return *this;
+  }
+  // NaN as NULL (SQLite would turn it into NULL anyway).
+  Statement& Real(int i, double v) {
+    Check(std::isnan(v) ? sqlite3_bind_null(stmt_, i)
+                        : sqlite3_bind_double(stmt_, i, v));
+    return *this;
+  }
+  Statement& Key(const std::string& hash, const PlantKey& k) {
+    return Text(1, hash)
+        .Real(2, k.cs_m)
+        .Real(3, k.cd_m)
+        .Real(4, k.theta_max_deg)
+        .Real(5, k.omega_max_radps);
+  }
+
+  // True while there is a row; throws on error, naming `doing`.
+  bool Step(const std::string& doing) {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Throw(rc, doing);
+  }
+  // Runs a statement that returns no rows.
+  void Run(const std::string& doing) { Step(doing); }
+  // One step; the SQLite result code (extended).
+  int TryStep() { return sqlite3_step(stmt_); }
+  // Ready to run again with new values.
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
+  long long ColumnInt(int i) const { return sqlite3_column_int64(stmt_, i); }
+  double ColumnReal(int i) const {
+    return sqlite3_column_type(stmt_, i) == SQLITE_NULL
+               ? std::numeric_limits<double>::quiet_NaN()
+               : sqlite3_column_double(stmt_, i);
+  }
+  std::string ColumnText(int i) const {
+    const auto* p =
+        reinterpret_cast<const char*>(sqlite3_column_text(stmt_, i));
+    return p ? std::string(p, sqlite3_column_bytes(stmt_, i)) : "";
+  }
+
+  [[noreturn]] void Throw(int rc, const std::string& doing) const {
+    throw InputError(path_ + ": " + doing + ": " + Meaning(rc) + " (" +
+                     sqlite3_errmsg(db_) + ")");
+  }
+
+ private:
+  void Check(int rc) {
+    if (rc != SQLITE_OK) Throw(rc, "binding a value");
+  }
+
+  sqlite3* db_;
+  const std::string& path_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+// Runs `sql` (no rows expected); throws InputError naming `doing`.
+void Exec(sqlite3* db, const std::string& path, const char* sql,
+          const std::string& doing) {
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, nullptr);
+  if (rc != SQLITE_OK) {
+    throw InputError(path + ": " + doing + ": " + Meaning(rc) + " (" +
+                     sqlite3_errmsg(db) + ")");
+  }
+}
+
+long long QueryInt(sqlite3* db, const std::string& path, const char* sql,
+                   const std::string& doing) {
+  Statement s(db, sql, path);
+  return s.Step(doing) ? s.ColumnInt(0) : 0;
+}
+
+// Rolls back the open transaction, if any, and keeps the error in flight.
+void RollBack(sqlite3* db) {
+  if (!sqlite3_get_autocommit(db)) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+}
+
+// Closes `db` unless released; for the steps of Open.
+struct Handle {
+  sqlite3* db = nullptr;
+  ~Handle() {
+    if (db) sqlite3_close_v2(db);
+  }
+  sqlite3* Release() { return std::exchange(db, nullptr); }
+};
+
+// Checks `text` against the settings already in the store and registers it.
+void RegisterSettings(sqlite3* db, const std::string& path,
+                      const std::string& hash, const std::string& text,
+                      ResultsStore::OtherSettings other) {
+  Statement q(db, "SELECT hash, text FROM settings ORDER BY hash", path);
+  bool present = false;
+  while (q.Step("reading the settings")) {
+    const std::string h = q.ColumnText(0);
+    const std::string t = q.ColumnText(1);
+    if (h == hash) {
+      if (t != text) {
+        throw InputError(path + ": settings hash " + hash +
+                         " collides with other settings text; use another "
+                         "output folder");
+      }
+      present = true;
+    } else if (other == ResultsStore::OtherSettings::kReject) {
+      size_t at = 0;
+      while (at < t.size() && at < text.size() && t[at] == text[at]) ++at;
+      throw InputError(path + ": holds results of other settings (hash " + h +
+                       ", stored '" + Excerpt(t, at) +
+                       "' where this run has '" + Excerpt(text, at) +
+                       "'); use another output folder or remove the file");
+    }
+  }
+  if (!present) {
+    Statement ins(db, "INSERT INTO settings (hash, text) VALUES (?1, ?2)",
+                  path);
+    ins.Text(1, hash).Text(2, text).Run("registering the settings");
+  }
+}
+
+}  // namespace
+
+std::string SettingsHash(const std::string& canonical_text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : canonical_text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx",
+                static_cast<unsigned long long>(h));
+  return buf;
+}
+
+ResultsStore ResultsStore::Open(const std::string& path,
+                                const std::string& canonical_settings,
+                                OtherSettings other) {
+  Handle h;
+  const int rc = sqlite3_open_v2(
+      path.c_str(), &h.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string why = h.db ? sqlite3_errmsg(h.db) : "out of memory";
+    throw InputError(path + ": cannot open the results store: " + Meaning(rc) +
+                     " (" + why + ")");
+  }
+  sqlite3* db = h.db;
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, kBusyTimeoutMs);
+
+  // Identify the file before changing anything in it.
+  const long long tables = QueryInt(
+      db, path, "SELECT count(*) FROM sqlite_schema", "reading the store");
+  const long long app_id =
+      QueryInt(db, path, "PRAGMA application_id", "reading the store");
+  const long long version =
+      QueryInt(db, path, "PRAGMA user_version", "reading the store");
+  const bool fresh = tables == 0 && app_id == 0 && version == 0;
+  if (!fresh && app_id != kApplicationId) {
+    throw InputError(path +
+                     ": an SQLite database, but not a fowtccd "
+                     "results store (application_id " +
+                     std::to_string(app_id) + ")");
+  }
+  if (!fresh && version != kSchemaVersion) {
+    throw InputError(path + ": results store of schema version " +
+                     std::to_string(version) + "; this fowtccd reads version " +
+                     std::to_string(kSchemaVersion));
+  }
+  if (sqlite3_db_readonly(db, "main") == 1) {
+    throw InputError(path +
+                     ": cannot write the results store (read-only "
+                     "file or folder)");
+  }
+
+  {
+    Statement wal(db, "PRAGMA journal_mode = WAL", path);
+    const std::string mode =
+        wal.Step("switching to WAL") ? wal.ColumnText(0) : "";
+    if (mode != "wal") {
+      throw InputError(path +
+                       ": cannot put the results store in WAL mode "
+                       "(journal mode stays '" +
+                       mode + "')");
+    }
+  }
+  Exec(db, path, "PRAGMA synchronous = FULL", "setting synchronous");
+  Exec(db, path, "PRAGMA foreign_keys = ON", "enabling foreign keys");
+
+  const std::string hash = SettingsHash(canonical_settings);
+  Exec(db, path, "BEGIN IMMEDIATE", "opening the store for writing");
+  try {
+    // Another process may have created the schema since the check above.
+    if (QueryInt(db, path, "PRAGMA user_version", "reading the store") == 0) {
+      Exec(db, path, kSchema, "creating the store");
+      Exec(db, path,
+           ("PRAGMA application_id = " + std::to_string(kApplicationId) +
+            "; PRAGMA user_version = " + std::to_string(kSchemaVersion))
+               .c_str(),
+           "creating the store");
+    }
+    RegisterSettings(db, path, hash, canonical_settings, other);
+    Exec(db, path, "COMMIT", "registering the settings");
+  } catch (...) {
+    RollBack(db);
+    throw;
+  }
+  return ResultsStore(path, h.Release(), hash);
+}
+
+ResultsStore::ResultsStore(std::string path, sqlite3* db, std::string hash)
+    : path_(std::move(path)), db_(db), hash_(std::move(hash)) {}
+
+ResultsStore::ResultsStore(ResultsStore&& other) noexcept
+    : path_(std::move(other.path_)),
+      db_(std::exchange(other.db_, nullptr)),
+      hash_(std::move(other.hash_)) {}
+
+ResultsStore& ResultsStore::operator=(ResultsStore&& other) noexcept {
+  if (this != &other) {
+    if (db_) sqlite3_close_v2(db_);
+    path_ = std::move(other.path_);
+    db_ = std::exchange(other.db_, nullptr);
+    hash_ = std::move(other.hash_);
+  }
+  return *this;
+}
+
+ResultsStore::~ResultsStore() {
+  if (db_) sqlite3_close_v2(db_);
+}
+
+bool ResultsStore::HasPlant(const std::string& hash,
+                            const PlantKey& key) const {
+  Statement s(db_, std::string("SELECT 1 FROM plants WHERE ") + kKeyMatch,
+              path_);
+  return s.Key(hash, key).Step("reading a plant");
+}
+
+namespace {
+
+// The plant row at the statement's current row (columns kPlantColumns) and
+// its solves.
+PlantRecord ReadPlant(sqlite3* db, const std::string& path,
+                      const Statement& row) {
+  PlantRecord r;
+  r.key.cs_m = row.ColumnReal(1);
+  r.key.cd_m = row.ColumnReal(2);
+  r.key.theta_max_deg = row.ColumnReal(3);
+  r.key.omega_max_radps = row.ColumnReal(4);
+  r.design_feasible = row.ColumnInt(5) != 0;
+  r.reason = row.ColumnText(6);
+  r.elapsed_s = row.ColumnReal(7);
+  Statement s(db,
+              "SELECT wind_case, wind_mean_mps, status, avg_power_W, "
+              "objective, iterations, solve_time_s FROM solves "
+              "WHERE plant_id = ?1 ORDER BY wind_case",
+              path);
+  s.Int(1, row.ColumnInt(0));
+  while (s.Step("reading the solves")) {
+    SolveRecord v;
+    v.wind_case = static_cast<int>(s.ColumnInt(0));
+    v.wind_mean_mps = s.ColumnReal(1);
+    v.status = s.ColumnText(2);
+    v.avg_power_W = s.ColumnReal(3);
+    v.objective = s.ColumnReal(4);
+    v.iterations = static_cast<int>(s.ColumnInt(5));
+    v.solve_time_s = s.ColumnReal(6);
+    r.solves.push_back(std::move(v));
+  }
+  return r;
+}
+
+}  // namespace
+
+std::optional<PlantRecord> ResultsStore::FindPlant(const std::string& hash,
+                                                   const PlantKey& key) const {
+  Statement s(db_,
+              std::string("SELECT ") + kPlantColumns + " FROM plants WHERE " +
+                  kKeyMatch,
+              path_);
+  if (!s.Key(hash, key).Step("reading a plant")) return std::nullopt;
+  return ReadPlant(db_, path_, s);
+}
+
+std::optional<PlantSummary> ResultsStore::FindSummary(
+    const std::string& hash, const PlantKey& key) const {
+  Statement s(db_,
+              std::string("SELECT aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
+                          "infeasible_cases FROM plants WHERE ") +
+                  kKeyMatch,
+              path_);
+  if (!s.Key(hash, key).Step("reading a plant")) return std::nullopt;
+  PlantSummary m;
+  m.aep_net_MWh = s.ColumnReal(0);
+  m.capital_per_kw = s.ColumnReal(1);
+  m.lcoe_per_MWh = s.ColumnReal(2);
+  m.infeasible_cases = static_cast<int>(s.ColumnInt(3));
+  return m;
+}
+
+void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
+                            const PlantSummary& summary) {
+  const std::string what = "storing " + KeyText(record.key);
+  Exec(db_, path_, "BEGIN IMMEDIATE", what);
+  try {
+    Statement p(db_,
+                "INSERT INTO plants (settings_hash, cs_m, cd_m, theta_max_deg, "
+                "omega_max_radps, design_feasible, reason, n_solves, "
+                "elapsed_s, aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
+                "infeasible_cases) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+                "?9, ?10, ?11, ?12, ?13)",
+                path_);
+    p.Key(hash, record.key)
+        .Int(6, record.design_feasible ? 1 : 0)
+        .Text(7, record.reason)
+        .Int(8, static_cast<long long>(record.solves.size()))
+        .Real(9, record.elapsed_s)
+        .Real(10, summary.aep_net_MWh)
+        .Real(11, summary.capital_per_kw)
+        .Real(12, summary.lcoe_per_MWh)
+        .Int(13, summary.infeasible_cases);
+    const int rc = p.TryStep();
+    if (rc == SQLITE_CONSTRAINT_UNIQUE) {
+      throw InputError(path_ + ": " + what +
+                       ": already stored under settings " + hash +
+                       " (a second writer on this store?)");
+    }
+    if (rc != SQLITE_DONE) p.Throw(rc, what);
+    const long long id = sqlite3_last_insert_rowid(db_);
+    Statement s(db_,
+                "INSERT INTO solves (plant_id, wind_case, wind_mean_mps, "
+                "status, avg_power_W, objective, iterations, solve_time_s) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                path_);
+    for (const SolveRecord& v : record.solves) {
+      s.Reset();
+      s.Int(1, id)
+          .Int(2, v.wind_case)
+          .Real(3, v.wind_mean_mps)
+          .Text(4, v.status)
+          .Real(5, v.avg_power_W)
+          .Real(6, v.objective)
+          .Int(7, v.iterations)
+          .Real(8, v.solve_time_s);
+      s.Run(what + ", wind case " + std::to_string(v.wind_case));
+    }
+    Exec(db_, path_, "COMMIT", what);
+  } catch (...) {
+    RollBack(db_);
+    throw;
+  }
+}
+
+std::vector<PlantRecord> ResultsStore::Plants(const std::string& hash) const {
+  Statement s(db_,
+              std::string("SELECT ") + kPlantColumns +
+                  " FROM plants WHERE settings_hash = ?1 ORDER BY cs_m, cd_m, "
+                  "theta_max_deg, omega_max_radps",
+              path_);
+  s.Text(1, hash);
+  std::vector<PlantRecord> out;
+  while (s.Step("reading the plants")) out.push_back(ReadPlant(db_, path_, s));
+  return out;
+}
+
+int ResultsStore::CountPlants(const std::string& hash) const {
+  Statement s(db_, "SELECT count(*) FROM plants WHERE settings_hash = ?1",
+              path_);
+  return s.Text(1, hash).Step("counting plants")
+             ? static_cast<int>(s.ColumnInt(0))
+             : 0;
+}
+
+int ResultsStore::CountSolves(const std::string& hash) const {
+  Statement s(db_,
+              "SELECT count(*) FROM solves JOIN plants ON plants.id = "
+              "solves.plant_id WHERE plants.settings_hash = ?1",
+              path_);
+  return s.Text(1, hash).Step("counting solves")
+             ? static_cast<int>(s.ColumnInt(0))
+             : 0;
+}
+
+std::vector<std::string> ResultsStore::SettingsHashes() const {
+  Statement s(db_, "SELECT hash FROM settings ORDER BY hash", path_);
+  std::vector<std::string> out;
+  while (s.Step("reading the settings")) out.push_back(s.ColumnText(0));
+  return out;
+}
+
+}  // namespace fowtccd
