@@ -24,6 +24,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/util/paths.h"
 #include "tests/store_test_records.h"
 #include "tests/test_util.h"
 
@@ -211,6 +212,39 @@ TEST(ResultsStore, RoundTripsEveryValueExactlyAcrossOpens) {
   }
   EXPECT_EQ(store.CountPlants(store.hash()), 3);
   EXPECT_EQ(store.CountSolves(store.hash()), 4 + 11 + 0);
+  fs::remove_all(dir);
+}
+
+// docs/store-format.md quotes every CREATE statement of the schema as the
+// store holds it.
+TEST(ResultsStore, FormatDocQuotesTheSchema) {
+  const std::string dir = testing::TempDir("store-doc");
+  const std::string path = MakeStore(dir, 0);
+  const std::string doc = ReadBytes(
+      (fs::path(DataDir()) / ".." / "docs" / "store-format.md").string());
+  ASSERT_FALSE(doc.empty());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db,
+                               "SELECT name, sql FROM sqlite_schema "
+                               "WHERE sql IS NOT NULL",
+                               -1, &q, nullptr),
+            SQLITE_OK);
+  int statements = 0;
+  while (sqlite3_step(q) == SQLITE_ROW) {
+    const std::string name =
+        reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    const std::string sql =
+        reinterpret_cast<const char*>(sqlite3_column_text(q, 1));
+    EXPECT_NE(doc.find(sql), std::string::npos)
+        << "docs/store-format.md lacks the schema of " << name << ":\n"
+        << sql;
+    ++statements;
+  }
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  EXPECT_EQ(statements, 4);  // settings, plants, solves, solve_rows
   fs::remove_all(dir);
 }
 
