@@ -61,8 +61,14 @@ fowtccd_add_layer(economics DIR core/economics
   PUBLIC config
   PRIVATE model util)
 
+fowtccd_add_layer(outer DIR core/outer
+  SOURCES outer/infeasibility_certificate.cc outer/plant_evaluation.cc
+  PUBLIC config economics ocp wind
+  PRIVATE linear lpv model util)
+target_link_libraries(fowtccd_outer PRIVATE Threads::Threads)
+
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)
 target_link_libraries(fowtccd_core INTERFACE
   fowtccd_util fowtccd_config fowtccd_model fowtccd_linear fowtccd_io
-  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_economics)
+  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_economics fowtccd_outer)

@@ -20,6 +20,7 @@
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
+#include "core/outer/plant_evaluation.h"
 #include "core/wind/turbulence.h"
 
 #include <algorithm>
@@ -213,6 +214,115 @@ void ProbeOcp(const fowtccd::StudyConfig& config) {
             << std::endl;
 }
 
+// The plant suite: one plant evaluation (11 cases, --plant_threads threads)
+// cold at the nominal plant, then warm-started from it at a near neighbour
+// and cold there (same statuses and powers?), and a 3 x 3 sweep about the
+// nominal plant, each plant warm-started from the nearest one already
+// evaluated: its mean cost per plant.
+DEFINE_int32(plant_threads, 2, "plant suite: threads of a plant evaluation");
+
+nlohmann::json PlantLine(const char* what, const fowtccd::PlantEvaluation& e) {
+  using namespace fowtccd;
+  nlohmann::json statuses = nlohmann::json::array(), starts = nlohmann::json::array(),
+                 times = nlohmann::json::array();
+  for (size_t k = 0; k < e.record.solves.size(); ++k) {
+    statuses.push_back(e.record.solves[k].status);
+    starts.push_back(CaseStartName(e.starts[k]));
+    times.push_back(e.record.solves[k].solve_time_s);
+  }
+  return {{"bench", "plant_evaluation"},
+          {"run", what},
+          {"plant", {e.record.key.cs_m, e.record.key.cd_m}},
+          {"theta_max_deg", e.record.key.theta_max_deg},
+          {"threads", FLAGS_plant_threads},
+          {"elapsed_s", e.record.elapsed_s},
+          {"setup_s", e.setup_s},
+          {"lcoe_per_MWh", e.economics ? e.economics->lcoe_per_MWh : 0.0},
+          {"statuses", statuses},
+          {"starts", starts},
+          {"case_s", times}};
+}
+
+int RunPlantSuite() {
+  using namespace fowtccd;
+  const StudyConfig config =
+      LoadStudyConfig(FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config);
+  PlantEvaluatorOptions o;
+  o.theta_max_deg = FLAGS_theta_max_deg;
+  o.threads = FLAGS_plant_threads;
+  const PlantEvaluator ev(config, o);
+  const double cs0 = config.platform.nominal_column_spacing_m;
+  const double cd0 = config.platform.nominal_column_diameter_m;
+  const PlantEvaluation cold = ev.Evaluate(cs0, cd0);
+  std::cout << PlantLine("cold", cold).dump() << std::endl;
+  const PlantEvaluation warm = ev.Evaluate(52.45, 12.8, &cold);
+  std::cout << PlantLine("warm", warm).dump() << std::endl;
+  const PlantEvaluation check = ev.Evaluate(52.45, 12.8);
+  std::cout << PlantLine("cold_at_warm_plant", check).dump() << std::endl;
+  double power_rel = 0;
+  bool same_status = true;
+  for (size_t k = 0; k < warm.record.solves.size(); ++k) {
+    const SolveRecord &a = warm.record.solves[k], &b = check.record.solves[k];
+    same_status &= a.status == b.status;
+    if (a.status == "optimal" && b.status == "optimal") {
+      power_rel = std::max(power_rel, std::abs(a.avg_power_W / b.avg_power_W - 1));
+    }
+  }
+  std::cout << nlohmann::json{{"bench", "plant_warm_over_cold"},
+                              {"threads", FLAGS_plant_threads},
+                              {"cold_s", cold.record.elapsed_s},
+                              {"warm_s", warm.record.elapsed_s},
+                              {"warm_over_cold", warm.record.elapsed_s / cold.record.elapsed_s},
+                              {"cold_at_warm_plant_s", check.record.elapsed_s},
+                              {"same_statuses", same_status},
+                              {"max_power_rel_diff", power_rel}}
+                   .dump()
+            << std::endl;
+  std::vector<PlantEvaluation> done;
+  done.push_back(cold);
+  double total = 0;
+  int plants = 0, warm_cases = 0, recold_cases = 0, certified = 0, uncertified = 0;
+  for (double dcs : {-2.0, 0.0, 2.0}) {
+    for (double dcd : {-1.0, 0.0, 1.0}) {
+      if (dcs == 0 && dcd == 0) continue;
+      const PlantEvaluation* near =
+          NearestEvaluated(done, config.plant_grid, cs0 + dcs, cd0 + dcd);
+      done.push_back(ev.Evaluate(cs0 + dcs, cd0 + dcd, near));
+      const PlantEvaluation& e = done.back();
+      std::cout << PlantLine("sweep", e).dump() << std::endl;
+      total += e.record.elapsed_s;
+      ++plants;
+      for (CaseStart s : e.starts) {
+        warm_cases += s == CaseStart::kWarm;
+        recold_cases += s == CaseStart::kWarmThenCold;
+        certified += s == CaseStart::kCertified;
+        uncertified += s == CaseStart::kUncertifiedThenCold;
+      }
+    }
+  }
+  std::cout << nlohmann::json{{"bench", "plant_sweep"},
+                              {"plants", plants},
+                              {"threads", FLAGS_plant_threads},
+                              {"mean_s_per_plant", total / plants},
+                              {"warm_cases", warm_cases},
+                              {"warm_then_cold_cases", recold_cases},
+                              {"certified_infeasible_cases", certified},
+                              {"not_certified_then_cold_cases", uncertified}}
+                   .dump()
+            << std::endl;
+  return 0;
+}
+
+// The plant suite, dispatched before the older suites' flag check.
+int BenchPlant() {
+  try {
+    return RunPlantSuite();
+  } catch (const std::exception& e) {
+    std::cerr << "fowtccd_bench: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 int DoMain() {
   const fowtccd::StudyConfig config = fowtccd::LoadStudyConfig(
       FLAGS_config.empty() ? fowtccd::DefaultConfigPath() : FLAGS_config);
@@ -327,6 +437,7 @@ int DoMain() {
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
+  if (FLAGS_suite == "plant") return BenchPlant();
   const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "all"};
   if (std::find(suites.begin(), suites.end(), FLAGS_suite) == suites.end()) {
     std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe or all, got '"

@@ -1,0 +1,272 @@
+#include "core/outer/plant_evaluation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "core/linear/model_database.h"
+#include "core/lpv/lpv_model.h"
+#include "core/lpv/plant_grid.h"
+#include "core/ocp/ocp_problem.h"
+#include "core/outer/infeasibility_certificate.h"
+#include "core/util/error.h"
+#include "core/wind/turbulence.h"
+
+namespace fowtccd {
+
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool Inside(const AxisGrid& axis, double q) {
+  const double tol = 1e-9 * std::max(1.0, std::abs(q));
+  return q >= axis.min - tol && q <= axis.max + tol;
+}
+
+// The case solved from `previous` (null: cold) by the rule of the header.
+struct CaseSolve {
+  OcpResult result;
+  CaseStart start = CaseStart::kCold;
+  int iterations = 0;
+  double time_s = 0;
+};
+
+CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
+                    const OcpResult* previous) {
+  CaseSolve s;
+  const OcpStatus before = previous ? previous->summary.status : OcpStatus::kFailed;
+  if (before == OcpStatus::kOptimal) {
+    s.result = SolveWithCeres(problem, options, *previous);
+    s.start = CaseStart::kWarm;
+    s.iterations = s.result.summary.iterations;
+    s.time_s = s.result.summary.solve_time_s;
+    if (s.result.summary.status == OcpStatus::kOptimal) return s;
+    s.start = CaseStart::kWarmThenCold;
+  } else if (before == OcpStatus::kInfeasible) {
+    const auto t0 = std::chrono::steady_clock::now();
+    InfeasibilityCertificate cert = CertifyInfeasible(problem, previous->lambda_defect);
+    s.time_s = SecondsSince(t0);
+    if (cert.infeasible) {
+      s.start = CaseStart::kCertified;
+      OcpSummary& m = s.result.summary;
+      m.backend = "ceres";
+      m.status = OcpStatus::kInfeasible;
+      m.infeasibility = InfeasibilityRule::kNone;
+      m.message = "certified infeasible by weak duality from the neighbour's multipliers "
+                  "(Phi = " + Num(cert.phi) + ", magnitude " + Num(cert.magnitude) + ")";
+      m.solve_time_s = s.time_s;
+      s.result.z = previous->z;  // not a point of this problem; kept for the shape only
+      s.result.lambda_defect = std::move(cert.lambda_defect);
+      s.result.lambda_hinge = previous->lambda_hinge;
+      return s;
+    }
+    s.start = CaseStart::kUncertifiedThenCold;
+  }
+  OcpResult cold = SolveWithCeres(problem, options);
+  s.iterations += cold.summary.iterations;
+  s.time_s += cold.summary.solve_time_s;
+  s.result = std::move(cold);
+  return s;
+}
+
+}  // namespace
+
+PlantModel ParsePlantModel(const std::string& name) {
+  if (name == "direct") return PlantModel::kDirect;
+  if (name == "grid") return PlantModel::kGrid;
+  throw InputError("plant model: expected direct or grid, got '" + name + "'");
+}
+
+const char* PlantModelName(PlantModel m) {
+  return m == PlantModel::kDirect ? "direct" : "grid";
+}
+
+const char* CaseStartName(CaseStart s) {
+  switch (s) {
+    case CaseStart::kCold:
+      return "cold";
+    case CaseStart::kWarm:
+      return "warm";
+    case CaseStart::kWarmThenCold:
+      return "warm, then cold";
+    case CaseStart::kCertified:
+      return "certified infeasible";
+    case CaseStart::kUncertifiedThenCold:
+      return "not certified, then cold";
+  }
+  return "?";
+}
+
+PlantEvaluator::PlantEvaluator(const StudyConfig& config, PlantEvaluatorOptions options)
+    : config_(config),
+      options_(std::move(options)),
+      capital_(CapitalCostModel::FromConfig(config)) {
+  if (options_.threads < 1) {
+    throw InputError("plant evaluation: threads must be at least 1, got " +
+                     std::to_string(options_.threads));
+  }
+  if (config_.solver.backend != "ceres") {
+    throw InputError(config_.source_file + ": solver.backend: the plant evaluation warm-starts "
+                     "Ceres solves and needs ceres, got '" + config_.solver.backend + "'");
+  }
+  std::string err;
+  if (!options_.ceres.IsValid(&err)) throw InputError("plant evaluation: Ceres options: " + err);
+  const OcpOptions oo =
+      OcpOptionsFromConfig(config_, options_.theta_max_deg, options_.omega_max_radps);
+  if (!oo.IsValid(&err)) throw InputError("plant evaluation: " + err);
+  theta_max_deg_ = oo.theta_max_rad * 180 / M_PI;
+  omega_max_radps_ = oo.omega_max_radps;
+  rotor_ = LoadRotorPerformance(config_);
+  const int n = static_cast<int>(config_.wind_cases.mean_speeds_mps.size());
+  for (int c = 1; c <= n; ++c) {
+    const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config_, c));
+    const double horizon = std::min(config_.wind_cases.horizon_s, w.Duration());
+    winds_.push_back(ResampleWind(w, config_.solver.nodes, horizon, w.t_s.front()));
+  }
+  if (options_.plant_model == PlantModel::kGrid) {
+    const ModelDatabase db = BuildModelDatabase(config_, rotor_);
+    grid_ = std::make_unique<const PlantGridModels>(PlantGridModels::FromDatabase(db, "rom"));
+  }
+}
+
+PlantEvaluator::~PlantEvaluator() = default;
+
+bool PlantEvaluator::InsideGrid(double cs, double cd) const {
+  return Inside(config_.plant_grid.column_spacing_m, cs) &&
+         Inside(config_.plant_grid.column_diameter_m, cd);
+}
+
+PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
+                                         const PlantEvaluation* neighbour) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(cs > 0 && std::isfinite(cs)) || !(cd > 0 && std::isfinite(cd))) {
+    throw InputError("plant evaluation: expected a positive, finite design, got c_s=" + Num(cs) +
+                     " m, c_d=" + Num(cd) + " m");
+  }
+  const AxisGrid& gs = config_.plant_grid.column_spacing_m;
+  const AxisGrid& gd = config_.plant_grid.column_diameter_m;
+  if (options_.plant_model == PlantModel::kGrid && !InsideGrid(cs, cd)) {
+    throw InputError("plant design c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
+                     " m is outside the plant grid [" + Num(gs.min) + ", " + Num(gs.max) +
+                     "] x [" + Num(gd.min) + ", " + Num(gd.max) +
+                     "] m that the grid plant model interpolates");
+  }
+  PlantEvaluation ev;
+  PlantRecord& rec = ev.record;
+  rec.key = {cs, cd, theta_max_deg_, omega_max_radps_};
+
+  // 1. Design feasibility (and, for kDirect, the models) from the ROM at x_p.
+  const DesignModels design = BuildDesign(config_, rotor_, cs, cd);
+  if (design.status != DesignStatus::kOk) {
+    rec.design_feasible = false;
+    rec.reason = std::string(DesignStatusName(design.status)) + ": " + design.reason;
+    rec.elapsed_s = ev.setup_s = SecondsSince(t0);
+    return ev;
+  }
+  // 2. The plant's LPV model.
+  std::optional<LinearModelSet> set;
+  if (options_.plant_model == PlantModel::kDirect) {
+    set = DesignModelSet(design, "rom");
+  } else {
+    try {
+      set = grid_->At(cs, cd, PlantInterpolation::kLinear);
+    } catch (const InputError& e) {
+      rec.design_feasible = false;
+      rec.reason = std::string("grid plant model: ") + e.what();
+      rec.elapsed_s = ev.setup_s = SecondsSince(t0);
+      return ev;
+    }
+  }
+  const LpvModel lpv = LpvModel::Build(std::move(*set));
+  const OcpOptions oo =
+      OcpOptionsFromConfig(config_, options_.theta_max_deg, options_.omega_max_radps);
+  const int n = static_cast<int>(winds_.size());
+  const bool warm = neighbour && neighbour->record.design_feasible &&
+                    static_cast<int>(neighbour->results.size()) == n;
+  ev.setup_s = SecondsSince(t0);
+
+  // 3. The cases on the threads.
+  ev.results.resize(n);
+  ev.starts.resize(n);
+  rec.solves.resize(n);
+  // The cases start in order of their expected cost, dearest first (the
+  // neighbour's solve times, else the windiest first), so that the last one
+  // to start is a cheap one. The order changes no result.
+  std::vector<int> order(n);
+  for (int k = 0; k < n; ++k) order[k] = n - 1 - k;
+  if (warm) {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return neighbour->record.solves[a].solve_time_s > neighbour->record.solves[b].solve_time_s;
+    });
+  }
+  std::atomic<int> next{0};
+  std::mutex report;
+  std::vector<std::exception_ptr> errors(options_.threads);
+  auto work = [&](int tid) {
+    try {
+      for (int i = next++; i < n; i = next++) {
+        const int k = order[i];
+        const OcpProblem problem(lpv, winds_[k], oo);
+        CaseSolve s = SolveCase(problem, options_.ceres, warm ? &neighbour->results[k] : nullptr);
+        SolveRecord& r = rec.solves[k];
+        r.wind_case = k + 1;
+        r.wind_mean_mps = config_.wind_cases.mean_speeds_mps[k];
+        r.status = OcpStatusName(s.result.summary.status);
+        r.avg_power_W = s.result.summary.avg_power_W;
+        r.objective = s.result.summary.objective / problem.horizon();
+        r.iterations = s.iterations;
+        r.solve_time_s = s.time_s;
+        ev.results[k] = std::move(s.result);
+        ev.starts[k] = s.start;
+        if (options_.on_case_done) {
+          std::lock_guard<std::mutex> lock(report);
+          options_.on_case_done(k, r);
+        }
+      }
+    } catch (...) {
+      errors[tid] = std::current_exception();
+      next = n;
+    }
+  };
+  const int threads = std::min(options_.threads, n);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+
+  // 4. Economics: a case that is not optimal earns nothing.
+  std::vector<CaseResult> cases;
+  for (const SolveRecord& r : rec.solves) {
+    const bool ok = r.status == OcpStatusName(OcpStatus::kOptimal);
+    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
+  }
+  ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, cases);
+  rec.elapsed_s = SecondsSince(t0);
+  return ev;
+}
+
+const PlantEvaluation* NearestEvaluated(const std::vector<PlantEvaluation>& done,
+                                        const PlantGridConfig& grid, double cs, double cd) {
+  const double ss = std::max(grid.column_spacing_m.max - grid.column_spacing_m.min, 1e-12);
+  const double sd = std::max(grid.column_diameter_m.max - grid.column_diameter_m.min, 1e-12);
+  const PlantEvaluation* best = nullptr;
+  double best_d2 = 0;
+  for (const PlantEvaluation& e : done) {
+    if (!e.record.design_feasible || e.results.empty()) continue;
+    const double a = (e.record.key.cs_m - cs) / ss, b = (e.record.key.cd_m - cd) / sd;
+    const double d2 = a * a + b * b;
+    if (!best || d2 < best_d2) best = &e, best_d2 = d2;
+  }
+  return best;
+}
+
+}  // namespace fowtccd
