@@ -12,7 +12,8 @@ add_executable(fowtccd
   fowtccd/command_linearize.cc
   fowtccd/command_lpv.cc
   fowtccd/command_wind.cc
-  fowtccd/command_solve.cc)
+  fowtccd/command_solve.cc
+  fowtccd/command_evaluate.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)

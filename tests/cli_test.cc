@@ -55,6 +55,9 @@ const std::map<std::string, std::set<std::string>>& CommandFlags() {
        {"--config", "--source", "--case", "--wind-file", "--theta-max-deg", "--omega-max-radps",
         "--cs", "--cd", "--solver", "--nodes", "--output-constraints", "--trace",
         "--extrapolation", "--plant-interp", "--reduction", "--out"}},
+      {"evaluate",
+       {"--config", "--cs", "--cd", "--theta-max-deg", "--omega-max-radps", "--plant-model",
+        "--threads", "--out"}},
   };
   return m;
 }
@@ -80,6 +83,7 @@ const std::map<std::string, std::string>& FlagSamples() {
       {"--nodes", "--nodes=121"},
       {"--output-constraints", "--output-constraints=twr_bs_fxt_N"},
       {"--trace", "--trace"},
+      {"--plant-model", "--plant-model=grid"},
       {"--v", "--v=1"},
       {"--helpfull", "--helpfull"},
   };
@@ -376,6 +380,81 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
     const CliRun r = Cli(c.args);
     EXPECT_NE(r.code, 0) << c.args;
     EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << " -> " << r.out;
+  }
+}
+
+// A plant evaluation on 60 s of each case (241 nodes): the files, their
+// columns and the economics; an unstable design as a result; the flags'
+// errors before any work.
+TEST(Cli, EvaluateWritesCasesAndSummary) {
+  const std::string base = testing::TempDir("cli");
+  std::string text = testing::ReadFile(DefaultConfigPath());
+  for (auto [a, b] : {std::pair<std::string, std::string>{"horizon_s: 600.0", "horizon_s: 60.0"},
+                      {"nodes: 2500", "nodes: 241"},
+                      {"performance_table: iea15_rotor_performance.txt",
+                       "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"}}) {
+    const size_t at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  }
+  const std::string config = base + "/short.yaml";
+  testing::WriteFile(config, text);
+  const std::string dir = base + "/evaluate";
+  const CliRun r = Cli("evaluate --config=" + config + " --cs=51.75 --cd=12.5 --threads=2 --out=" +
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = testing::ReadFile(dir + "/cases.csv");
+  EXPECT_EQ(csv.rfind("case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,"
+                      "solve_time_s\n1,4,", 0),
+            0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  std::set<std::string> keys;
+  for (auto it = s.begin(); it != s.end(); ++it) keys.insert(it.key());
+  EXPECT_EQ(keys, (std::set<std::string>{"cs_m", "cd_m", "feasible", "reason", "aep_MWh",
+                                         "capex_per_kW", "opex_per_kW_yr", "lcoe_per_MWh",
+                                         "n_infeasible_cases", "elapsed_s"}));
+  EXPECT_TRUE(s["feasible"].get<bool>());
+  // LCOE = (fcr capex + opex) P_rated / AEP, P_rated in kW.
+  const StudyConfig& c = testing::DefaultConfig();
+  const double lcoe = (c.cost.fixed_charge_rate * s["capex_per_kW"].get<double>() +
+                       s["opex_per_kW_yr"].get<double>()) *
+                      c.schedule.rated_power_W / 1e3 / s["aep_MWh"].get<double>();
+  EXPECT_NEAR(s["lcoe_per_MWh"].get<double>() / lcoe, 1, 1e-12);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12) << r.out;  // 11 cases + LCOE
+  EXPECT_NE(r.out.find("LCOE "), std::string::npos) << r.out;
+
+  const CliRun u =
+      Cli("evaluate --config=" + config + " --cs=36 --cd=6 --out=" + base + "/unstable");
+  ASSERT_EQ(u.code, 0) << u.out;
+  const auto us = nlohmann::json::parse(testing::ReadFile(base + "/unstable/summary.json"));
+  EXPECT_FALSE(us["feasible"].get<bool>());
+  EXPECT_NE(us["reason"].get<std::string>().find("statically_unstable"), std::string::npos);
+  EXPECT_TRUE(us["lcoe_per_MWh"].is_null());
+  EXPECT_EQ(testing::ReadFile(base + "/unstable/cases.csv"),
+            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n");
+
+  struct Case {
+    std::string args, needle;
+  } bad[] = {
+      {"evaluate", "--cs=M --cd=M are required"},
+      {"evaluate --cs=80 --cd=15 --plant-model=grid",
+       "--plant-model: grid interpolates inside the plant grid [36, 78] x [6, 24] m"},
+      {"evaluate --cs=50 --cd=15 --plant-model=spline", "--plant-model: plant model: expected direct or grid, got 'spline'"},
+      {"evaluate --cs=50 --cd=15 --threads=-1", "--threads: expected 0"},
+      {"evaluate --cs=50 --cd=15 --theta-max-deg=0", "--theta-max-deg: expected a bound"},
+      {"evaluate --cs=50 --cd=15 --omega-max-radps=-1", "--omega-max-radps: expected a positive"},
+      {"evaluate --cs=50 --cd=15 --source=mat:/x.mat", "--source is not a flag of 'evaluate'"},
+  };
+  int i = 0;
+  for (const Case& b : bad) {
+    const std::string out = base + "/bad" + std::to_string(i++);
+    const CliRun e = Cli(b.args + " --out=" + out);
+    EXPECT_NE(e.code, 0) << b.args;
+    EXPECT_NE(e.out.find(b.needle), std::string::npos) << b.args << " -> " << e.out;
+    EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
+    EXPECT_FALSE(fs::exists(out)) << b.args;
   }
 }
 

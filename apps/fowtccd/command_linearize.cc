@@ -8,8 +8,8 @@
 #include "core/util/staged_output.h"
 
 DEFINE_int32(threads, 0,
-             "worker threads, 0 = all hardware threads (default: the config's "
-             "linearization.threads)");
+             "worker threads, 0 = all hardware threads (default: linearize: the config's "
+             "linearization.threads; evaluate: all hardware threads)");
 
 namespace fowtccd::cli {
 

@@ -12,6 +12,7 @@ int RunValidateLpv();
 int RunLpvEval();
 int RunWind();
 int RunSolve();
+int RunEvaluate();
 
 }  // namespace fowtccd::cli
 

@@ -81,6 +81,16 @@ const Command kCommands[] = {
      "  mesh). Writes trajectory.csv and summary.json (status optimal,\n"
      "  infeasible or failed; objective, average power, defects, violation,\n"
      "  iterations, time, active constraints).\n"},
+    {"evaluate", fowtccd::cli::RunEvaluate,
+     {"config", "cs", "cd", "theta_max_deg", "omega_max_radps", "plant_model", "threads", "out"},
+     "fowtccd evaluate [--config=F] --cs=M --cd=M [--theta-max-deg=X] [--omega-max-radps=Y]\n"
+     "    [--plant-model=direct|grid] [--threads=N] --out=DIR\n"
+     "  One plant evaluation of the outer loop: the design's static stability and\n"
+     "  trim, then Problem (OC) for every wind case of the config on N threads, the\n"
+     "  AEP (cases that are not optimal earn nothing) and the LCOE. The models are\n"
+     "  the ROM's, the only source with a plant dimension. Writes cases.csv and\n"
+     "  summary.json; one line per finished case and the LCOE on stderr. An\n"
+     "  unstable or untrimmable design is a result (feasible=false, reason).\n"},
 };
 
 void PrintOverview() {

@@ -1,0 +1,135 @@
+// fowtccd evaluate: one plant evaluation of the outer loop (Problem (OC) for
+// every wind case of one plant design, then AEP and LCOE).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "apps/fowtccd/cli_common.h"
+#include "apps/fowtccd/commands.h"
+#include "core/outer/plant_evaluation.h"
+#include "core/util/error.h"
+#include "core/util/staged_output.h"
+
+DECLARE_double(theta_max_deg);
+DECLARE_double(omega_max_radps);
+DECLARE_int32(threads);
+DEFINE_string(plant_model, "direct",
+              "the plant's linear models: direct (the ROM trimmed and linearized at the "
+              "plant) or grid (the plant grid interpolated bilinearly; inside the grid "
+              "only) (default: direct)");
+
+namespace fowtccd::cli {
+
+namespace {
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+int RunEvaluate() {
+  // Everything the flags say is checked before any model is built.
+  const StudyConfig config = LoadConfigFromFlags();
+  StagedOutput out(OutFromFlags());
+  if (!FlagGiven("cs") && !FlagGiven("cd")) {
+    throw InputError("--cs=M --cd=M are required (the nominal plant: --cs=" +
+                     Num(config.platform.nominal_column_spacing_m) +
+                     " --cd=" + Num(config.platform.nominal_column_diameter_m) + ")");
+  }
+  double cs, cd;
+  PlantFromFlags(config, &cs, &cd);
+  PlantEvaluatorOptions o;
+  if (FlagGiven("theta_max_deg")) {
+    if (!(FLAGS_theta_max_deg > 0 && FLAGS_theta_max_deg <= 45)) {
+      throw FlagError("theta_max_deg",
+                      "expected a bound in (0, 45] deg, got " + Num(FLAGS_theta_max_deg));
+    }
+    o.theta_max_deg = FLAGS_theta_max_deg;
+  }
+  if (FlagGiven("omega_max_radps")) {
+    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
+      throw FlagError("omega_max_radps",
+                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
+    }
+    o.omega_max_radps = FLAGS_omega_max_radps;
+  }
+  o.plant_model = ForFlag("plant_model", [] { return ParsePlantModel(FLAGS_plant_model); });
+  if (o.plant_model == PlantModel::kGrid) {
+    const AxisGrid &gs = config.plant_grid.column_spacing_m, &gd = config.plant_grid.column_diameter_m;
+    const auto inside = [](const AxisGrid& a, double q) {
+      const double tol = 1e-9 * std::max(1.0, std::abs(q));
+      return q >= a.min - tol && q <= a.max + tol;
+    };
+    if (!inside(gs, cs) || !inside(gd, cd)) {
+      throw FlagError("plant_model",
+                      "grid interpolates inside the plant grid [" + Num(gs.min) + ", " +
+                          Num(gs.max) + "] x [" + Num(gd.min) + ", " + Num(gd.max) +
+                          "] m; c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
+                          " m is outside it (use --plant-model=direct)");
+    }
+  }
+  if (FlagGiven("threads") && !(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
+    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
+                                   std::to_string(FLAGS_threads));
+  }
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  o.threads = FlagGiven("threads") && FLAGS_threads > 0 ? FLAGS_threads : hw;
+  o.on_case_done = [](int, const SolveRecord& r) {
+    std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
+              << " m/s): " << r.status;
+    if (r.status == "optimal") std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW";
+    std::cerr << ", " << r.iterations << " iterations, " << Fixed(r.solve_time_s, 3) << " s\n";
+  };
+
+  const PlantEvaluator evaluator(config, o);
+  const PlantEvaluation e = evaluator.Evaluate(cs, cd);
+  const PlantRecord& rec = e.record;
+
+  std::ostringstream csv;
+  csv << "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n";
+  for (size_t k = 0; k < rec.solves.size(); ++k) {
+    const SolveRecord& r = rec.solves[k];
+    csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
+        << "," << r.status << "," << (r.status == "optimal" ? Csv(r.avg_power_W) : "") << ","
+        << r.iterations << "," << Csv(r.solve_time_s) << "\n";
+  }
+  const double capex =
+      evaluator.capital().ScaledPerKw(cs, cd, ConfiguredCostFactors(config.cost));
+  nlohmann::json j = {{"cs_m", cs},
+                      {"cd_m", cd},
+                      {"feasible", rec.design_feasible},
+                      {"reason", rec.reason},
+                      {"aep_MWh", nullptr},
+                      {"capex_per_kW", capex},
+                      {"opex_per_kW_yr", config.cost.opex_per_kw_yr},
+                      {"lcoe_per_MWh", nullptr},
+                      {"n_infeasible_cases", nullptr},
+                      {"elapsed_s", rec.elapsed_s}};
+  if (e.economics) {
+    j["aep_MWh"] = e.economics->aep_net_MWh;
+    j["lcoe_per_MWh"] = Finite(e.economics->lcoe_per_MWh);
+    j["n_infeasible_cases"] = e.economics->infeasible_cases;
+  }
+  out.Add("cases.csv", csv.str());
+  out.Add("summary.json", j.dump(2) + "\n");
+  out.Commit();
+  std::cerr << "fowtccd evaluate: c_s=" << Num(cs) << " m, c_d=" << Num(cd) << " m ("
+            << PlantModelName(o.plant_model) << ", Theta_max " << Num(evaluator.theta_max_deg())
+            << " deg, omega_max " << Num(evaluator.omega_max_radps()) << " rad/s): ";
+  if (!e.economics) {
+    std::cerr << "infeasible design: " << rec.reason << "\n";
+    return 0;
+  }
+  std::cerr << "LCOE " << Fixed(e.economics->lcoe_per_MWh, 2) << " $/MWh, AEP "
+            << Fixed(e.economics->aep_net_MWh, 0) << " MWh, capex " << Fixed(capex, 1)
+            << " $/kW, " << e.economics->infeasible_cases << " of " << rec.solves.size()
+            << " cases infeasible, " << Fixed(rec.elapsed_s, 2) << " s\n";
+  return 0;
+}
+
+}  // namespace fowtccd::cli
