@@ -62,9 +62,11 @@ fowtccd_add_layer(economics DIR core/economics
   PRIVATE model util)
 
 fowtccd_add_layer(outer DIR core/outer
-  SOURCES outer/results_store.cc
-  PRIVATE util)
-target_link_libraries(fowtccd_outer PRIVATE SQLite::SQLite3)
+  SOURCES outer/infeasibility_certificate.cc outer/plant_evaluation.cc
+          outer/results_store.cc
+  PUBLIC config economics ocp wind
+  PRIVATE linear lpv model util)
+target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)
 
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)
