@@ -52,3 +52,30 @@ add_test(NAME include_layering
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/include_layering
           -P ${CMAKE_CURRENT_SOURCE_DIR}/include_layering_test.cmake)
 target_link_libraries(wind_test PRIVATE PkgConfig::MATIO)
+
+# The sweep's maps (scripts/plot_sweep.py) need python3-matplotlib and
+# python3-numpy, which Debian installs for its own /usr/bin/python3; the first
+# python3 on PATH may be another interpreter without them, so take the first
+# of the two that imports both (else the one on PATH, and the test fails
+# naming the missing module).
+if(NOT FOWTCCD_PYTHON3)
+  find_program(FOWTCCD_PYTHON3_ON_PATH python3)
+  foreach(candidate /usr/bin/python3 ${FOWTCCD_PYTHON3_ON_PATH})
+    execute_process(COMMAND ${candidate} -c "import matplotlib, numpy"
+                    RESULT_VARIABLE import_failed OUTPUT_QUIET ERROR_QUIET)
+    if(NOT import_failed)
+      set(FOWTCCD_PYTHON3 ${candidate} CACHE FILEPATH
+          "python3 with matplotlib and numpy, for scripts/plot_sweep.py")
+      break()
+    endif()
+  endforeach()
+  if(NOT FOWTCCD_PYTHON3)
+    message(WARNING "no python3 imports matplotlib and numpy "
+                    "(scripts/install-deps.sh installs them); plot_sweep will fail")
+    set(FOWTCCD_PYTHON3 python3)
+  endif()
+endif()
+add_test(NAME plot_sweep
+  COMMAND ${FOWTCCD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py
+          ${FOWTCCD_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py
+          ${CMAKE_CURRENT_BINARY_DIR}/plot_sweep)
