@@ -62,9 +62,9 @@ fowtccd_add_layer(economics DIR core/economics
   PRIVATE model util)
 
 fowtccd_add_layer(outer DIR core/outer
-  SOURCES outer/results_store.cc
+  SOURCES outer/results_store.cc outer/sweep.cc outer/progress.cc
   PRIVATE util)
-target_link_libraries(fowtccd_outer PRIVATE SQLite::SQLite3)
+target_link_libraries(fowtccd_outer PRIVATE SQLite::SQLite3 Threads::Threads)
 
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)

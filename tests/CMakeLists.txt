@@ -23,6 +23,7 @@ set(FOWTCCD_TESTS
   economics_test
   reader_mutation_test
   results_store_test
+  sweep_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)

@@ -1,0 +1,123 @@
+// A sweep of the outer loop: every plant of a c_s x c_d grid at one or
+// several control limits, evaluated once and stored in the results store,
+// resumable after a kill at any moment.
+//
+// Grid. An axis (min, max, count) has the values
+//   v_i = min + (max - min) i / (count - 1),  i = 0 .. count - 1,
+// with v_{count-1} = max exactly (the formula can miss it by an ulp), and
+// count = 1 meaning the single value min (max is then ignored, as in the
+// study config). The store compares keys as exact doubles, so the values
+// are computed by this same arithmetic on every run.
+//
+// Order. For each (Theta_max, omega_max) pair, theta outer, omega inner, a
+// serpentine (boustrophedon) walk: c_s index i ascending, and along each
+// c_s row the c_d index j ascending for even i, descending for odd i, so
+// consecutive plants of a block differ by one step of one index.
+//
+// Warm starts. A plant is warm-started from the nearest plant of the same
+// limits already evaluated in this run, in the normalized distance
+//   d^2 = ((c_s - c_s') / S_s)^2 + ((c_d - c_d') / S_d)^2,
+// S = max - min of that coordinate over the whole order (a zero span drops
+// its term); ties go to the plant earliest in the order. Plants reused from
+// the store are not candidates: the store keeps no warm-start payload.
+//
+// Resume rule (docs/store-format.md). A plant already stored under the
+// settings hash is skipped (reused); every other plant is evaluated and
+// stored by one PutPlant as soon as it is done, so after a kill the store
+// holds complete plants only and a rerun of the same order evaluates
+// exactly the rest.
+#ifndef FOWTCCD_CORE_OUTER_SWEEP_H_
+#define FOWTCCD_CORE_OUTER_SWEEP_H_
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/outer/plant_record.h"
+#include "core/outer/progress.h"
+#include "core/outer/results_store.h"
+
+namespace fowtccd {
+
+struct AxisSpec {
+  double min = 0;
+  double max = 0;
+  int count = 1;
+};
+
+struct PlantGrid {
+  AxisSpec cs;  // column spacing c_s [m]
+  AxisSpec cd;  // outer column diameter c_d [m]
+};
+
+// The values of one axis (see the header comment). Throws InputError naming
+// `name` for count < 1, non-finite bounds, or min > max (count > 1 needs
+// min < max).
+std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name);
+
+// Every plant of the grid at every (theta, omega) pair, in sweep order.
+// Throws InputError for an empty, non-finite, non-positive or repeated
+// limit, or a bad axis.
+std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
+                                 const std::vector<double>& theta_max_degs,
+                                 const std::vector<double>& omega_max_radps);
+
+// The index of the plant nearest to order[plant] among those with
+// candidate[k] true and the same (theta_max, omega_max), in the normalized
+// distance above; nullopt when there is none. `candidate` has order.size()
+// entries; order[plant] itself is never returned.
+std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
+                                       const std::vector<bool>& candidate,
+                                       std::size_t plant);
+
+// What evaluating one plant gives the sweep: the record and economics to
+// store, and an opaque warm-start payload that the evaluator alone reads
+// (for a neighbour it is handed back unchanged; null for none).
+struct EvaluatedPlant {
+  PlantRecord record;
+  PlantSummary summary;
+  std::shared_ptr<const void> warm_start;
+};
+
+// Evaluates the plant `key`; `neighbour` is the nearest plant finished in
+// this run (see NearestDone) or null. Must return a record whose key equals
+// `key`. May throw: the sweep stops, stores what finished, and rethrows.
+using Evaluate = std::function<EvaluatedPlant(const PlantKey& key,
+                                              const EvaluatedPlant* neighbour)>;
+
+struct SweepOptions {
+  // Plants evaluated concurrently. 1: every evaluate call runs on the
+  // calling thread, in order. W > 1: W worker threads take plants in sweep
+  // order, each warm-started from the nearest plant finished when it
+  // starts, and the calling thread stores results as they arrive. Each
+  // evaluate call may itself use threads: the caller divides its cores
+  // (workers x threads per evaluation <= cores).
+  int workers = 1;
+};
+
+struct SweepSummary {
+  int plants = 0;              // in the order
+  int evaluated = 0;           // evaluated and stored by this run
+  int reused = 0;              // already in the store
+  int infeasible_designs = 0;  // over all plants, reused ones included
+  int infeasible_cases = 0;    // sum of PlantSummary::infeasible_cases
+  double elapsed_s = 0;        // wall clock of RunSweep
+  double mean_plant_s = 0;     // mean wall clock of one evaluate call
+};
+
+// Runs the sweep over `order` (plants must be distinct: InputError
+// otherwise) into `store` under `settings_hash`. `progress` may be null;
+// it is told the total, every reused and evaluated plant, and finished.
+// Every plant stored keeps its evaluation's warm-start payload in memory
+// until RunSweep returns.
+SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
+                      const std::string& settings_hash,
+                      const Evaluate& evaluate, const SweepOptions& options,
+                      Progress* progress);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_OUTER_SWEEP_H_
