@@ -246,6 +246,62 @@ TEST(RunSweep, RepeatedPlantIsAnInputError) {
   EXPECT_EQ(store.CountPlants(store.hash()), 0);
 }
 
+// The sweep reports every plant to the progress line: its final line counts
+// all plants, the reused ones and the infeasible ones of both kinds.
+TEST(RunSweep, ReportsReusedAndEvaluatedPlantsToProgress) {
+  const std::vector<PlantKey> order = SweepOrder(TestGrid(), {3, 4.5}, {0.79});
+  Evaluate eval = [](const PlantKey& k, const EvaluatedPlant*) {
+    return FakeEvaluation(k);
+  };
+  const std::vector<PlantKey> part(order.begin(), order.begin() + 12);
+  for (int workers : {1, 3}) {
+    std::ostringstream out;
+    Progress progress(&out, 1e9);
+    ResultsStore s = ResultsStore::Open(
+        StorePath("sweep_progress" + std::to_string(workers)), kSettings);
+    RunSweep(part, &s, s.hash(), eval, {1}, nullptr);
+    const SweepSummary r =
+        RunSweep(order, &s, s.hash(), eval, {workers}, &progress);
+    EXPECT_EQ(progress.total(), static_cast<int>(order.size()));
+    EXPECT_EQ(progress.reused(), 12);
+    EXPECT_EQ(progress.evaluated(), r.evaluated);
+    const std::string tail =
+        "ETA 0s, " + std::to_string(r.infeasible_designs) +
+        " infeasible designs, " + std::to_string(r.infeasible_cases) +
+        " infeasible cases, 12 reused\n";
+    const std::string head = "plants " + std::to_string(order.size()) + "/" +
+                             std::to_string(order.size()) + " (100.0 %), ";
+    EXPECT_EQ(out.str().substr(0, head.size()), head) << out.str();
+    EXPECT_EQ(out.str().substr(out.str().size() - tail.size()), tail);
+  }
+}
+
+TEST(RunSweep, WrongKeyFromTheEvaluatorStoresNothing) {
+  const std::vector<PlantKey> order = SweepOrder(TestGrid(), {3}, {0.79});
+  for (int workers : {1, 3}) {
+    ResultsStore store = ResultsStore::Open(
+        StorePath("sweep_wrongkey" + std::to_string(workers)), kSettings);
+    Evaluate eval = [](const PlantKey& k, const EvaluatedPlant*) {
+      PlantKey other = k;
+      other.cs_m = std::nextafter(k.cs_m, 1e9);
+      return FakeEvaluation(other);
+    };
+    EXPECT_THROW(RunSweep(order, &store, store.hash(), eval, {workers}, nullptr),
+                 std::logic_error);
+    EXPECT_EQ(store.CountPlants(store.hash()), 0);
+  }
+  ResultsStore store = ResultsStore::Open(StorePath("sweep_w0"), kSettings);
+  EXPECT_TRUE(ThrowsWith(
+      [&] {
+        RunSweep(order, &store, store.hash(),
+                 [](const PlantKey& k, const EvaluatedPlant*) {
+                   return FakeEvaluation(k);
+                 },
+                 {0}, nullptr);
+      },
+      "workers"));
+}
+
 // A crash after k plants, then a rerun: exactly the full set, each once,
 // equal to an uninterrupted run into a fresh store.
 TEST(RunSweep, ResumeAfterCrashFinishesWithoutLostOrRepeatedPlants) {
