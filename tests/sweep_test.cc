@@ -452,6 +452,51 @@ TEST(RunSweep, ConcurrentNeighbourIsAFinishedPlant) {
   EXPECT_GT(with_neighbour.load(), static_cast<int>(order.size()) / 2);
 }
 
+// A payload that counts its live copies.
+struct Tracked {
+  explicit Tracked(const PlantKey& k) : key(k) {
+    const int n = ++live;
+    for (int p = peak.load(); n > p && !peak.compare_exchange_weak(p, n);) {
+    }
+  }
+  ~Tracked() { --live; }
+  PlantKey key;
+  static std::atomic<int> live, peak;
+};
+std::atomic<int> Tracked::live{0}, Tracked::peak{0};
+
+// Payloads live while some plant can still use them: every neighbour comes
+// with its own payload, and at most about two grid rows (2 x 7 here, plus
+// two per extra worker) are held at once instead of all 70; none after.
+TEST(RunSweep, WarmStartPayloadsAreKeptOnlyWhileUsable) {
+  const PlantGrid g = TestGrid();
+  const std::vector<PlantKey> order = SweepOrder(g, {3, 4.5}, {0.79});
+  for (int workers : {1, 3}) {
+    ResultsStore store = ResultsStore::Open(
+        StorePath("sweep_payload" + std::to_string(workers)), kSettings);
+    Tracked::peak = 0;
+    std::atomic<int> with_neighbour{0};
+    Evaluate eval = [&](const PlantKey& k, const EvaluatedPlant* nb) {
+      if (nb != nullptr) {
+        ++with_neighbour;
+        const auto* t = static_cast<const Tracked*>(nb->warm_start.get());
+        EXPECT_NE(t, nullptr) << "the neighbour's payload was dropped";
+        if (t != nullptr) {
+          EXPECT_EQ(T(t->key), T(nb->record.key));
+        }
+      }
+      EvaluatedPlant e = FakeEvaluation(k);
+      e.warm_start = std::make_shared<const Tracked>(k);
+      return e;
+    };
+    RunSweep(order, &store, store.hash(), eval, {workers}, nullptr);
+    EXPECT_EQ(Tracked::live.load(), 0);
+    EXPECT_GE(with_neighbour.load(), static_cast<int>(order.size()) - 2 * workers);
+    EXPECT_LE(Tracked::peak.load(), 2 * g.cd.count + 2 * (workers - 1))
+        << "workers " << workers;
+  }
+}
+
 TEST(NearestDone, NormalizedDistanceSameLimitsTiesToEarliest) {
   // c_s spans 10, c_d spans 1: one c_d unit weighs like ten c_s units.
   const std::vector<PlantKey> order = {

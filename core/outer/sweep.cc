@@ -50,6 +50,105 @@ double Seconds() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
+// The normalized distance of the header comment over one order.
+class Metric {
+ public:
+  explicit Metric(const std::vector<PlantKey>& order) : order_(order) {
+    double cs_lo = std::numeric_limits<double>::infinity(), cs_hi = -cs_lo;
+    double cd_lo = cs_lo, cd_hi = -cs_lo;
+    for (const PlantKey& k : order) {
+      cs_lo = std::min(cs_lo, k.cs_m);
+      cs_hi = std::max(cs_hi, k.cs_m);
+      cd_lo = std::min(cd_lo, k.cd_m);
+      cd_hi = std::max(cd_hi, k.cd_m);
+    }
+    s_cs_ = order.empty() ? 0 : cs_hi - cs_lo;
+    s_cd_ = order.empty() ? 0 : cd_hi - cd_lo;
+  }
+  bool SameLimits(size_t i, size_t k) const {
+    return order_[i].theta_max_deg == order_[k].theta_max_deg &&
+           order_[i].omega_max_radps == order_[k].omega_max_radps;
+  }
+  double Dist2(size_t i, size_t k) const {
+    const PlantKey& p = order_[i];
+    const PlantKey& q = order_[k];
+    const double a = s_cs_ > 0 ? (q.cs_m - p.cs_m) / s_cs_ : 0;
+    const double b = s_cd_ > 0 ? (q.cd_m - p.cd_m) / s_cd_ : 0;
+    return a * a + b * b;
+  }
+
+ private:
+  const std::vector<PlantKey>& order_;
+  double s_cs_ = 0, s_cd_ = 0;
+};
+
+// The warm-start bookkeeping of RunSweep, equal to NearestDone over the
+// plants finished so far but incremental, and releasing payloads no plant
+// can still use. For every plant not yet started, best[p] is its nearest
+// finished plant (ties to the earliest), updated when a plant finishes
+// (O(plants) per plant). uses[f] counts the unstarted plants whose best is
+// f plus the running evaluations given f as neighbour; at 0 the payload of
+// f is dropped (its record stays), so memory holds about the payloads of
+// two grid rows, not of the whole sweep. Not thread-safe (under RunSweep's
+// lock).
+class WarmStarts {
+ public:
+  WarmStarts(const std::vector<PlantKey>& order,
+             const std::vector<size_t>& pending,
+             std::vector<std::unique_ptr<EvaluatedPlant>>* results)
+      : metric_(order), results_(results), unstarted_(pending),
+        waiting_(order.size(), false), best_(order.size(), kNone),
+        best_d2_(order.size(), std::numeric_limits<double>::infinity()),
+        uses_(order.size(), 0) {
+    for (size_t p : pending) waiting_[p] = true;
+  }
+
+  // Plant p starts: its neighbour (held until Returned), or null.
+  const EvaluatedPlant* Start(size_t p) {
+    waiting_[p] = false;
+    return best_[p] == kNone ? nullptr : (*results_)[best_[p]].get();
+  }
+
+  // The evaluation of p returned and (*results)[p] holds it.
+  void Returned(size_t p) {
+    for (size_t q : unstarted_) {
+      if (!waiting_[q] || !metric_.SameLimits(p, q)) continue;
+      const double d2 = metric_.Dist2(q, p);
+      if (d2 < best_d2_[q] || (d2 == best_d2_[q] && p < best_[q])) {
+        if (best_[q] != kNone) Drop(best_[q]);
+        best_[q] = p;
+        best_d2_[q] = d2;
+        ++uses_[p];
+      }
+    }
+    if (best_[p] != kNone) Drop(best_[p]);
+    if (uses_[p] == 0) (*results_)[p]->warm_start.reset();
+    // Started plants leave the scan list now and then.
+    if (++returned_ % 64 == 0) Compact();
+  }
+
+ private:
+  static constexpr size_t kNone = static_cast<size_t>(-1);
+
+  void Drop(size_t f) {
+    if (--uses_[f] == 0) (*results_)[f]->warm_start.reset();
+  }
+  void Compact() {
+    unstarted_.erase(std::remove_if(unstarted_.begin(), unstarted_.end(),
+                                    [&](size_t q) { return !waiting_[q]; }),
+                     unstarted_.end());
+  }
+
+  Metric metric_;
+  std::vector<std::unique_ptr<EvaluatedPlant>>* results_;
+  std::vector<size_t> unstarted_;
+  std::vector<bool> waiting_;  // not started yet
+  std::vector<size_t> best_;
+  std::vector<double> best_d2_;
+  std::vector<int> uses_;
+  int returned_ = 0;
+};
+
 }  // namespace
 
 std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name) {
@@ -108,27 +207,12 @@ std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
   if (candidate.size() != order.size() || plant >= order.size()) {
     throw std::invalid_argument("NearestDone: sizes do not match");
   }
-  double cs_lo = std::numeric_limits<double>::infinity(), cs_hi = -cs_lo;
-  double cd_lo = cs_lo, cd_hi = -cs_lo;
-  for (const PlantKey& k : order) {
-    cs_lo = std::min(cs_lo, k.cs_m);
-    cs_hi = std::max(cs_hi, k.cs_m);
-    cd_lo = std::min(cd_lo, k.cd_m);
-    cd_hi = std::max(cd_hi, k.cd_m);
-  }
-  const double s_cs = cs_hi - cs_lo, s_cd = cd_hi - cd_lo;
-  const PlantKey& p = order[plant];
+  const Metric metric(order);
   std::optional<std::size_t> best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < order.size(); ++k) {
-    const PlantKey& q = order[k];
-    if (k == plant || !candidate[k] || q.theta_max_deg != p.theta_max_deg ||
-        q.omega_max_radps != p.omega_max_radps) {
-      continue;
-    }
-    const double a = s_cs > 0 ? (q.cs_m - p.cs_m) / s_cs : 0;
-    const double b = s_cd > 0 ? (q.cd_m - p.cd_m) / s_cd : 0;
-    const double d2 = a * a + b * b;
+    if (k == plant || !candidate[k] || !metric.SameLimits(plant, k)) continue;
+    const double d2 = metric.Dist2(plant, k);
     if (d2 < best_d2) {
       best_d2 = d2;
       best = k;
@@ -180,10 +264,10 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
     if (progress != nullptr) progress->AddReused(feasible, cases);
   }
 
-  // finished[i]: order[i] was evaluated in this run; results[i] holds it.
-  std::vector<bool> finished(order.size(), false);
+  // results[i]: the evaluation of order[i] in this run, once it returned.
   std::vector<std::unique_ptr<EvaluatedPlant>> results(order.size());
   std::vector<double> eval_s(order.size(), 0);
+  WarmStarts warm(order, pending, &results);
   double eval_total_s = 0;
 
   auto store_plant = [&](size_t i) {
@@ -214,18 +298,22 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
 
   if (options.workers == 1 || pending.size() <= 1) {
     for (size_t i : pending) {
-      const std::optional<size_t> nb = NearestDone(order, finished, i);
+      const EvaluatedPlant* neighbour = warm.Start(i);
       const double t0 = Seconds();
-      EvaluatedPlant e = evaluate(order[i], nb ? results[*nb].get() : nullptr);
+      EvaluatedPlant e = evaluate(order[i], neighbour);
       eval_s[i] = Seconds() - t0;
       results[i] = std::make_unique<EvaluatedPlant>(std::move(e));
+      warm.Returned(i);
       store_plant(i);
-      finished[i] = true;
     }
     return finish();
   }
 
   // Workers take plants in order; the calling thread stores what arrives.
+  // The lock guards next, stop, running, arrived, worker_error, warm and the
+  // publication of results[i] and eval_s[i]; a published result is not
+  // changed again except for WarmStarts dropping its payload, which no
+  // other thread then reads.
   std::mutex mu;
   std::condition_variable cv;
   size_t next = 0;
@@ -238,8 +326,7 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
     std::unique_lock<std::mutex> lock(mu);
     while (!stop && next < pending.size()) {
       const size_t i = pending[next++];
-      const std::optional<size_t> nb = NearestDone(order, finished, i);
-      const EvaluatedPlant* neighbour = nb ? results[*nb].get() : nullptr;
+      const EvaluatedPlant* neighbour = warm.Start(i);
       lock.unlock();
       std::unique_ptr<EvaluatedPlant> e;
       double dt = 0;
@@ -259,7 +346,7 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
       }
       results[i] = std::move(e);
       eval_s[i] = dt;
-      finished[i] = true;
+      warm.Returned(i);
       arrived.push_back(i);
       cv.notify_all();
     }

@@ -111,8 +111,10 @@ struct SweepSummary {
 // Runs the sweep over `order` (plants must be distinct: InputError
 // otherwise) into `store` under `settings_hash`. `progress` may be null;
 // it is told the total, every reused and evaluated plant, and finished.
-// Every plant stored keeps its evaluation's warm-start payload in memory
-// until RunSweep returns.
+// A warm-start payload is kept only while it is the nearest finished plant
+// of a plant not yet started, or the neighbour of a running evaluation
+// (about two grid rows of payloads in a serpentine order); then it is
+// dropped and the plant's record stays.
 SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
                       const std::string& settings_hash,
                       const Evaluate& evaluate, const SweepOptions& options,
