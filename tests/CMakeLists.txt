@@ -24,6 +24,7 @@ set(FOWTCCD_TESTS
   plant_evaluation_test
   reader_mutation_test
   results_store_test
+  sweep_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
