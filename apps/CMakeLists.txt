@@ -13,7 +13,8 @@ add_executable(fowtccd
   fowtccd/command_lpv.cc
   fowtccd/command_wind.cc
   fowtccd/command_solve.cc
-  fowtccd/command_evaluate.cc)
+  fowtccd/command_evaluate.cc
+  fowtccd/command_sweep.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)

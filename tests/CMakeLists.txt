@@ -25,6 +25,7 @@ set(FOWTCCD_TESTS
   reader_mutation_test
   results_store_test
   sweep_test
+  sweep_cli_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -35,6 +36,8 @@ foreach(t ${FOWTCCD_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(cli_test fowtccd)
+add_dependencies(sweep_cli_test fowtccd)
+target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 
 # The results store's kill -9 test runs this writer as a child process.

@@ -84,6 +84,11 @@ const std::map<std::string, std::string>& FlagSamples() {
       {"--output-constraints", "--output-constraints=twr_bs_fxt_N"},
       {"--trace", "--trace"},
       {"--plant-model", "--plant-model=grid"},
+      {"--grid", "--grid=2x2"},
+      {"--cs-range", "--cs-range=40,50"},
+      {"--cd-range", "--cd-range=10,12"},
+      {"--cost-factors", "--cost-factors=1,1"},
+      {"--plot", "--plot"},
       {"--v", "--v=1"},
       {"--helpfull", "--helpfull"},
   };

@@ -6,6 +6,7 @@
 
 #include "core/io/openfast_lin.h"
 #include "core/util/paths.h"
+#include "core/util/text.h"
 
 DEFINE_string(config, "", "study YAML file (default: data/iea15-volturnus-s.yaml)");
 DEFINE_double(cs, 0.0, "column spacing c_s, m, with --cd (default: the nominal design)");
@@ -22,7 +23,51 @@ DEFINE_string(reduction, "truncate",
               "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
               "(default: truncate)");
 
+// A string flag: one value for solve and evaluate, a list for sweep (gflags
+// gives a flag one type for every command).
+DEFINE_string(theta_max_deg, "",
+              "platform pitch bound Theta_p,max, deg, in (0, 45]; sweep: a comma list "
+              "(default: the config's constraints.platform_pitch_max_deg)");
+
 namespace fowtccd::cli {
+
+namespace {
+
+double ThetaBound(const std::string& token) {
+  double v = 0;
+  if (!ParseDouble(token, &v)) {
+    throw FlagError("theta_max_deg", "expected a bound in (0, 45] deg, got '" + token + "'");
+  }
+  if (!(v > 0 && v <= 45)) {
+    throw FlagError("theta_max_deg", "expected a bound in (0, 45] deg, got " + Num(v));
+  }
+  return v;
+}
+
+}  // namespace
+
+std::optional<double> ThetaMaxFromFlags() {
+  if (!FlagGiven("theta_max_deg")) return std::nullopt;
+  return ThetaBound(FLAGS_theta_max_deg);
+}
+
+std::vector<double> ThetaMaxListFromFlags(double fallback) {
+  if (!FlagGiven("theta_max_deg")) return {fallback};
+  std::vector<double> out;
+  std::string s = FLAGS_theta_max_deg;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = s.find(',', start);
+    const double v = ThetaBound(s.substr(start, comma - start));
+    for (double u : out) {
+      if (u == v) throw FlagError("theta_max_deg", "bound " + Num(v) + " given twice");
+    }
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
 
 bool FlagGiven(const char* name) {
   return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;

@@ -10,7 +10,9 @@
 #include <gflags/gflags.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/common/lpv_source.h"
 #include "core/config/study_config.h"
@@ -26,6 +28,7 @@ DECLARE_string(source);
 DECLARE_string(extrapolation);
 DECLARE_string(plant_interp);
 DECLARE_string(reduction);
+DECLARE_string(theta_max_deg);
 
 namespace fowtccd::cli {
 
@@ -65,6 +68,14 @@ LpvSource SourceFromFlags();
 // --cs/--cd (optional plant; rom only), --plant-interp (only with a plant)
 // and --reduction (lin:DIR only) for `source`.
 SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource& source);
+
+// --theta-max-deg, one platform-pitch bound in (0, 45] deg (solve,
+// evaluate); nullopt when not given.
+std::optional<double> ThetaMaxFromFlags();
+
+// --theta-max-deg as a comma list of distinct bounds in (0, 45] deg (sweep);
+// {fallback} when not given.
+std::vector<double> ThetaMaxListFromFlags(double fallback);
 
 // --extrapolation.
 LpvOptions LpvOptionsFromFlags();

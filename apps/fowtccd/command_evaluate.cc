@@ -12,7 +12,6 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
-DECLARE_double(theta_max_deg);
 DECLARE_double(omega_max_radps);
 DECLARE_int32(threads);
 DEFINE_string(plant_model, "direct",
@@ -44,13 +43,7 @@ int RunEvaluate() {
   double cs, cd;
   PlantFromFlags(config, &cs, &cd);
   PlantEvaluatorOptions o;
-  if (FlagGiven("theta_max_deg")) {
-    if (!(FLAGS_theta_max_deg > 0 && FLAGS_theta_max_deg <= 45)) {
-      throw FlagError("theta_max_deg",
-                      "expected a bound in (0, 45] deg, got " + Num(FLAGS_theta_max_deg));
-    }
-    o.theta_max_deg = FLAGS_theta_max_deg;
-  }
+  o.theta_max_deg = ThetaMaxFromFlags();
   if (FlagGiven("omega_max_radps")) {
     if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
       throw FlagError("omega_max_radps",

@@ -13,9 +13,6 @@
 
 // A flag whose default comes from the config is read only when given
 // (FlagGiven); its gflags default is never used.
-DEFINE_double(theta_max_deg, 0,
-              "platform pitch bound Theta_p,max, deg, in (0, 45] (default: the config's "
-              "constraints.platform_pitch_max_deg)");
 DEFINE_double(omega_max_radps, 0,
               "generator speed bound, rad/s, > 0 (default: the config's "
               "constraints.gen_speed_max_radps)");
@@ -44,13 +41,7 @@ std::vector<std::string> Split(const std::string& s) {
 // the output bounds --output-constraints keeps (*disabled: the others).
 OcpOptions OcpOptionsFromFlags(const StudyConfig& config, std::vector<std::string>* disabled) {
   std::optional<double> theta_max_deg, omega_max_radps;
-  if (FlagGiven("theta_max_deg")) {
-    if (!(FLAGS_theta_max_deg > 0 && FLAGS_theta_max_deg <= 45)) {
-      throw FlagError("theta_max_deg",
-                      "expected a bound in (0, 45] deg, got " + Num(FLAGS_theta_max_deg));
-    }
-    theta_max_deg = FLAGS_theta_max_deg;
-  }
+  theta_max_deg = ThetaMaxFromFlags();
   if (FlagGiven("omega_max_radps")) {
     if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
       throw FlagError("omega_max_radps",

@@ -13,6 +13,7 @@ int RunLpvEval();
 int RunWind();
 int RunSolve();
 int RunEvaluate();
+int RunSweep();
 
 }  // namespace fowtccd::cli
 

@@ -91,6 +91,21 @@ const Command kCommands[] = {
      "  the ROM's, the only source with a plant dimension. Writes cases.csv and\n"
      "  summary.json; one line per finished case and the LCOE on stderr. An\n"
      "  unstable or untrimmable design is a result (feasible=false, reason).\n"},
+    {"sweep", fowtccd::cli::RunSweep,
+     {"config", "grid", "cs_range", "cd_range", "theta_max_deg", "omega_max_radps",
+      "cost_factors", "threads", "plot", "out"},
+     "fowtccd sweep [--config=F] [--grid=NSxND] [--cs-range=MIN,MAX] [--cd-range=MIN,MAX]\n"
+     "    [--theta-max-deg=T1,T2,...] [--omega-max-radps=Y] [--cost-factors=FS,FD]\n"
+     "    [--threads=N] [--plot] --out=DIR\n"
+     "  The outer loop: a plant evaluation (as evaluate) of every design of the\n"
+     "  c_s x c_d grid at every pitch limit, stored in DIR/results.sqlite as it\n"
+     "  finishes, so a rerun after a kill resumes and a finished sweep reruns\n"
+     "  without solving. The economics are recomputed from the stored solves with\n"
+     "  the current cost settings (--cost-factors over a finished store solves\n"
+     "  nothing). Writes lcoe.csv (one row per design and pitch limit) and\n"
+     "  summary.json (optimum per pitch limit, plants evaluated and reused);\n"
+     "  --plot adds the maps of scripts/plot_sweep.py. The models are the ROM's,\n"
+     "  the only source with a plant dimension (no --source).\n"},
 };
 
 void PrintOverview() {

@@ -1,0 +1,382 @@
+// fowtccd sweep: the outer loop over a c_s x c_d grid at one or several
+// pitch limits, resumable from its results store, then the economics of
+// every plant from the stored solves with the current cost settings.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "apps/fowtccd/cli_common.h"
+#include "apps/fowtccd/commands.h"
+#include "core/config/canonical_settings.h"
+#include "core/economics/lcoe.h"
+#include "core/outer/plant_evaluation.h"
+#include "core/outer/results_store.h"
+#include "core/outer/sweep.h"
+#include "core/util/error.h"
+#include "core/util/paths.h"
+#include "core/util/text.h"
+
+DECLARE_double(omega_max_radps);
+DECLARE_int32(threads);
+DEFINE_string(grid, "", "sweep: plants per axis, NSxND (default: the config's plant_grid counts)");
+DEFINE_string(cs_range, "",
+              "sweep: column spacing range MIN,MAX in m (default: the config's plant_grid)");
+DEFINE_string(cd_range, "",
+              "sweep: column diameter range MIN,MAX in m (default: the config's plant_grid)");
+DEFINE_string(cost_factors, "",
+              "sweep: capital-cost factors FS,FD > 0 (default: the config's "
+              "cost.spacing_cost_factor, cost.diameter_cost_factor)");
+DEFINE_bool(plot, false, "sweep: also run scripts/plot_sweep.py on lcoe.csv into --out");
+
+namespace fowtccd::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Bump when a code change alters stored results (solves or records): the
+// store then keeps the old plants invisible instead of reusing them.
+constexpr int kResultsVersion = 1;
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+// "A,B" with A, B finite positive numbers.
+std::pair<double, double> PositivePair(const char* flag, const std::string& what) {
+  const std::string value = gflags::GetCommandLineFlagInfoOrDie(flag).current_value;
+  const std::vector<std::string> parts = SplitComma(value);
+  double a = 0, b = 0;
+  if (parts.size() != 2 || !ParseDouble(parts[0], &a) || !ParseDouble(parts[1], &b) ||
+      !(a > 0) || !(b > 0) || !std::isfinite(a) || !std::isfinite(b)) {
+    throw FlagError(flag, "expected " + what + ", got '" + value + "'");
+  }
+  return {a, b};
+}
+
+// --grid=NSxND, both counts >= 1.
+void GridCounts(const StudyConfig& config, int* ns, int* nd) {
+  *ns = config.plant_grid.column_spacing_m.count;
+  *nd = config.plant_grid.column_diameter_m.count;
+  if (!FlagGiven("grid")) return;
+  const size_t x = FLAGS_grid.find('x');
+  const auto count = [](const std::string& t, int* n) {
+    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    *n = std::stoi(t);
+    return *n >= 1;
+  };
+  if (x == std::string::npos || !count(FLAGS_grid.substr(0, x), ns) ||
+      !count(FLAGS_grid.substr(x + 1), nd)) {
+    throw FlagError("grid", "expected NSxND with counts >= 1 (e.g. 60x60), got '" +
+                                FLAGS_grid + "'");
+  }
+}
+
+AxisSpec Axis(const char* flag, const AxisGrid& fallback, int count) {
+  AxisSpec a{fallback.min, fallback.max, count};
+  if (FlagGiven(flag)) {
+    std::tie(a.min, a.max) = PositivePair(flag, "MIN,MAX in m, both > 0");
+  }
+  if (!(a.min < a.max) && !(count == 1 && a.min == a.max)) {
+    throw FlagError(flag, "expected MIN < MAX, got " + Num(a.min) + "," + Num(a.max));
+  }
+  return a;
+}
+
+// The files the sweep writes into its folder; anything else there is
+// refused, so a typo in --out never mixes a sweep into another folder.
+bool SweepOwnFile(const std::string& name) {
+  const auto ends = [&](const std::string& s) {
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  if (name == "results.sqlite" || name == "results.sqlite-wal" ||
+      name == "results.sqlite-shm" || name == "results.sqlite-journal" ||
+      name == "lcoe.csv" || name == "summary.json" || name == ".lcoe.csv.tmp" ||
+      name == ".summary.json.tmp") {
+    return true;
+  }
+  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // plot_sweep.py
+}
+
+// Writes `text` to dir/name via a temporary file in dir: write, fsync,
+// rename, fsync the folder. A reader sees the old file or the new one.
+void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string final_path = (fs::path(dir) / name).string();
+  const std::string tmp = (fs::path(dir) / ("." + name + ".tmp")).string();
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError(tmp + ": cannot write: " + std::strerror(err));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), final_path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(final_path + ": cannot write: " + std::strerror(err));
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+std::string CsvOrEmpty(bool have, double v) {
+  if (!have) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return Csv(v);
+}
+
+// One row of lcoe.csv.
+struct Row {
+  PlantKey key;
+  bool feasible = false;
+  PlantEconomics economics;  // feasible designs only
+};
+
+}  // namespace
+
+int RunSweep() {
+  // Every flag and the folder are checked before any model is built.
+  const StudyConfig config = LoadConfigFromFlags();
+  const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
+  const std::string dir = OutFromFlags();
+  int ns = 0, nd = 0;
+  GridCounts(config, &ns, &nd);
+  PlantGrid grid;
+  grid.cs = Axis("cs_range", config.plant_grid.column_spacing_m, ns);
+  grid.cd = Axis("cd_range", config.plant_grid.column_diameter_m, nd);
+  const std::vector<double> thetas =
+      ThetaMaxListFromFlags(config.constraints.platform_pitch_max_deg);
+  double omega = config.constraints.gen_speed_max_radps;
+  if (FlagGiven("omega_max_radps")) {
+    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
+      throw FlagError("omega_max_radps",
+                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
+    }
+    omega = FLAGS_omega_max_radps;
+  }
+  StudyConfig costed = config;
+  if (FlagGiven("cost_factors")) {
+    std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
+        PositivePair("cost_factors", "FS,FD, both > 0");
+  }
+  if (FlagGiven("threads") && !(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
+    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
+                                   std::to_string(FLAGS_threads));
+  }
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = FlagGiven("threads") && FLAGS_threads > 0 ? FLAGS_threads : hw;
+  const std::string script =
+      (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
+  if (FLAGS_plot && !fs::exists(script)) {
+    throw FlagError("plot", script + " not found");
+  }
+  const std::vector<PlantKey> order = ForFlag("grid", [&] {
+    return fowtccd::SweepOrder(grid, thetas, {omega});
+  });
+  if (fs::exists(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (!SweepOwnFile(name)) {
+        throw FlagError("out", dir + " holds " + name +
+                                   ", not a sweep's file (results.sqlite, lcoe.csv, "
+                                   "summary.json, plots): use a new or a sweep's folder");
+      }
+    }
+  } else {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
+  }
+
+  const std::string settings = CanonicalSettingsText(config_path) +
+                               "plant_model=" + PlantModelName(PlantModel::kDirect) +
+                               "\nsolver_backend=" + config.solver.backend +
+                               "\nnodes=" + std::to_string(config.solver.nodes) +
+                               "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+  ResultsStore store = ResultsStore::Open((fs::path(dir) / "results.sqlite").string(), settings);
+  const std::string& hash = store.hash();
+
+  // One evaluator per pitch limit, built when its first plant needs solving.
+  std::map<double, std::unique_ptr<PlantEvaluator>> evaluators;
+  // Warm starts: RunSweep keeps every payload until it returns, so the
+  // payload is a weak reference and the full evaluations (a few MB each)
+  // live here for the last 2 ND + 2 plants only: in the serpentine order a
+  // plant's nearest finished neighbour is one of them. An older neighbour
+  // (rare) gives a cold start.
+  std::deque<std::shared_ptr<const PlantEvaluation>> recent;
+  const size_t keep = 2 * static_cast<size_t>(nd) + 2;
+  int solves_done = 0;
+  const Evaluate evaluate = [&](const PlantKey& key, const EvaluatedPlant* neighbour) {
+    std::unique_ptr<PlantEvaluator>& ev = evaluators[key.theta_max_deg];
+    if (!ev) {
+      PlantEvaluatorOptions o;
+      o.theta_max_deg = key.theta_max_deg;
+      o.omega_max_radps = key.omega_max_radps;
+      o.plant_model = PlantModel::kDirect;
+      o.threads = threads;
+      ev = std::make_unique<PlantEvaluator>(config, o);
+    }
+    std::shared_ptr<const PlantEvaluation> warm;
+    if (neighbour && neighbour->warm_start) {
+      warm = std::static_pointer_cast<const std::weak_ptr<const PlantEvaluation>>(
+                 neighbour->warm_start)
+                 ->lock();
+      if (warm && !warm->record.design_feasible) warm.reset();
+    }
+    auto e = std::make_shared<PlantEvaluation>(ev->Evaluate(key.cs_m, key.cd_m, warm.get()));
+    e->record.key = key;
+    EvaluatedPlant out;
+    out.record = e->record;
+    solves_done += static_cast<int>(e->record.solves.size());
+    if (e->economics) {
+      out.summary = {e->economics->aep_net_MWh, e->economics->capital_per_kw,
+                     e->economics->lcoe_per_MWh, e->economics->infeasible_cases};
+    } else {
+      out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
+    }
+    recent.push_back(e);
+    if (recent.size() > keep) recent.pop_front();
+    out.warm_start = std::make_shared<const std::weak_ptr<const PlantEvaluation>>(e);
+    return out;
+  };
+  Progress progress(&std::cerr, 5.0);
+  const SweepSummary s = fowtccd::RunSweep(order, &store, hash, evaluate, SweepOptions{}, &progress);
+
+  // Economics of every plant of the order from its stored solves.
+  std::map<std::tuple<double, double, double, double>, PlantRecord> stored;
+  for (PlantRecord& r : store.Plants(hash)) {
+    const PlantKey& k = r.key;
+    stored.emplace(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m),
+                   std::move(r));
+  }
+  const CapitalCostModel capital = CapitalCostModel::FromConfig(costed);
+  std::vector<Row> rows;
+  for (const PlantKey& k : order) {
+    const auto it =
+        stored.find(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m));
+    if (it == stored.end()) {
+      throw InputError(store.path() + ": plant c_s=" + Num(k.cs_m) + ", c_d=" + Num(k.cd_m) +
+                       " missing after the sweep");
+    }
+    Row row{k, it->second.design_feasible, {}};
+    if (row.feasible) {
+      std::vector<CaseResult> cases;
+      for (const SolveRecord& r : it->second.solves) {
+        const bool ok = r.status == "optimal";
+        cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
+      }
+      row.economics = EvaluatePlantEconomics(costed, capital, k.cs_m, k.cd_m, cases);
+    }
+    rows.push_back(std::move(row));
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return std::tie(a.key.theta_max_deg, a.key.cs_m, a.key.cd_m) <
+           std::tie(b.key.theta_max_deg, b.key.cs_m, b.key.cd_m);
+  });
+
+  std::ostringstream csv;
+  csv << "cs_m,cd_m,theta_max_deg,feasible,aep_MWh,capex_per_kW,lcoe_per_MWh,"
+         "n_infeasible_cases\n";
+  nlohmann::json optima = nlohmann::json::array();
+  for (double theta : thetas) {
+    const Row* best = nullptr;
+    for (const Row& r : rows) {
+      if (r.key.theta_max_deg != theta || !r.feasible ||
+          !std::isfinite(r.economics.lcoe_per_MWh)) {
+        continue;
+      }
+      if (!best || r.economics.lcoe_per_MWh < best->economics.lcoe_per_MWh) best = &r;
+    }
+    nlohmann::json o = {{"theta_max_deg", theta}, {"cs_m", nullptr}, {"cd_m", nullptr},
+                        {"lcoe_per_MWh", nullptr}, {"aep_MWh", nullptr},
+                        {"capex_per_kW", nullptr}};
+    std::cout << "theta " << Num(theta) << " deg: ";
+    if (best) {
+      o["cs_m"] = best->key.cs_m;
+      o["cd_m"] = best->key.cd_m;
+      o["lcoe_per_MWh"] = best->economics.lcoe_per_MWh;
+      o["aep_MWh"] = best->economics.aep_net_MWh;
+      o["capex_per_kW"] = best->economics.capital_per_kw;
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "optimum %.2f $/MWh at c_s %.3f m, c_d %.3f m\n",
+                    best->economics.lcoe_per_MWh, best->key.cs_m, best->key.cd_m);
+      std::cout << buf;
+    } else {
+      std::cout << "no design with a finite LCOE\n";
+    }
+    optima.push_back(o);
+  }
+  for (const Row& r : rows) {
+    const PlantEconomics& e = r.economics;
+    csv << Csv(r.key.cs_m) << "," << Csv(r.key.cd_m) << "," << Csv(r.key.theta_max_deg) << ","
+        << (r.feasible ? 1 : 0) << "," << CsvOrEmpty(r.feasible, e.aep_net_MWh) << ","
+        << CsvOrEmpty(r.feasible, e.capital_per_kw) << ","
+        << CsvOrEmpty(r.feasible, e.lcoe_per_MWh) << ","
+        << (r.feasible ? std::to_string(e.infeasible_cases) : "") << "\n";
+  }
+  nlohmann::json j = {{"plants", s.plants},
+                      {"evaluated", s.evaluated},
+                      {"reused", s.reused},
+                      {"solves", solves_done},
+                      {"infeasible_designs", s.infeasible_designs},
+                      {"infeasible_cases", s.infeasible_cases},
+                      {"elapsed_s", s.elapsed_s},
+                      {"mean_plant_s", s.mean_plant_s},
+                      {"grid", {ns, nd}},
+                      {"cs_range_m", {grid.cs.min, grid.cs.max}},
+                      {"cd_range_m", {grid.cd.min, grid.cd.max}},
+                      {"omega_max_radps", omega},
+                      {"cost_factors",
+                       {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor}},
+                      {"settings_hash", hash},
+                      {"optimum", optima}};
+  WriteAtomically(dir, "lcoe.csv", csv.str());
+  WriteAtomically(dir, "summary.json", j.dump(2) + "\n");
+  std::cerr << "fowtccd sweep: " << s.plants << " plants (" << s.evaluated << " evaluated, "
+            << s.reused << " reused, " << solves_done << " solves), "
+            << Num(s.elapsed_s) << " s\n";
+  if (FLAGS_plot) {
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" +
+                            (fs::path(dir) / "lcoe.csv").string() + "' --out '" + dir + "'";
+    const int rc = std::system(cmd.c_str());
+    if (rc != 0) {
+      throw FlagError("plot", "scripts/plot_sweep.py failed (exit status " +
+                                  std::to_string(rc) + "); lcoe.csv and summary.json are written");
+    }
+  }
+  return 0;
+}
+
+}  // namespace fowtccd::cli

@@ -1,0 +1,82 @@
+#include "core/config/canonical_settings.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "core/util/error.h"
+#include "core/util/paths.h"
+
+namespace fowtccd {
+
+namespace {
+
+void EmitSorted(YAML::Emitter& e, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      e << n.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      e << YAML::BeginSeq;
+      for (const YAML::Node& item : n) EmitSorted(e, item);
+      e << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Map: {
+      // Sorted key strings, values looked up afterwards: YAML::Node
+      // assignment rebinds node contents, so nodes must not be sorted.
+      std::vector<std::string> keys;
+      for (const auto& kv : n) keys.push_back(kv.first.Scalar());
+      std::sort(keys.begin(), keys.end());
+      e << YAML::BeginMap;
+      for (const std::string& key : keys) {
+        e << YAML::Key << key << YAML::Value;
+        EmitSorted(e, n[key]);
+      }
+      e << YAML::EndMap;
+      break;
+    }
+    default:
+      e << YAML::Null;
+  }
+}
+
+}  // namespace
+
+std::string CanonicalSettingsText(const std::string& config_path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(config_path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(config_path + ": cannot read the study config");
+  } catch (const YAML::Exception& e) {
+    throw InputError(Located(config_path, e.mark.line + 1, e.msg));
+  }
+  if (!root.IsMap()) throw InputError(config_path + ": expected a YAML map");
+  root.remove("cost");
+  YAML::Emitter e;
+  EmitSorted(e, root);
+  std::string text = std::string(e.c_str()) + "\n";
+
+  const YAML::Node table = root["turbine"]["rotor"]["performance_table"];
+  if (!table || !table.IsScalar()) {
+    throw InputError(config_path + ": turbine.rotor.performance_table: expected a file name");
+  }
+  const std::string path = ResolveRelative(table.Scalar(), config_path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the rotor performance table");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  text += "rotor_table_fnv1a=" + std::string(hex) + "\n";
+  text += "rotor_table_bytes=" + std::to_string(bytes.size()) + "\n";
+  return text;
+}
+
+}  // namespace fowtccd

@@ -1,0 +1,27 @@
+// The canonical text of a study config's solve-relevant settings: the key
+// under which the results store keeps a sweep's plants
+// (core/outer/results_store.h).
+//
+// Text. The YAML file re-read, its `cost` section removed (economics are
+// post-processing, recomputed from stored solves), emitted with every map's
+// keys sorted recursively (YAML::Emitter, block style): comments, blank
+// lines and key order do not change it; any value outside `cost` does.
+// Then two lines for the rotor-performance table the config names
+// (turbine.rotor.performance_table, resolved relative to the config file):
+//   rotor_table_fnv1a=<16 hex digits>   FNV-1a 64 of the file's bytes
+//   rotor_table_bytes=<size>
+// so a changed table changes the key although its path does not.
+#ifndef FOWTCCD_CORE_CONFIG_CANONICAL_SETTINGS_H_
+#define FOWTCCD_CORE_CONFIG_CANONICAL_SETTINGS_H_
+
+#include <string>
+
+namespace fowtccd {
+
+// Throws InputError naming the file for an unreadable or malformed YAML or
+// an unreadable rotor table.
+std::string CanonicalSettingsText(const std::string& config_path);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_CORE_CONFIG_CANONICAL_SETTINGS_H_

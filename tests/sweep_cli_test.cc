@@ -1,0 +1,295 @@
+// fowtccd sweep as a user runs it (on 60 s of each wind case, 241 nodes):
+// the files and their agreement, reuse of a finished store, cost factors as
+// post-processing, resumption after kill -9, bad input leaving the store
+// intact; and the canonical settings text that keys the store.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <thread>
+#include <nlohmann/json.hpp>
+
+#include "core/config/canonical_settings.h"
+#include "core/util/paths.h"
+#include "tests/test_util.h"
+
+extern char** environ;
+
+namespace fowtccd {
+namespace {
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun Cli(const std::string& args) {
+  const std::string cmd = std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
+  CliRun r{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// `text` with each pair's first string replaced by its second (each must occur).
+std::string Edited(std::string text,
+                   const std::vector<std::pair<std::string, std::string>>& edits) {
+  for (const auto& [a, b] : edits) {
+    const size_t at = text.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) text.replace(at, a.size(), b);
+  }
+  return text;
+}
+
+const std::string kTable = "performance_table: iea15_rotor_performance.txt";
+
+// The default config on a 60 s horizon with 241 nodes, as a file in `dir`.
+std::string ShortConfig(const std::string& dir,
+                        const std::vector<std::pair<std::string, std::string>>& more = {}) {
+  fs::create_directories(dir);
+  std::string text = Edited(testing::ReadFile(DefaultConfigPath()),
+                            {{"horizon_s: 600.0", "horizon_s: 60.0"},
+                             {"nodes: 2500", "nodes: 241"},
+                             {kTable, "performance_table: " + DataDir() +
+                                          "/iea15_rotor_performance.txt"}});
+  text = Edited(text, more);
+  const std::string path = dir + "/short.yaml";
+  testing::WriteFile(path, text);
+  return path;
+}
+
+struct CsvRow {
+  double cs, cd, theta;
+  bool feasible;
+  std::string lcoe;
+};
+
+std::vector<CsvRow> ReadRows(const std::string& path) {
+  std::istringstream in(testing::ReadFile(path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "cs_m,cd_m,theta_max_deg,feasible,aep_MWh,capex_per_kW,lcoe_per_MWh,"
+            "n_infeasible_cases");
+  std::vector<CsvRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+    while (f.size() < 8) f.push_back("");
+    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), f[3] == "1", f[6]});
+  }
+  return rows;
+}
+
+double MinFiniteLcoe(const std::vector<CsvRow>& rows) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const CsvRow& r : rows) {
+    if (r.feasible && !r.lcoe.empty() && r.lcoe != "inf") best = std::min(best, std::stod(r.lcoe));
+  }
+  return best;
+}
+
+nlohmann::json Summary(const std::string& dir) {
+  return nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+}
+
+// A count from the store, read with the SQLite C API (read-only).
+long long StoreCount(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  long long n = -1;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 1000);
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      n = sqlite3_column_int64(st, 0);
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  return n;
+}
+
+std::map<std::string, std::string> FolderBytes(const std::string& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    m[e.path().filename().string()] = testing::ReadFile(e.path().string());
+  }
+  return m;
+}
+
+TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
+  const std::string dir = testing::TempDir("sweep_cli") + "/canonical";
+  fs::create_directories(dir);
+  const std::string base = testing::ReadFile(DefaultConfigPath());
+  const auto text_of = [&](const std::string& name, const std::string& yaml) {
+    const std::string path = dir + "/" + name + ".yaml";
+    testing::WriteFile(path, yaml);
+    return CanonicalSettingsText(path);
+  };
+  const std::string table = testing::ReadFile(DataDir() + "/iea15_rotor_performance.txt");
+  testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);
+  const std::string ref = text_of("ref", base);
+  EXPECT_EQ(text_of("layout", "# another comment\n" +
+                                  Edited(base, {{"{min: 36.0, max: 78.0, count: 7}",
+                                                 "{count: 7,   max: 78.0, min: 36.0}"}})),
+            ref);
+  EXPECT_EQ(text_of("cost", Edited(base, {{"spacing_cost_factor: 1.0",
+                                           "spacing_cost_factor: 0.8"}})),
+            ref);
+  EXPECT_NE(text_of("value", Edited(base, {{"horizon_s: 600.0", "horizon_s: 60.0"}})), ref);
+  testing::WriteFile(dir + "/iea15_rotor_performance.txt", table + "\n");
+  EXPECT_NE(text_of("table", base), ref);
+  EXPECT_THROW(CanonicalSettingsText(dir + "/missing.yaml"), InputError);
+}
+
+// A 2 x 2 sweep: the three files agree; a rerun reuses every plant and
+// writes the same lcoe.csv; other cost factors change the LCOE without a
+// solve; the thread count does not change the results; bad input leaves
+// the store byte-identical.
+TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
+  const std::string base = testing::TempDir("sweep_cli") + "/grid2";
+  const std::string config = ShortConfig(base);
+  const std::string dir = base + "/a";
+  const std::string args = "sweep --config=" + config + " --grid=2x2 --theta-max-deg=6 ";
+  const CliRun r = Cli(args + "--threads=2 --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/results.sqlite"));
+  const std::vector<CsvRow> rows = ReadRows(dir + "/lcoe.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_LT(std::make_pair(rows[i - 1].cs, rows[i - 1].cd),
+              std::make_pair(rows[i].cs, rows[i].cd));
+  }
+  const nlohmann::json s = Summary(dir);
+  EXPECT_EQ(s["plants"], 4);
+  EXPECT_EQ(s["evaluated"], 4);
+  EXPECT_EQ(s["reused"], 0);
+  const double best = MinFiniteLcoe(rows);
+  ASSERT_TRUE(std::isfinite(best)) << testing::ReadFile(dir + "/lcoe.csv");
+  EXPECT_EQ(s["optimum"].size(), 1u);
+  EXPECT_EQ(s["optimum"][0]["theta_max_deg"].get<double>(), 6.0);
+  EXPECT_NEAR(s["optimum"][0]["lcoe_per_MWh"].get<double>(), best, 1e-9 * best);
+  const std::string csv = testing::ReadFile(dir + "/lcoe.csv");
+  const long long solves = StoreCount(dir + "/results.sqlite", "SELECT count(*) FROM solves");
+  EXPECT_EQ(s["solves"].get<long long>(), solves);
+
+  const CliRun again = Cli(args + "--out=" + dir);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(Summary(dir)["reused"], 4);
+  EXPECT_EQ(Summary(dir)["solves"], 0);
+  EXPECT_EQ(testing::ReadFile(dir + "/lcoe.csv"), csv);
+
+  const CliRun recost = Cli(args + "--cost-factors=0.8,0.8 --out=" + dir);
+  ASSERT_EQ(recost.code, 0) << recost.out;
+  EXPECT_EQ(Summary(dir)["solves"], 0);
+  EXPECT_EQ(StoreCount(dir + "/results.sqlite", "SELECT count(*) FROM solves"), solves);
+  EXPECT_LT(MinFiniteLcoe(ReadRows(dir + "/lcoe.csv")), best);
+  ASSERT_EQ(Cli(args + "--out=" + dir).code, 0);  // back to the config's factors
+  EXPECT_EQ(testing::ReadFile(dir + "/lcoe.csv"), csv);
+
+  const CliRun one = Cli(args + "--threads=1 --out=" + base + "/one_thread");
+  ASSERT_EQ(one.code, 0) << one.out;
+  EXPECT_EQ(testing::ReadFile(base + "/one_thread/lcoe.csv"), csv);
+
+  // Bad input against the finished store: nothing in the folder changes.
+  const std::string other = ShortConfig(base + "/other", {{"nodes: 241", "nodes: 201"}});
+  const std::string foreign = base + "/foreign";
+  fs::create_directories(foreign);
+  testing::WriteFile(foreign + "/notes.txt", "mine");
+  const auto before = FolderBytes(dir);
+  struct Case {
+    std::string args, needle;
+  } bad[] = {
+      {args + "--cs-range=50,40", "--cs-range: expected MIN < MAX"},
+      {args + "--cd-range=10,10", "--cd-range: expected MIN < MAX"},
+      {args + "--cs-range=40", "--cs-range: expected MIN,MAX"},
+      {"sweep --config=" + config + " --grid=0x2", "--grid: expected NSxND"},
+      {"sweep --config=" + config + " --grid=2", "--grid: expected NSxND"},
+      {"sweep --config=" + config + " --grid=2x2 --theta-max-deg=0", "--theta-max-deg: expected"},
+      {"sweep --config=" + config + " --grid=2x2 --theta-max-deg=6,-1",
+       "--theta-max-deg: expected"},
+      {args + "--cost-factors=0,1", "--cost-factors: expected FS,FD"},
+      {args + "--omega-max-radps=0", "--omega-max-radps: expected a positive"},
+      {"sweep --config=" + other + " --grid=2x2 --theta-max-deg=6", "results.sqlite"},
+  };
+  for (const Case& b : bad) {
+    const CliRun e = Cli(b.args + " --out=" + dir);
+    EXPECT_EQ(e.code, 1) << b.args;
+    EXPECT_NE(e.out.find(b.needle), std::string::npos) << b.args << " -> " << e.out;
+    EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
+    EXPECT_EQ(FolderBytes(dir), before) << b.args;
+  }
+  const CliRun f = Cli(args + "--out=" + foreign);
+  EXPECT_EQ(f.code, 1);
+  EXPECT_NE(f.out.find("--out: " + foreign + " holds notes.txt"), std::string::npos) << f.out;
+  EXPECT_EQ(FolderBytes(foreign).size(), 1u);
+}
+
+// kill -9 in the middle of a 3 x 3 sweep, then a rerun: the same lcoe.csv as
+// an uninterrupted sweep, and every solve stored exactly once.
+TEST(SweepCli, ResumesAfterKill9) {
+  const std::string base = testing::TempDir("sweep_cli") + "/kill";
+  const std::string config = ShortConfig(base);
+  const std::string args = "sweep --config=" + config + " --grid=3x3 --theta-max-deg=6 --threads=2";
+  const CliRun ref = Cli(args + " --out=" + base + "/ref");
+  ASSERT_EQ(ref.code, 0) << ref.out;
+
+  const std::string dir = base + "/killed";
+  const std::string store = dir + "/results.sqlite";
+  const std::string cli = FOWTCCD_CLI_PATH;
+  const std::string out_flag = "--out=" + dir, config_flag = "--config=" + config;
+  std::vector<std::string> argv_s = {cli,           "sweep",    config_flag, "--grid=3x3",
+                                     "--theta-max-deg=6", "--threads=2", out_flag};
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         StoreCount(store, "SELECT count(*) FROM plants") < 1) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before the kill";
+  const long long stored = StoreCount(store, "SELECT count(*) FROM plants");
+  EXPECT_GE(stored, 1);
+  EXPECT_LT(stored, 9);
+
+  const CliRun rerun = Cli(args + " --out=" + dir);
+  ASSERT_EQ(rerun.code, 0) << rerun.out;
+  EXPECT_EQ(Summary(dir)["reused"].get<long long>(), stored);
+  EXPECT_EQ(testing::ReadFile(dir + "/lcoe.csv"), testing::ReadFile(base + "/ref/lcoe.csv"));
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM plants"), 9);
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"),
+            11 * StoreCount(store, "SELECT count(*) FROM plants WHERE design_feasible = 1"));
+}
+
+}  // namespace
+}  // namespace fowtccd
