@@ -36,8 +36,9 @@ struct CliRun {
   std::string out;  // stdout and stderr together
 };
 
-CliRun Cli(const std::string& args) {
-  const std::string cmd = std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
+// `prefix` runs the program under another command (e.g. setpriv).
+CliRun Cli(const std::string& args, const std::string& prefix = "") {
+  const std::string cmd = prefix + std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
   CliRun r{0, ""};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -242,6 +243,27 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   EXPECT_EQ(f.code, 1);
   EXPECT_NE(f.out.find("--out: " + foreign + " holds notes.txt"), std::string::npos) << f.out;
   EXPECT_EQ(FolderBytes(foreign).size(), 1u);
+
+  // A read-only folder holding the finished store (root writes anywhere, so
+  // as root the sweep runs as nobody).
+  const std::string ro = base + "/readonly";
+  fs::create_directories(ro);
+  for (const auto& e : fs::directory_iterator(dir)) fs::copy(e.path(), ro / e.path().filename());
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                          fs::perms::group_exec | fs::perms::others_read |
+                          fs::perms::others_exec);
+  const bool root = geteuid() == 0;
+  if (root && !fs::exists("/usr/bin/setpriv")) {
+    GTEST_SKIP() << "read-only folder: running as root without /usr/bin/setpriv";
+  }
+  const auto ro_before = FolderBytes(ro);
+  const std::string as_nobody = "/usr/bin/setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  const CliRun w = Cli(args + "--out=" + ro, root ? as_nobody : "");
+  EXPECT_EQ(w.code, 1) << w.out;
+  EXPECT_NE(w.out.find(ro + "/results.sqlite: "), std::string::npos) << w.out;
+  EXPECT_EQ(std::count(w.out.begin(), w.out.end(), '\n'), 1) << w.out;
+  EXPECT_EQ(FolderBytes(ro), ro_before);
+  fs::permissions(ro, fs::perms::owner_write, std::filesystem::perm_options::add);
 }
 
 // kill -9 in the middle of a 3 x 3 sweep, then a rerun: the same lcoe.csv as

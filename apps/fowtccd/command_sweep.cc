@@ -272,7 +272,8 @@ int RunSweep() {
     return out;
   };
   Progress progress(&std::cerr, 5.0);
-  const SweepSummary s = fowtccd::RunSweep(order, &store, hash, evaluate, SweepOptions{}, &progress);
+  const SweepSummary s =
+      fowtccd::RunSweep(order, &store, hash, evaluate, SweepOptions{}, &progress);
 
   // Economics of every plant of the order from its stored solves.
   std::map<std::tuple<double, double, double, double>, PlantRecord> stored;
