@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -164,7 +165,8 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
 
 // A 2 x 2 sweep: the three files agree; a rerun reuses every plant and
 // writes the same lcoe.csv; other cost factors change the LCOE without a
-// solve; the thread count does not change the results; bad input leaves
+// solve; --plot adds maps that a rerun accepts; the thread count does not
+// change the results; bad input leaves
 // the store byte-identical.
 TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   const std::string base = testing::TempDir("sweep_cli") + "/grid2";
@@ -206,6 +208,15 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   EXPECT_LT(MinFiniteLcoe(ReadRows(dir + "/lcoe.csv")), best);
   ASSERT_EQ(Cli(args + "--out=" + dir).code, 0);  // back to the config's factors
   EXPECT_EQ(testing::ReadFile(dir + "/lcoe.csv"), csv);
+
+  // --plot on the finished store; the maps it adds do not block a rerun.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null") == 0) {
+    const CliRun plot = Cli(args + "--plot --out=" + dir);
+    ASSERT_EQ(plot.code, 0) << plot.out;
+    EXPECT_TRUE(fs::exists(dir + "/lcoe_theta6.png")) << plot.out;
+    ASSERT_EQ(Cli(args + "--out=" + dir).code, 0);
+    EXPECT_EQ(testing::ReadFile(dir + "/lcoe.csv"), csv);
+  }
 
   const CliRun one = Cli(args + "--threads=1 --out=" + base + "/one_thread");
   ASSERT_EQ(one.code, 0) << one.out;
