@@ -166,8 +166,7 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
 // A 2 x 2 sweep: the three files agree; a rerun reuses every plant and
 // writes the same lcoe.csv; other cost factors change the LCOE without a
 // solve; --plot adds maps that a rerun accepts; the thread count does not
-// change the results; bad input leaves
-// the store byte-identical.
+// change the results; bad input leaves the store byte-identical.
 TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   const std::string base = testing::TempDir("sweep_cli") + "/grid2";
   const std::string config = ShortConfig(base);
