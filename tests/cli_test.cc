@@ -16,20 +16,10 @@ namespace fowtccd {
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using CliRun = testing::CommandRun;
 
 CliRun RunProgram(const std::string& program, const std::string& args) {
-  const std::string cmd = program + " " + args + " 2>&1";
-  CliRun r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::RunCommand(program + " " + args);
 }
 
 CliRun Cli(const std::string& args) { return RunProgram(FOWTCCD_CLI_PATH, args); }

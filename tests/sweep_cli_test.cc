@@ -32,21 +32,11 @@ namespace fowtccd {
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using CliRun = testing::CommandRun;
 
 // `prefix` runs the program under another command (e.g. setpriv).
 CliRun Cli(const std::string& args, const std::string& prefix = "") {
-  const std::string cmd = prefix + std::string(FOWTCCD_CLI_PATH) + " " + args + " 2>&1";
-  CliRun r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::RunCommand(prefix + std::string(FOWTCCD_CLI_PATH) + " " + args);
 }
 
 // `text` with each pair's first string replaced by its second (each must occur).

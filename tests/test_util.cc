@@ -1,5 +1,10 @@
 #include "tests/test_util.h"
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -38,6 +43,17 @@ std::string ReadFile(const std::string& path) {
 std::string SharedData(const std::string& relative) {
   const fs::path p = fs::path(SharedDataDir()) / relative;
   return fs::exists(p) ? p.string() : "";
+}
+
+CommandRun RunCommand(const std::string& command) {
+  CommandRun r{0, ""};
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed: " + command};
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace fowtccd::testing

@@ -23,6 +23,14 @@ std::string TempDir(const std::string& tag);
 void WriteFile(const std::string& path, const std::string& text);
 std::string ReadFile(const std::string& path);
 
+// Runs `command` through the shell; its exit code (-1 if it did not exit)
+// and its stdout and stderr together.
+struct CommandRun {
+  int code;
+  std::string out;
+};
+CommandRun RunCommand(const std::string& command);
+
 // Path of a file in ../shared/data, or "" when the shared data is absent
 // (callers GTEST_SKIP with a message).
 std::string SharedData(const std::string& relative);
