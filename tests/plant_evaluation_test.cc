@@ -135,7 +135,6 @@ TEST(PlantEvaluation, CertifiedInfeasibleAgreesWithColdVerdicts) {
       if (warm.starts[k] != CaseStart::kCertified) continue;
       ++certified;
       EXPECT_EQ(warm.record.solves[k].status, "infeasible");
-      EXPECT_EQ(warm.record.solves[k].iterations, 0);
       const PlantEvaluation cold = ev.Evaluate(cs, cd);
       EXPECT_EQ(cold.record.solves[k].status, "infeasible") << cs << ", " << cd << " case " << k + 1;
       ++checked;
@@ -166,15 +165,28 @@ TEST(InfeasibilityCertificate, NeverCertifiesAFeasibleProblem) {
     ASSERT_EQ(nominal.results[k].summary.status, OcpStatus::kOptimal) << k + 1;
     const OcpProblem p(lpv, Evaluator().winds()[k], oo);
     EXPECT_FALSE(CertifyInfeasible(p, infeasible->lambda_defect).infeasible);
-    EXPECT_FALSE(CertifyInfeasible(p, nominal.results[k].lambda_defect).infeasible);
+    EXPECT_FALSE(CertifyInfeasible(p, nominal.results[k].lambda_defect,
+                                   OutputBoundMultipliers(p, nominal.results[k].lambda_hinge))
+                     .infeasible);
+    const size_t num_nu = p.nodes() * p.num_outputs_bounded();
+    ASSERT_GT(num_nu, 0u);
     for (int t = 0; t < 20; ++t) {
-      std::vector<double> lam(infeasible->lambda_defect.size());
+      std::vector<double> lam(infeasible->lambda_defect.size()), nu(num_nu);
       for (double& v : lam) v = normal(rng);
-      const InfeasibilityCertificate cert = CertifyInfeasible(p, lam);
+      // Half the draws with output-bound multipliers |N(0, s)|, s = 1 or 100.
+      const double s = t % 4 == 1 ? 1.0 : 100.0;
+      for (double& v : nu) v = t % 2 ? s * std::abs(normal(rng)) : 0.0;
+      const InfeasibilityCertificate cert = CertifyInfeasible(p, lam, nu);
       EXPECT_FALSE(cert.infeasible) << "case " << k + 1 << " Phi " << cert.phi;
       EXPECT_LE(cert.phi, 1e-9 * cert.magnitude);
       ++tried;
     }
+    // The least-violation certificate, from the infeasible case's point and
+    // from a random one.
+    EXPECT_FALSE(CertifyByLeastViolation(p, infeasible->z, 150, nullptr).infeasible);
+    std::vector<double> z(infeasible->z.size());
+    for (double& v : z) v = normal(rng);
+    EXPECT_FALSE(CertifyByLeastViolation(p, z, 150, nullptr).infeasible);
   }
   EXPECT_EQ(tried, 60);
 }
@@ -193,6 +205,14 @@ TEST(InfeasibilityCertificate, CertifiesAnImpossibleSpeedBound) {
   const InfeasibilityCertificate cert = CertifyInfeasible(p, r.lambda_defect);
   EXPECT_TRUE(cert.infeasible) << "Phi " << cert.phi << ", magnitude " << cert.magnitude;
   EXPECT_FALSE(CertifyInfeasible(p, std::vector<double>(3, 1.0)).infeasible);  // wrong size
+  EXPECT_FALSE(CertifyInfeasible(p, r.lambda_defect, std::vector<double>(3, 1.0)).infeasible);
+  // The least-violation certificate proves it from z = 0, without multipliers.
+  int iterations = -1;
+  const InfeasibilityCertificate lv =
+      CertifyByLeastViolation(p, std::vector<double>(r.z.size(), 0.0), 150, &iterations);
+  EXPECT_TRUE(lv.infeasible) << "Phi " << lv.phi << ", magnitude " << lv.magnitude;
+  EXPECT_GT(iterations, 0);
+  EXPECT_FALSE(CertifyByLeastViolation(p, std::vector<double>(3, 0.0), 150, nullptr).infeasible);
 }
 
 TEST(PlantEvaluation, LcoeIsThatOfItsOwnRecords) {
@@ -254,3 +274,4 @@ TEST(PlantEvaluation, NearestEvaluatedSkipsInfeasibleDesigns) {
 
 }  // namespace
 }  // namespace fowtccd
+

@@ -29,6 +29,10 @@ bool Inside(const AxisGrid& axis, double q) {
   return q >= axis.min - tol && q <= axis.max + tol;
 }
 
+// Levenberg-Marquardt iterations of the least-violation certificate before
+// a cold solve.
+constexpr int kLeastViolationIterations = 150;
+
 // The case solved from `previous` (null: cold) by the rule of the header.
 struct CaseSolve {
   OcpResult result;
@@ -50,7 +54,16 @@ CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
     s.start = CaseStart::kWarmThenCold;
   } else if (before == OcpStatus::kInfeasible) {
     const auto t0 = std::chrono::steady_clock::now();
-    InfeasibilityCertificate cert = CertifyInfeasible(problem, previous->lambda_defect);
+    InfeasibilityCertificate cert = CertifyInfeasible(
+        problem, previous->lambda_defect, OutputBoundMultipliers(problem, previous->lambda_hinge));
+    std::string from = "the neighbour's multipliers";
+    const bool own_multipliers = cert.infeasible;
+    std::vector<double> z = previous->z;  // not a point of this problem
+    if (!own_multipliers) {
+      cert = CertifyByLeastViolation(problem, previous->z, kLeastViolationIterations,
+                                     &s.iterations, &z);
+      from = "a least-violation point from the neighbour's";
+    }
     s.time_s = SecondsSince(t0);
     if (cert.infeasible) {
       s.start = CaseStart::kCertified;
@@ -58,12 +71,18 @@ CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
       m.backend = "ceres";
       m.status = OcpStatus::kInfeasible;
       m.infeasibility = InfeasibilityRule::kNone;
-      m.message = "certified infeasible by weak duality from the neighbour's multipliers "
-                  "(Phi = " + Num(cert.phi) + ", magnitude " + Num(cert.magnitude) + ")";
+      m.iterations = s.iterations;
+      m.message = "certified infeasible by weak duality from " + from + " (Phi = " +
+                  Num(cert.phi) + ", magnitude " + Num(cert.magnitude) + ")";
       m.solve_time_s = s.time_s;
-      s.result.z = previous->z;  // not a point of this problem; kept for the shape only
+      // The least-violation point when there is one, for the next neighbour.
+      s.result.z = std::move(z);
       s.result.lambda_defect = std::move(cert.lambda_defect);
+      // The least-violation certificate has no simple-bound multipliers.
       s.result.lambda_hinge = previous->lambda_hinge;
+      if (!own_multipliers) {
+        std::fill(s.result.lambda_hinge.begin(), s.result.lambda_hinge.end(), 0.0);
+      }
       return s;
     }
     s.start = CaseStart::kUncertifiedThenCold;

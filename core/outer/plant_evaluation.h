@@ -27,10 +27,14 @@
 //                         previous)); a warm verdict that is not optimal is
 //                         not trusted: the case is solved again cold and the
 //                         cold verdict stands;
-//   neighbour infeasible: no solve if its defect multipliers, repaired for
-//                         this plant, certify this problem infeasible by weak
-//                         duality (infeasibility_certificate.h; milliseconds,
-//                         and a proof, not a heuristic); otherwise cold. (A
+//   neighbour infeasible: no solve if its defect and output-bound
+//                         multipliers, repaired for this plant, certify this
+//                         problem infeasible by weak duality
+//                         (infeasibility_certificate.h; milliseconds, and a
+//                         proof, not a heuristic); else if the certificate of
+//                         a least-violation point, minimized from the
+//                         neighbour's point (at most 150 LM iterations), does;
+//                         otherwise cold. (A
 //                         warm start from an infeasible result was measured
 //                         1.5-2.5x slower than a cold solve: its multipliers
 //                         are large and the penalty starts high.)
