@@ -9,7 +9,7 @@
 
 DEFINE_int32(threads, 0,
              "worker threads, 0 = all hardware threads (default: linearize: the config's "
-             "linearization.threads; evaluate: all hardware threads)");
+             "linearization.threads; evaluate and sweep: all hardware threads, for the wind cases of one plant)");
 
 namespace fowtccd::cli {
 
