@@ -13,6 +13,7 @@ std::vector<double> AxisGrid::Values() const {
   for (int i = 0; i < count; ++i) {
     v[i] = count == 1 ? min : min + (max - min) * i / (count - 1);
   }
+  if (count > 1) v.back() = max;  // exactly max (the formula can miss it by an ulp)
   return v;
 }
 

@@ -110,6 +110,8 @@ struct AxisGrid {
   double min;
   double max;
   int count;
+  // min + (max - min) i / (count - 1), i = 0..count-1, the last exactly max
+  // (count 1: min alone).
   std::vector<double> Values() const;
 };
 

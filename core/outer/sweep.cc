@@ -168,14 +168,7 @@ std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name) {
     throw InputError("plant grid " + name + ": max " + Num(axis.max) +
                      " is less than min " + Num(axis.min));
   }
-  std::vector<double> v(axis.count);
-  for (int i = 0; i < axis.count; ++i) {
-    v[i] = axis.count == 1
-               ? axis.min
-               : axis.min + (axis.max - axis.min) * i / (axis.count - 1);
-  }
-  if (axis.count > 1) v.back() = axis.max;
-  return v;
+  return axis.Values();
 }
 
 std::vector<PlantKey> SweepOrder(const PlantGrid& grid,

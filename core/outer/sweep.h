@@ -36,26 +36,25 @@
 #include <string>
 #include <vector>
 
+#include "core/config/study_config.h"
 #include "core/outer/plant_record.h"
 #include "core/outer/progress.h"
 #include "core/outer/results_store.h"
 
 namespace fowtccd {
 
-struct AxisSpec {
-  double min = 0;
-  double max = 0;
-  int count = 1;
-};
+// One axis of the grid: the config's AxisGrid (min, max, count), whose
+// Values() are the grid values.
+using AxisSpec = AxisGrid;
 
 struct PlantGrid {
   AxisSpec cs;  // column spacing c_s [m]
   AxisSpec cd;  // outer column diameter c_d [m]
 };
 
-// The values of one axis (see the header comment). Throws InputError naming
-// `name` for count < 1, non-finite bounds, or min > max (count > 1 needs
-// min < max).
+// axis.Values() (see the header comment) after checking the axis. Throws
+// InputError naming `name` for count < 1, non-finite bounds, or min > max
+// (count > 1 needs min < max).
 std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name);
 
 // Every plant of the grid at every (theta, omega) pair, in sweep order.
