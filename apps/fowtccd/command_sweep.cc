@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -230,13 +229,8 @@ int RunSweep() {
 
   // One evaluator per pitch limit, built when its first plant needs solving.
   std::map<double, std::unique_ptr<PlantEvaluator>> evaluators;
-  // Warm starts: RunSweep keeps every payload until it returns, so the
-  // payload is a weak reference and the full evaluations (a few MB each)
-  // live here for the last 2 ND + 2 plants only: in the serpentine order a
-  // plant's nearest finished neighbour is one of them. An older neighbour
-  // (rare) gives a cold start.
-  std::deque<std::shared_ptr<const PlantEvaluation>> recent;
-  const size_t keep = 2 * static_cast<size_t>(nd) + 2;
+  // Warm starts: the payload is the full evaluation (a few MB); RunSweep
+  // drops each one once no unstarted plant has it as its nearest.
   int solves_done = 0;
   const Evaluate evaluate = [&](const PlantKey& key, const EvaluatedPlant* neighbour) {
     std::unique_ptr<PlantEvaluator>& ev = evaluators[key.theta_max_deg];
@@ -250,9 +244,7 @@ int RunSweep() {
     }
     std::shared_ptr<const PlantEvaluation> warm;
     if (neighbour && neighbour->warm_start) {
-      warm = std::static_pointer_cast<const std::weak_ptr<const PlantEvaluation>>(
-                 neighbour->warm_start)
-                 ->lock();
+      warm = std::static_pointer_cast<const PlantEvaluation>(neighbour->warm_start);
       if (warm && !warm->record.design_feasible) warm.reset();
     }
     auto e = std::make_shared<PlantEvaluation>(ev->Evaluate(key.cs_m, key.cd_m, warm.get()));
@@ -266,9 +258,7 @@ int RunSweep() {
     } else {
       out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
     }
-    recent.push_back(e);
-    if (recent.size() > keep) recent.pop_front();
-    out.warm_start = std::make_shared<const std::weak_ptr<const PlantEvaluation>>(e);
+    out.warm_start = e;
     return out;
   };
   Progress progress(&std::cerr, 5.0);
