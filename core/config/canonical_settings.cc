@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/util/error.h"
+#include "core/util/text.h"
 #include "core/util/paths.h"
 
 namespace fowtccd {
@@ -70,11 +71,7 @@ std::string CanonicalSettingsText(const std::string& config_path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the rotor performance table");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
-  text += "rotor_table_fnv1a=" + std::string(hex) + "\n";
+  text += "rotor_table_fnv1a=" + Fnv1a64Hex(bytes) + "\n";
   text += "rotor_table_bytes=" + std::to_string(bytes.size()) + "\n";
   return text;
 }

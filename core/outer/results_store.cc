@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/util/error.h"
+#include "core/util/text.h"
 
 namespace fowtccd {
 namespace {
@@ -258,15 +259,7 @@ void RegisterSettings(sqlite3* db, const std::string& path,
 }  // namespace
 
 std::string SettingsHash(const std::string& canonical_text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : canonical_text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx",
-                static_cast<unsigned long long>(h));
-  return buf;
+  return Fnv1a64Hex(canonical_text);
 }
 
 ResultsStore ResultsStore::Open(const std::string& path,

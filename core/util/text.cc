@@ -1,5 +1,8 @@
 #include "core/util/text.h"
 
+#include <cstdint>
+#include <cstdio>
+
 #include <cstdlib>
 #include <string>
 
@@ -30,6 +33,14 @@ bool ParseDouble(std::string_view token, double* value) {
   if (end != t.c_str() + t.size()) return false;
   *value = v;
   return true;
+}
+
+std::string Fnv1a64Hex(std::string_view s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 }  // namespace fowtccd

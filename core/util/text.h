@@ -2,6 +2,7 @@
 #ifndef FOWTCCD_CORE_UTIL_TEXT_H_
 #define FOWTCCD_CORE_UTIL_TEXT_H_
 
+#include <string>
 #include <string_view>
 
 namespace fowtccd {
@@ -16,6 +17,11 @@ bool IsBlank(std::string_view s);
 // for anything else (empty, blanks, trailing characters), leaving *value
 // untouched.
 bool ParseDouble(std::string_view token, double* value);
+
+// FNV-1a 64 of the bytes of s as 16 lower-case hex digits:
+//   h_0 = 0xcbf29ce484222325,  h_{i+1} = (h_i XOR byte_i) * 0x100000001b3
+// (mod 2^64). A fingerprint, not a cryptographic hash.
+std::string Fnv1a64Hex(std::string_view s);
 
 }  // namespace fowtccd
 
