@@ -256,8 +256,21 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   if (root && !fs::exists("/usr/bin/setpriv")) {
     GTEST_SKIP() << "read-only folder: running as root without /usr/bin/setpriv";
   }
-  const auto ro_before = FolderBytes(ro);
   const std::string as_nobody = "/usr/bin/setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  if (root) {
+    // nobody must reach the program and the study's files (a checkout in a
+    // private folder, e.g. one made by mktemp -d, is out of its reach).
+    const std::string table = DataDir() + "/iea15_rotor_performance.txt";
+    const CliRun can = testing::RunCommand(as_nobody + "/bin/sh -c 'test -x " +
+                                           std::string(FOWTCCD_CLI_PATH) + " && test -r " +
+                                           table + " && test -r " + config + "'");
+    if (can.code != 0) {
+      fs::permissions(ro, fs::perms::owner_write, std::filesystem::perm_options::add);
+      GTEST_SKIP() << "read-only folder: user nobody cannot run " << FOWTCCD_CLI_PATH
+                   << " or read the study files (the checkout is not world-readable)";
+    }
+  }
+  const auto ro_before = FolderBytes(ro);
   const CliRun w = Cli(args + "--out=" + ro, root ? as_nobody : "");
   EXPECT_EQ(w.code, 1) << w.out;
   EXPECT_NE(w.out.find(ro + "/results.sqlite: "), std::string::npos) << w.out;
