@@ -7,7 +7,7 @@ packages=(
   libceres-dev libeigen3-dev libsuitesparse-dev libgflags-dev libgoogle-glog-dev
   liblapack-dev libopenblas0-serial
   libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
-  coinor-libipopt-dev libsqlite3-dev
+  coinor-libipopt-dev libsqlite3-dev libnlopt-cxx-dev
   python3 python3-matplotlib python3-numpy
 )
 missing=()

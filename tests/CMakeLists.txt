@@ -11,6 +11,8 @@ set(FOWTCCD_TESTS
   linearize_test
   model_database_test
   rbf_interpolator_test
+  kriging_test
+  expected_improvement_test
   cli_test
   openfast_lin_test
   pchip_test
