@@ -265,13 +265,15 @@ void Kriging::FitImpl(const Eigen::MatrixXd& points,
       return std::isfinite(v) ? v : -1e300;
     };
     const int starts = std::max(1, opt_.starts);
+    // Start 0: l = 0.3 on every axis (tau at its lower bound); start s > 0:
+    // Sobol point s of the log box (axes beyond the 10th reuse coordinates).
     const Eigen::MatrixXd sob = SobolPoints(1, starts, std::min(m, kSobolMaxDimension));
     for (int s = 0; s < starts; ++s) {
       std::vector<double> x(m);
       for (int k = 0; k < m; ++k) {
-        const double t = s == 0 ? (k < d ? (std::log(0.3) - lo[k]) / (hi[k] - lo[k] + 1e-300) : 0.0)
-                                : sob(s - 1 < sob.rows() ? s - 1 : 0, k % sob.cols());
-        x[k] = std::clamp(lo[k] + std::clamp(t, 0.0, 1.0) * (hi[k] - lo[k]), lo[k], hi[k]);
+        x[k] = s == 0 ? (k < d ? std::log(0.3) : lo[k])
+                      : lo[k] + sob(s - 1, k % sob.cols()) * (hi[k] - lo[k]);
+        x[k] = std::clamp(x[k], lo[k], hi[k]);
       }
       nlopt::opt solver(nlopt::LD_LBFGS, m);
       solver.set_lower_bounds(lo);

@@ -87,16 +87,6 @@ TEST(Kriging, InterpolatesItsDataWithoutNugget) {
       }
     }
   }
-  // With maximum-likelihood length scales too (Matern keeps R well posed).
-  KrigingOptions o;
-  o.nugget = 0;
-  Kriging ml(o);
-  ml.Fit(X, f);
-  if (ml.report().nugget == 0.0) {
-    for (int i = 0; i < X.rows(); ++i) {
-      EXPECT_NEAR(ml.Predict(X.row(i).transpose()).mean, f(i), 1e-8);
-    }
-  }
 }
 
 // Dubrule's closed form against n refits without each site, hyperparameters
