@@ -22,6 +22,7 @@
 
 #include "core/outer/progress.h"
 #include "core/outer/results_store.h"
+#include "core/outer/warm_starts.h"
 #include "tests/test_util.h"
 
 namespace fowtccd {
@@ -495,6 +496,64 @@ TEST(RunSweep, WarmStartPayloadsAreKeptOnlyWhileUsable) {
     EXPECT_LE(Tracked::peak.load(), 2 * g.cd.count + 2 * (workers - 1))
         << "workers " << workers;
   }
+}
+
+// Two processes sharing one queue (as under MPI), each with its own
+// WarmStarts over the same pending list and told of the plants the other
+// took: every neighbour is the nearest plant that process itself finished
+// (NearestDone over its own plants), and a process keeps a payload exactly
+// while some plant not handed out as far as it knows (it learns of the
+// other's plants when handed a later one) has it as that nearest.
+TEST(WarmStarts, EachProcessUsesAndKeepsOnlyItsOwnNearestPlants) {
+  const std::vector<PlantKey> order = SweepOrder(TestGrid(), {3, 4.5}, {0.79});
+  std::vector<size_t> pending;
+  for (size_t i = 0; i < order.size(); ++i) {
+    if (i % 9 != 4) pending.push_back(i);  // some plants "reused"
+  }
+  struct Process {
+    std::vector<std::unique_ptr<EvaluatedPlant>> results;
+    std::unique_ptr<WarmStarts> warm;
+    std::vector<bool> own;
+    size_t seen = 0;  // positions below were handed out
+  };
+  std::vector<Process> procs(2);
+  for (Process& p : procs) {
+    p.results.resize(order.size());
+    p.warm = std::make_unique<WarmStarts>(order, pending, &p.results);
+    p.own.assign(order.size(), false);
+  }
+  std::mt19937 rng(7);
+  int with_neighbour = 0;
+  for (size_t n = 0; n < pending.size(); ++n) {
+    Process& p = procs[rng() % 2];
+    for (size_t m = p.seen; m < n; ++m) p.warm->Taken(pending[m]);
+    p.seen = n + 1;
+    const size_t i = pending[n];
+    const EvaluatedPlant* nb = p.warm->Start(i);
+    const std::optional<size_t> want = NearestDone(order, p.own, i);
+    ASSERT_EQ(nb != nullptr, want.has_value()) << "plant " << i;
+    if (nb != nullptr) {
+      ++with_neighbour;
+      EXPECT_EQ(T(nb->record.key), T(order[*want]));
+      ASSERT_NE(nb->warm_start, nullptr) << "the neighbour's payload was dropped";
+    }
+    p.results[i] = std::make_unique<EvaluatedPlant>(FakeEvaluation(order[i]));
+    p.own[i] = true;
+    p.warm->Returned(i);
+    // Kept iff a plant not handed out in q's view has it as q's nearest.
+    for (const Process& q : procs) {
+      std::set<size_t> needed;
+      for (size_t m = q.seen; m < pending.size(); ++m) {
+        if (const auto f = NearestDone(order, q.own, pending[m])) needed.insert(*f);
+      }
+      for (size_t f = 0; f < order.size(); ++f) {
+        if (!q.own[f]) continue;
+        EXPECT_EQ(q.results[f]->warm_start != nullptr, needed.count(f) == 1)
+            << "plant " << f << " after position " << n;
+      }
+    }
+  }
+  EXPECT_GT(with_neighbour, static_cast<int>(pending.size()) / 2);
 }
 
 TEST(NearestDone, NormalizedDistanceSameLimitsTiesToEarliest) {

@@ -50,105 +50,6 @@ double Seconds() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-// The normalized distance of the header comment over one order.
-class Metric {
- public:
-  explicit Metric(const std::vector<PlantKey>& order) : order_(order) {
-    double cs_lo = std::numeric_limits<double>::infinity(), cs_hi = -cs_lo;
-    double cd_lo = cs_lo, cd_hi = -cs_lo;
-    for (const PlantKey& k : order) {
-      cs_lo = std::min(cs_lo, k.cs_m);
-      cs_hi = std::max(cs_hi, k.cs_m);
-      cd_lo = std::min(cd_lo, k.cd_m);
-      cd_hi = std::max(cd_hi, k.cd_m);
-    }
-    s_cs_ = order.empty() ? 0 : cs_hi - cs_lo;
-    s_cd_ = order.empty() ? 0 : cd_hi - cd_lo;
-  }
-  bool SameLimits(size_t i, size_t k) const {
-    return order_[i].theta_max_deg == order_[k].theta_max_deg &&
-           order_[i].omega_max_radps == order_[k].omega_max_radps;
-  }
-  double Dist2(size_t i, size_t k) const {
-    const PlantKey& p = order_[i];
-    const PlantKey& q = order_[k];
-    const double a = s_cs_ > 0 ? (q.cs_m - p.cs_m) / s_cs_ : 0;
-    const double b = s_cd_ > 0 ? (q.cd_m - p.cd_m) / s_cd_ : 0;
-    return a * a + b * b;
-  }
-
- private:
-  const std::vector<PlantKey>& order_;
-  double s_cs_ = 0, s_cd_ = 0;
-};
-
-// The warm-start bookkeeping of RunSweep, equal to NearestDone over the
-// plants finished so far but incremental, and releasing payloads no plant
-// can still use. For every plant not yet started, best[p] is its nearest
-// finished plant (ties to the earliest), updated when a plant finishes
-// (O(plants) per plant). uses[f] counts the unstarted plants whose best is
-// f plus the running evaluations given f as neighbour; at 0 the payload of
-// f is dropped (its record stays), so memory holds about the payloads of
-// two grid rows, not of the whole sweep. Not thread-safe (under RunSweep's
-// lock).
-class WarmStarts {
- public:
-  WarmStarts(const std::vector<PlantKey>& order,
-             const std::vector<size_t>& pending,
-             std::vector<std::unique_ptr<EvaluatedPlant>>* results)
-      : metric_(order), results_(results), unstarted_(pending),
-        waiting_(order.size(), false), best_(order.size(), kNone),
-        best_d2_(order.size(), std::numeric_limits<double>::infinity()),
-        uses_(order.size(), 0) {
-    for (size_t p : pending) waiting_[p] = true;
-  }
-
-  // Plant p starts: its neighbour (held until Returned), or null.
-  const EvaluatedPlant* Start(size_t p) {
-    waiting_[p] = false;
-    return best_[p] == kNone ? nullptr : (*results_)[best_[p]].get();
-  }
-
-  // The evaluation of p returned and (*results)[p] holds it.
-  void Returned(size_t p) {
-    for (size_t q : unstarted_) {
-      if (!waiting_[q] || !metric_.SameLimits(p, q)) continue;
-      const double d2 = metric_.Dist2(q, p);
-      if (d2 < best_d2_[q] || (d2 == best_d2_[q] && p < best_[q])) {
-        if (best_[q] != kNone) Drop(best_[q]);
-        best_[q] = p;
-        best_d2_[q] = d2;
-        ++uses_[p];
-      }
-    }
-    if (best_[p] != kNone) Drop(best_[p]);
-    if (uses_[p] == 0) (*results_)[p]->warm_start.reset();
-    // Started plants leave the scan list now and then.
-    if (++returned_ % 64 == 0) Compact();
-  }
-
- private:
-  static constexpr size_t kNone = static_cast<size_t>(-1);
-
-  void Drop(size_t f) {
-    if (--uses_[f] == 0) (*results_)[f]->warm_start.reset();
-  }
-  void Compact() {
-    unstarted_.erase(std::remove_if(unstarted_.begin(), unstarted_.end(),
-                                    [&](size_t q) { return !waiting_[q]; }),
-                     unstarted_.end());
-  }
-
-  Metric metric_;
-  std::vector<std::unique_ptr<EvaluatedPlant>>* results_;
-  std::vector<size_t> unstarted_;
-  std::vector<bool> waiting_;  // not started yet
-  std::vector<size_t> best_;
-  std::vector<double> best_d2_;
-  std::vector<int> uses_;
-  int returned_ = 0;
-};
-
 }  // namespace
 
 std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name) {
@@ -194,100 +95,85 @@ std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
   return order;
 }
 
-std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
-                                       const std::vector<bool>& candidate,
-                                       std::size_t plant) {
-  if (candidate.size() != order.size() || plant >= order.size()) {
-    throw std::invalid_argument("NearestDone: sizes do not match");
-  }
-  const Metric metric(order);
-  std::optional<std::size_t> best;
-  double best_d2 = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < order.size(); ++k) {
-    if (k == plant || !candidate[k] || !metric.SameLimits(plant, k)) continue;
-    const double d2 = metric.Dist2(plant, k);
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = k;
-    }
-  }
-  return best;
-}
-
-SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
-                      const std::string& settings_hash,
-                      const Evaluate& evaluate, const SweepOptions& options,
-                      Progress* progress) {
-  const double t_start = Seconds();
-  if (options.workers < 1) {
-    throw InputError("sweep: workers " + std::to_string(options.workers) +
-                     " must be at least 1");
-  }
+SweepWriter::SweepWriter(const std::vector<PlantKey>& order, ResultsStore* store,
+                         std::string settings_hash, Progress* progress)
+    : order_(order), store_(store), hash_(std::move(settings_hash)), progress_(progress),
+      t_start_(Seconds()) {
   {
     std::vector<PlantKey> sorted = order;
     std::sort(sorted.begin(), sorted.end(),
               [](const PlantKey& a, const PlantKey& b) { return Tie(a) < Tie(b); });
     for (size_t i = 1; i < sorted.size(); ++i) {
       if (SameKey(sorted[i - 1], sorted[i])) {
-        throw InputError("sweep: plant " + KeyText(sorted[i]) +
-                         " listed twice");
+        throw InputError("sweep: plant " + KeyText(sorted[i]) + " listed twice");
       }
     }
   }
-
-  SweepSummary summary;
-  summary.plants = static_cast<int>(order.size());
-  if (progress != nullptr) progress->Start(summary.plants);
-
+  summary_.plants = static_cast<int>(order.size());
+  if (progress_ != nullptr) progress_->Start(summary_.plants);
   // Reused plants, counted first (they are instant).
-  std::vector<size_t> pending;
   for (size_t i = 0; i < order.size(); ++i) {
-    if (!store->HasPlant(settings_hash, order[i])) {
-      pending.push_back(i);
+    if (!store_->HasPlant(hash_, order[i])) {
+      pending_.push_back(i);
       continue;
     }
-    const std::optional<PlantRecord> rec = store->FindPlant(settings_hash, order[i]);
-    const std::optional<PlantSummary> sum =
-        store->FindSummary(settings_hash, order[i]);
+    const std::optional<PlantRecord> rec = store_->FindPlant(hash_, order[i]);
+    const std::optional<PlantSummary> sum = store_->FindSummary(hash_, order[i]);
     const bool feasible = rec->design_feasible;
     const int cases = sum->infeasible_cases;
-    ++summary.reused;
-    if (!feasible) ++summary.infeasible_designs;
-    summary.infeasible_cases += cases;
-    if (progress != nullptr) progress->AddReused(feasible, cases);
+    ++summary_.reused;
+    if (!feasible) ++summary_.infeasible_designs;
+    summary_.infeasible_cases += cases;
+    if (progress_ != nullptr) progress_->AddReused(feasible, cases);
   }
+}
+
+void SweepWriter::Store(std::size_t i, const PlantRecord& record,
+                        const PlantSummary& summary, double evaluate_s) {
+  if (i >= order_.size() || !SameKey(record.key, order_[i])) {
+    throw std::logic_error("sweep: the evaluator returned plant " + KeyText(record.key) +
+                           (i < order_.size() ? " for " + KeyText(order_[i])
+                                              : " for no plant of the order"));
+  }
+  store_->PutPlant(hash_, record, summary);
+  ++summary_.evaluated;
+  evaluate_total_s_ += evaluate_s;
+  summary_.solves += static_cast<int>(record.solves.size());
+  if (!record.design_feasible) ++summary_.infeasible_designs;
+  summary_.infeasible_cases += summary.infeasible_cases;
+  if (progress_ != nullptr) {
+    progress_->AddEvaluated(record.design_feasible, summary.infeasible_cases);
+  }
+}
+
+SweepSummary SweepWriter::Finish() {
+  summary_.elapsed_s = Seconds() - t_start_;
+  summary_.mean_plant_s =
+      summary_.evaluated > 0 ? evaluate_total_s_ / summary_.evaluated : 0;
+  if (progress_ != nullptr) progress_->Finish();
+  return summary_;
+}
+
+SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
+                      const std::string& settings_hash,
+                      const Evaluate& evaluate, const SweepOptions& options,
+                      Progress* progress) {
+  if (options.workers < 1) {
+    throw InputError("sweep: workers " + std::to_string(options.workers) +
+                     " must be at least 1");
+  }
+  SweepWriter writer(order, store, settings_hash, progress);
+  const std::vector<size_t>& pending = writer.pending();
 
   // results[i]: the evaluation of order[i] in this run, once it returned.
   std::vector<std::unique_ptr<EvaluatedPlant>> results(order.size());
   std::vector<double> eval_s(order.size(), 0);
   WarmStarts warm(order, pending, &results);
-  double eval_total_s = 0;
 
   auto store_plant = [&](size_t i) {
-    const EvaluatedPlant& e = *results[i];
-    if (!SameKey(e.record.key, order[i])) {
-      throw std::logic_error("sweep: the evaluator returned plant " +
-                             KeyText(e.record.key) + " for " +
-                             KeyText(order[i]));
-    }
-    store->PutPlant(settings_hash, e.record, e.summary);
-    ++summary.evaluated;
-    eval_total_s += eval_s[i];
-    if (!e.record.design_feasible) ++summary.infeasible_designs;
-    summary.infeasible_cases += e.summary.infeasible_cases;
-    if (progress != nullptr) {
-      progress->AddEvaluated(e.record.design_feasible,
-                             e.summary.infeasible_cases);
-    }
+    writer.Store(i, results[i]->record, results[i]->summary, eval_s[i]);
   };
-
-  auto finish = [&]() {
-    summary.elapsed_s = Seconds() - t_start;
-    summary.mean_plant_s =
-        summary.evaluated > 0 ? eval_total_s / summary.evaluated : 0;
-    if (progress != nullptr) progress->Finish();
-    return summary;
-  };
+  auto finish = [&]() { return writer.Finish(); };
 
   if (options.workers == 1 || pending.size() <= 1) {
     for (size_t i : pending) {

@@ -15,11 +15,10 @@
 // consecutive plants of a block differ by one step of one index.
 //
 // Warm starts. A plant is warm-started from the nearest plant of the same
-// limits already evaluated in this run, in the normalized distance
-//   d^2 = ((c_s - c_s') / S_s)^2 + ((c_d - c_d') / S_d)^2,
-// S = max - min of that coordinate over the whole order (a zero span drops
-// its term); ties go to the plant earliest in the order. Plants reused from
-// the store are not candidates: the store keeps no warm-start payload.
+// limits already evaluated in this run by the same process
+// (core/outer/warm_starts.h has the distance); ties go to the plant
+// earliest in the order. Plants reused from the store are not candidates:
+// the store keeps no warm-start payload.
 //
 // Resume rule (docs/store-format.md). A plant already stored under the
 // settings hash is skipped (reused); every other plant is evaluated and
@@ -40,6 +39,7 @@
 #include "core/outer/plant_record.h"
 #include "core/outer/progress.h"
 #include "core/outer/results_store.h"
+#include "core/outer/warm_starts.h"
 
 namespace fowtccd {
 
@@ -63,14 +63,6 @@ std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name);
 std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
                                  const std::vector<double>& theta_max_degs,
                                  const std::vector<double>& omega_max_radps);
-
-// The index of the plant nearest to order[plant] among those with
-// candidate[k] true and the same (theta_max, omega_max), in the normalized
-// distance above; nullopt when there is none. `candidate` has order.size()
-// entries; order[plant] itself is never returned.
-std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
-                                       const std::vector<bool>& candidate,
-                                       std::size_t plant);
 
 // What evaluating one plant gives the sweep: the record and economics to
 // store, and an opaque warm-start payload that the evaluator alone reads
@@ -103,13 +95,50 @@ struct SweepSummary {
   int reused = 0;              // already in the store
   int infeasible_designs = 0;  // over all plants, reused ones included
   int infeasible_cases = 0;    // sum of PlantSummary::infeasible_cases
+  int solves = 0;              // solve records of the plants evaluated
   double elapsed_s = 0;        // wall clock of RunSweep
   double mean_plant_s = 0;     // mean wall clock of one evaluate call
 };
 
+// The writing side of a sweep: the one thread that owns the store (the
+// calling thread of RunSweep; under MPI, rank 0's main thread). Plants of
+// any worker or process arrive here and are stored one PutPlant each.
+class SweepWriter {
+ public:
+  // Checks that the plants of `order` are distinct (InputError otherwise),
+  // tells `progress` (may be null) the total and counts every plant already
+  // stored under `settings_hash` as reused. `order`, `store` and `progress`
+  // must outlive the writer.
+  SweepWriter(const std::vector<PlantKey>& order, ResultsStore* store,
+              std::string settings_hash, Progress* progress);
+
+  // The plants not in the store, as indices into the order, ascending.
+  const std::vector<std::size_t>& pending() const { return pending_; }
+
+  // Stores the evaluation of order[i] (one PutPlant) and counts it;
+  // `evaluate_s` is its wall clock. std::logic_error when record.key is not
+  // order[i] (nothing stored); the store's errors propagate.
+  void Store(std::size_t i, const PlantRecord& record, const PlantSummary& summary,
+             double evaluate_s);
+
+  // The counts, elapsed since construction; tells progress it finished.
+  SweepSummary Finish();
+
+ private:
+  const std::vector<PlantKey>& order_;
+  ResultsStore* store_;
+  std::string hash_;
+  Progress* progress_;
+  double t_start_ = 0;
+  double evaluate_total_s_ = 0;
+  std::vector<std::size_t> pending_;
+  SweepSummary summary_;
+};
+
 // Runs the sweep over `order` (plants must be distinct: InputError
-// otherwise) into `store` under `settings_hash`. `progress` may be null;
-// it is told the total, every reused and evaluated plant, and finished.
+// otherwise) into `store` under `settings_hash`, in one process (a
+// SweepWriter on the calling thread). `progress` may be null; it is told
+// the total, every reused and evaluated plant, and finished.
 // A warm-start payload is kept only while it is the nearest finished plant
 // of a plant not yet started, or the neighbour of a running evaluation
 // (about two grid rows of payloads in a serpentine order); then it is
