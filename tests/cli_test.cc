@@ -435,7 +435,7 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   } bad[] = {
       {"evaluate", "--cs=M --cd=M are required"},
       {"evaluate --cs=80 --cd=15 --plant-model=grid",
-       "--plant-model: grid interpolates inside the plant grid [36, 78] x [6, 24] m"},
+       "c_s=80 m, c_d=15 m is outside the plant grid [36, 78] x [6, 24] m"},
       {"evaluate --cs=50 --cd=15 --plant-model=spline", "--plant-model: plant model: expected direct or grid, got 'spline'"},
       {"evaluate --cs=50 --cd=15 --threads=-1", "--threads: expected 0"},
       {"evaluate --cs=50 --cd=15 --theta-max-deg=0", "--theta-max-deg: expected a bound"},

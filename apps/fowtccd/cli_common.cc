@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "core/io/openfast_lin.h"
 #include "core/util/paths.h"
@@ -28,6 +29,17 @@ DEFINE_string(reduction, "truncate",
 DEFINE_string(theta_max_deg, "",
               "platform pitch bound Theta_p,max, deg, in (0, 45]; sweep: a comma list "
               "(default: the config's constraints.platform_pitch_max_deg)");
+
+// A flag whose default comes from the config is read only when given
+// (FlagGiven); its gflags default is never used.
+DEFINE_double(omega_max_radps, 0,
+              "generator speed bound, rad/s, > 0 (default: the config's "
+              "constraints.gen_speed_max_radps)");
+DEFINE_int32(threads, 0,
+             "worker threads, 0 = all hardware threads (default: linearize: the config's "
+             "linearization.threads; evaluate: all hardware threads, for the wind cases of one "
+             "plant; sweep: the same per process, under MPI the host's hardware threads "
+             "divided by its ranks)");
 
 namespace fowtccd::cli {
 
@@ -67,6 +79,25 @@ std::vector<double> ThetaMaxListFromFlags(double fallback) {
     start = comma + 1;
   }
   return out;
+}
+
+std::optional<double> OmegaMaxFromFlags() {
+  if (!FlagGiven("omega_max_radps")) return std::nullopt;
+  if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
+    throw FlagError("omega_max_radps",
+                    "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
+  }
+  return FLAGS_omega_max_radps;
+}
+
+int ThreadsFromFlags(int fallback) {
+  if (!FlagGiven("threads")) return fallback;
+  if (!(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
+    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
+                                   std::to_string(FLAGS_threads));
+  }
+  if (FLAGS_threads > 0) return FLAGS_threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 bool FlagGiven(const char* name) {

@@ -29,6 +29,8 @@ DECLARE_string(extrapolation);
 DECLARE_string(plant_interp);
 DECLARE_string(reduction);
 DECLARE_string(theta_max_deg);
+DECLARE_double(omega_max_radps);
+DECLARE_int32(threads);
 
 namespace fowtccd::cli {
 
@@ -76,6 +78,14 @@ std::optional<double> ThetaMaxFromFlags();
 // --theta-max-deg as a comma list of distinct bounds in (0, 45] deg (sweep);
 // {fallback} when not given.
 std::vector<double> ThetaMaxListFromFlags(double fallback);
+
+// --omega-max-radps, a positive, finite generator-speed bound in rad/s
+// (solve, evaluate, sweep); nullopt when not given.
+std::optional<double> OmegaMaxFromFlags();
+
+// --threads of evaluate and sweep: N in 1..1024 as given, 0 every hardware
+// thread, `fallback` when not given; anything else is a FlagError.
+int ThreadsFromFlags(int fallback);
 
 // --extrapolation.
 LpvOptions LpvOptionsFromFlags();

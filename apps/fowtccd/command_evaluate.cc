@@ -1,5 +1,6 @@
 // fowtccd evaluate: one plant evaluation of the outer loop (Problem (OC) for
 // every wind case of one plant design, then AEP and LCOE).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,8 +13,6 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
-DECLARE_double(omega_max_radps);
-DECLARE_int32(threads);
 DEFINE_string(plant_model, "direct",
               "the plant's linear models: direct (the ROM trimmed and linearized at the "
               "plant) or grid (the plant grid interpolated bilinearly; inside the grid "
@@ -32,7 +31,8 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 int RunEvaluate() {
-  // Everything the flags say is checked before any model is built.
+  // The flags are checked before any model is built; a plant outside the
+  // grid of --plant-model=grid is refused by the evaluator (naming the box).
   const StudyConfig config = LoadConfigFromFlags();
   StagedOutput out(OutFromFlags());
   if (!FlagGiven("cs") && !FlagGiven("cd")) {
@@ -44,34 +44,9 @@ int RunEvaluate() {
   PlantFromFlags(config, &cs, &cd);
   PlantEvaluatorOptions o;
   o.theta_max_deg = ThetaMaxFromFlags();
-  if (FlagGiven("omega_max_radps")) {
-    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
-      throw FlagError("omega_max_radps",
-                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
-    }
-    o.omega_max_radps = FLAGS_omega_max_radps;
-  }
+  o.omega_max_radps = OmegaMaxFromFlags();
   o.plant_model = ForFlag("plant_model", [] { return ParsePlantModel(FLAGS_plant_model); });
-  if (o.plant_model == PlantModel::kGrid) {
-    const AxisGrid &gs = config.plant_grid.column_spacing_m, &gd = config.plant_grid.column_diameter_m;
-    const auto inside = [](const AxisGrid& a, double q) {
-      const double tol = 1e-9 * std::max(1.0, std::abs(q));
-      return q >= a.min - tol && q <= a.max + tol;
-    };
-    if (!inside(gs, cs) || !inside(gd, cd)) {
-      throw FlagError("plant_model",
-                      "grid interpolates inside the plant grid [" + Num(gs.min) + ", " +
-                          Num(gs.max) + "] x [" + Num(gd.min) + ", " + Num(gd.max) +
-                          "] m; c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
-                          " m is outside it (use --plant-model=direct)");
-    }
-  }
-  if (FlagGiven("threads") && !(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
-    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
-                                   std::to_string(FLAGS_threads));
-  }
-  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  o.threads = FlagGiven("threads") && FLAGS_threads > 0 ? FLAGS_threads : hw;
+  o.threads = ThreadsFromFlags(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   o.on_case_done = [](int, const SolveRecord& r) {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
               << " m/s): " << r.status;

@@ -7,10 +7,6 @@
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
-DEFINE_int32(threads, 0,
-             "worker threads, 0 = all hardware threads (default: linearize: the config's "
-             "linearization.threads; evaluate and sweep: all hardware threads, for the wind cases of one plant)");
-
 namespace fowtccd::cli {
 
 int RunLinearize() {

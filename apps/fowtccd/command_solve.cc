@@ -13,9 +13,6 @@
 
 // A flag whose default comes from the config is read only when given
 // (FlagGiven); its gflags default is never used.
-DEFINE_double(omega_max_radps, 0,
-              "generator speed bound, rad/s, > 0 (default: the config's "
-              "constraints.gen_speed_max_radps)");
 DEFINE_string(solver, "", "ceres or ipopt (default: the config's solver.backend)");
 DEFINE_int32(nodes, 0, "mesh points, 3..1000000 (default: the config's solver.nodes)");
 DEFINE_string(wind_file, "", "an OpenFAST .wnd or WEIS .mat wind series instead of --case");
@@ -42,13 +39,7 @@ std::vector<std::string> Split(const std::string& s) {
 OcpOptions OcpOptionsFromFlags(const StudyConfig& config, std::vector<std::string>* disabled) {
   std::optional<double> theta_max_deg, omega_max_radps;
   theta_max_deg = ThetaMaxFromFlags();
-  if (FlagGiven("omega_max_radps")) {
-    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
-      throw FlagError("omega_max_radps",
-                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
-    }
-    omega_max_radps = FLAGS_omega_max_radps;
-  }
+  omega_max_radps = OmegaMaxFromFlags();
   OcpOptions oo = OcpOptionsFromConfig(config, theta_max_deg, omega_max_radps);
   std::vector<OutputBound> kept;
   for (const std::string& name : Split(FLAGS_output_constraints)) {
