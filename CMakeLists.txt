@@ -18,6 +18,7 @@ find_package(gflags REQUIRED)             # CLI flags (apps/ only)
 find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)             # banded LU of the KKT matrix (dgbtrf)
 find_package(SQLite3 REQUIRED)            # the outer loop's results store
+find_package(MPI REQUIRED COMPONENTS CXX) # sweeps across processes and nodes (OpenMPI)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)    # .mat files
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)    # reference solver

@@ -5,6 +5,14 @@ fowtccd_add_layer(apps_common DIR apps/common
   PUBLIC config io linear lpv
   PRIVATE util)
 
+# The sweep across the processes of an MPI job: rank 0's work queue and
+# store, the plant messages; the only code that includes <mpi.h>.
+fowtccd_add_layer(apps_mpi DIR apps/mpi
+  SOURCES mpi/mpi_session.cc mpi/plant_message.cc mpi/distributed_sweep.cc
+  PUBLIC outer
+  PRIVATE util)
+target_link_libraries(fowtccd_apps_mpi PRIVATE MPI::MPI_CXX Threads::Threads)
+
 add_executable(fowtccd
   fowtccd/main.cc
   fowtccd/cli_common.cc
@@ -15,7 +23,8 @@ add_executable(fowtccd
   fowtccd/command_solve.cc
   fowtccd/command_evaluate.cc
   fowtccd/command_sweep.cc)
-target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)
+target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_apps_mpi fowtccd_core gflags
+                      nlohmann_json::nlohmann_json)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)
 target_link_libraries(fowtccd_bench PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@ packages=(
   liblapack-dev libopenblas0-serial
   libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
   coinor-libipopt-dev libsqlite3-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
 )
 missing=()

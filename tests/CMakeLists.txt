@@ -26,6 +26,7 @@ set(FOWTCCD_TESTS
   results_store_test
   sweep_test
   sweep_cli_test
+  plant_message_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -39,6 +40,22 @@ add_dependencies(cli_test fowtccd)
 add_dependencies(sweep_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
+target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)
+
+# fowtccd sweep under mpirun, where an MPI launcher is installed (always
+# with --allow-run-as-root --oversubscribe: CI runs as root on 2 cores).
+if(MPIEXEC_EXECUTABLE)
+  add_executable(mpi_sweep_test mpi_sweep_test.cc test_util.cc)
+  target_link_libraries(mpi_sweep_test PRIVATE fowtccd_core nlohmann_json::nlohmann_json
+                        SQLite::SQLite3 GTest::gtest GTest::gtest_main)
+  target_compile_definitions(mpi_sweep_test PRIVATE
+    FOWTCCD_CLI_PATH="$<TARGET_FILE:fowtccd>"
+    FOWTCCD_MPIRUN_PATH="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(mpi_sweep_test fowtccd)
+  gtest_discover_tests(mpi_sweep_test DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "no mpirun found: mpi_sweep_test is not registered")
+endif()
 
 # The results store's kill -9 test runs this writer as a child process.
 add_executable(store_writer store_writer_main.cc)

@@ -39,32 +39,11 @@ CliRun Cli(const std::string& args, const std::string& prefix = "") {
   return testing::RunCommand(prefix + std::string(FOWTCCD_CLI_PATH) + " " + args);
 }
 
-// `text` with each pair's first string replaced by its second (each must occur).
-std::string Edited(std::string text,
-                   const std::vector<std::pair<std::string, std::string>>& edits) {
-  for (const auto& [a, b] : edits) {
-    const size_t at = text.find(a);
-    EXPECT_NE(at, std::string::npos) << a;
-    if (at != std::string::npos) text.replace(at, a.size(), b);
-  }
-  return text;
-}
+using testing::Edited;
 
-const std::string kTable = "performance_table: iea15_rotor_performance.txt";
-
-// The default config on a 60 s horizon with 241 nodes, as a file in `dir`.
 std::string ShortConfig(const std::string& dir,
                         const std::vector<std::pair<std::string, std::string>>& more = {}) {
-  fs::create_directories(dir);
-  std::string text = Edited(testing::ReadFile(DefaultConfigPath()),
-                            {{"horizon_s: 600.0", "horizon_s: 60.0"},
-                             {"nodes: 2500", "nodes: 241"},
-                             {kTable, "performance_table: " + DataDir() +
-                                          "/iea15_rotor_performance.txt"}});
-  text = Edited(text, more);
-  const std::string path = dir + "/short.yaml";
-  testing::WriteFile(path, text);
-  return path;
+  return testing::ShortSweepConfig(dir, more);
 }
 
 struct CsvRow {

@@ -40,6 +40,31 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+std::string Edited(std::string text,
+                   const std::vector<std::pair<std::string, std::string>>& edits) {
+  for (const auto& [a, b] : edits) {
+    const size_t at = text.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) text.replace(at, a.size(), b);
+  }
+  return text;
+}
+
+std::string ShortSweepConfig(const std::string& dir,
+                             const std::vector<std::pair<std::string, std::string>>& more) {
+  std::filesystem::create_directories(dir);
+  const std::string table = "performance_table: iea15_rotor_performance.txt";
+  std::string text = Edited(ReadFile(DefaultConfigPath()),
+                            {{"horizon_s: 600.0", "horizon_s: 60.0"},
+                             {"nodes: 2500", "nodes: 241"},
+                             {table, "performance_table: " + DataDir() +
+                                         "/iea15_rotor_performance.txt"}});
+  text = Edited(text, more);
+  const std::string path = dir + "/short.yaml";
+  WriteFile(path, text);
+  return path;
+}
+
 std::string SharedData(const std::string& relative) {
   const fs::path p = fs::path(SharedDataDir()) / relative;
   return fs::exists(p) ? p.string() : "";

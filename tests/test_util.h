@@ -7,6 +7,8 @@
 #include <exception>
 #include <string>
 #include <typeinfo>
+#include <utility>
+#include <vector>
 
 #include "core/config/study_config.h"
 #include "core/util/error.h"
@@ -30,6 +32,16 @@ struct CommandRun {
   std::string out;
 };
 CommandRun RunCommand(const std::string& command);
+
+// `text` with each pair's first string replaced by its second (each must
+// occur: a missing one is a test failure).
+std::string Edited(std::string text,
+                   const std::vector<std::pair<std::string, std::string>>& edits);
+
+// The default config on a 60 s horizon with 241 nodes (a plant evaluation
+// in ~0.2 s), with `more` edits, as dir/short.yaml; returns its path.
+std::string ShortSweepConfig(const std::string& dir,
+                             const std::vector<std::pair<std::string, std::string>>& more = {});
 
 // Path of a file in ../shared/data, or "" when the shared data is absent
 // (callers GTEST_SKIP with a message).

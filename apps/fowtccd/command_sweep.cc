@@ -14,12 +14,15 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <tuple>
 
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
+#include "apps/mpi/distributed_sweep.h"
+#include "apps/mpi/mpi_session.h"
 #include "core/config/canonical_settings.h"
 #include "core/economics/lcoe.h"
 #include "core/outer/plant_evaluation.h"
@@ -29,8 +32,6 @@
 #include "core/util/paths.h"
 #include "core/util/text.h"
 
-DECLARE_double(omega_max_radps);
-DECLARE_int32(threads);
 DEFINE_string(grid, "", "sweep: plants per axis, NSxND (default: the config's plant_grid counts)");
 DEFINE_string(cs_range, "",
               "sweep: column spacing range MIN,MAX in m (default: the config's plant_grid)");
@@ -40,6 +41,10 @@ DEFINE_string(cost_factors, "",
               "sweep: capital-cost factors FS,FD > 0 (default: the config's "
               "cost.spacing_cost_factor, cost.diameter_cost_factor)");
 DEFINE_bool(plot, false, "sweep: also run scripts/plot_sweep.py on lcoe.csv into --out");
+DEFINE_bool(warm_start, true,
+            "sweep: warm-start each plant from the nearest plant this process evaluated; "
+            "false: every case cold, so the results do not depend on the evaluation order "
+            "(default: true)");
 
 namespace fowtccd::cli {
 
@@ -166,72 +171,102 @@ struct Row {
 }  // namespace
 
 int RunSweep() {
-  // Every flag and the folder are checked before any model is built.
-  const StudyConfig config = LoadConfigFromFlags();
-  const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
-  const std::string dir = OutFromFlags();
+  // Under an MPI launcher every rank checks the flags and builds the order;
+  // rank 0 alone touches the folder and the store. The ranks then agree on
+  // whether every setup succeeded before any plant is handed out.
+  const MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  StudyConfig config, costed;
+  std::string dir;
   int ns = 0, nd = 0;
-  GridCounts(config, &ns, &nd);
   PlantGrid grid;
-  grid.cs = Axis("cs_range", config.plant_grid.column_spacing_m, ns);
-  grid.cd = Axis("cd_range", config.plant_grid.column_diameter_m, nd);
-  const std::vector<double> thetas =
-      ThetaMaxListFromFlags(config.constraints.platform_pitch_max_deg);
-  double omega = config.constraints.gen_speed_max_radps;
-  if (FlagGiven("omega_max_radps")) {
-    if (!(FLAGS_omega_max_radps > 0) || !std::isfinite(FLAGS_omega_max_radps)) {
-      throw FlagError("omega_max_radps",
-                      "expected a positive speed in rad/s, got " + Num(FLAGS_omega_max_radps));
+  std::vector<double> thetas;
+  double omega = 0;
+  int threads = 1;
+  std::string script;
+  std::vector<PlantKey> order;
+  std::optional<ResultsStore> store;
+  Progress progress(&std::cerr, 5.0);
+  std::optional<SweepWriter> writer;  // rank 0 under MPI
+  const auto setup = [&] {
+    // Every flag and the folder are checked before any model is built.
+    config = LoadConfigFromFlags();
+    const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
+    dir = OutFromFlags();
+    GridCounts(config, &ns, &nd);
+    grid.cs = Axis("cs_range", config.plant_grid.column_spacing_m, ns);
+    grid.cd = Axis("cd_range", config.plant_grid.column_diameter_m, nd);
+    thetas = ThetaMaxListFromFlags(config.constraints.platform_pitch_max_deg);
+    omega = OmegaMaxFromFlags().value_or(config.constraints.gen_speed_max_radps);
+    costed = config;
+    if (FlagGiven("cost_factors")) {
+      std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
+          PositivePair("cost_factors", "FS,FD, both > 0");
     }
-    omega = FLAGS_omega_max_radps;
+    // Default: this host's hardware threads shared by its ranks.
+    const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
+    script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
+    if (FLAGS_plot && !fs::exists(script)) {
+      throw FlagError("plot", script + " not found");
+    }
+    order = ForFlag("grid", [&] { return fowtccd::SweepOrder(grid, thetas, {omega}); });
+    if (!root) return;
+    if (fs::exists(dir)) {
+      for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (!SweepOwnFile(name)) {
+          throw FlagError("out", dir + " holds " + name +
+                                     ", not a sweep's file (results.sqlite, lcoe.csv, "
+                                     "summary.json, plots): use a new or a sweep's folder");
+        }
+      }
+    } else {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
+    }
+    const std::string settings = CanonicalSettingsText(config_path) +
+                                 "plant_model=" + PlantModelName(PlantModel::kDirect) +
+                                 "\nsolver_backend=" + config.solver.backend +
+                                 "\nnodes=" + std::to_string(config.solver.nodes) +
+                                 "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+    store.emplace(
+        ResultsStore::Open((fs::path(dir) / "results.sqlite").string(), settings));
+    if (mpi.size() > 1) writer.emplace(order, &*store, store->hash(), &progress);
+  };
+  std::exception_ptr setup_error;
+  try {
+    setup();
+  } catch (...) {
+    if (mpi.size() == 1) throw;
+    setup_error = std::current_exception();
   }
-  StudyConfig costed = config;
-  if (FlagGiven("cost_factors")) {
-    std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
-        PositivePair("cost_factors", "FS,FD, both > 0");
-  }
-  if (FlagGiven("threads") && !(FLAGS_threads >= 0 && FLAGS_threads <= 1024)) {
-    throw FlagError("threads", "expected 0 (all hardware threads) .. 1024, got " +
-                                   std::to_string(FLAGS_threads));
-  }
-  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int threads = FlagGiven("threads") && FLAGS_threads > 0 ? FLAGS_threads : hw;
-  const std::string script =
-      (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
-  if (FLAGS_plot && !fs::exists(script)) {
-    throw FlagError("plot", script + " not found");
-  }
-  const std::vector<PlantKey> order = ForFlag("grid", [&] {
-    return fowtccd::SweepOrder(grid, thetas, {omega});
-  });
-  if (fs::exists(dir)) {
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      if (!SweepOwnFile(name)) {
-        throw FlagError("out", dir + " holds " + name +
-                                   ", not a sweep's file (results.sqlite, lcoe.csv, "
-                                   "summary.json, plots): use a new or a sweep's folder");
+  if (mpi.size() > 1) {
+    const MpiSession::SetupVerdict v = mpi.AgreeOnSetup(setup_error != nullptr);
+    if (root && setup_error) std::rethrow_exception(setup_error);
+    if (v.any_failed) {
+      // One line from rank 0 if it failed, else from each rank that did.
+      if (root || !setup_error || v.root_failed) return 1;
+      try {
+        std::rethrow_exception(setup_error);
+      } catch (const InputError& e) {
+        std::cerr << "fowtccd sweep: rank " << mpi.rank() << ": " << e.what() << "\n";
+        return 1;
+      } catch (const std::exception& e) {
+        std::cerr << "fowtccd sweep: rank " << mpi.rank() << ": internal error: " << e.what()
+                  << "\n";
+        return 3;
       }
     }
-  } else {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
   }
 
-  const std::string settings = CanonicalSettingsText(config_path) +
-                               "plant_model=" + PlantModelName(PlantModel::kDirect) +
-                               "\nsolver_backend=" + config.solver.backend +
-                               "\nnodes=" + std::to_string(config.solver.nodes) +
-                               "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
-  ResultsStore store = ResultsStore::Open((fs::path(dir) / "results.sqlite").string(), settings);
-  const std::string& hash = store.hash();
-
-  // One evaluator per pitch limit, built when its first plant needs solving.
+  // One evaluator per pitch limit, built when its first plant needs solving
+  // (evaluate runs on one thread per process).
   std::map<double, std::unique_ptr<PlantEvaluator>> evaluators;
-  // Warm starts: the payload is the full evaluation (a few MB); RunSweep
+  // Warm starts: the payload is the full evaluation (a few MB); the sweep
   // drops each one once no unstarted plant has it as its nearest.
-  int solves_done = 0;
+  const bool warm_start = FLAGS_warm_start;
   const Evaluate evaluate = [&](const PlantKey& key, const EvaluatedPlant* neighbour) {
     std::unique_ptr<PlantEvaluator>& ev = evaluators[key.theta_max_deg];
     if (!ev) {
@@ -243,7 +278,7 @@ int RunSweep() {
       ev = std::make_unique<PlantEvaluator>(config, o);
     }
     std::shared_ptr<const PlantEvaluation> warm;
-    if (neighbour && neighbour->warm_start) {
+    if (warm_start && neighbour && neighbour->warm_start) {
       warm = std::static_pointer_cast<const PlantEvaluation>(neighbour->warm_start);
       if (warm && !warm->record.design_feasible) warm.reset();
     }
@@ -251,23 +286,33 @@ int RunSweep() {
     e->record.key = key;
     EvaluatedPlant out;
     out.record = e->record;
-    solves_done += static_cast<int>(e->record.solves.size());
     if (e->economics) {
       out.summary = {e->economics->aep_net_MWh, e->economics->capital_per_kw,
                      e->economics->lcoe_per_MWh, e->economics->infeasible_cases};
     } else {
       out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
     }
-    out.warm_start = e;
+    if (warm_start) out.warm_start = e;
     return out;
   };
-  Progress progress(&std::cerr, 5.0);
-  const SweepSummary s =
-      fowtccd::RunSweep(order, &store, hash, evaluate, SweepOptions{}, &progress);
+  const std::string hash = store ? store->hash() : std::string();
+  SweepSummary s;
+  std::vector<int> by_rank;
+  if (mpi.size() == 1) {
+    s = fowtccd::RunSweep(order, &*store, hash, evaluate, SweepOptions{}, &progress);
+    by_rank = {s.evaluated};
+  } else {
+    const DistributedSweepSummary d =
+        RunDistributedSweep(mpi, order, root ? &*writer : nullptr, evaluate, "fowtccd sweep");
+    if (!root) return 0;
+    s = d.sweep;
+    by_rank = d.evaluated_by_rank;
+  }
+  const int solves_done = s.solves;
 
   // Economics of every plant of the order from its stored solves.
   std::map<std::tuple<double, double, double, double>, PlantRecord> stored;
-  for (PlantRecord& r : store.Plants(hash)) {
+  for (PlantRecord& r : store->Plants(hash)) {
     const PlantKey& k = r.key;
     stored.emplace(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m),
                    std::move(r));
@@ -278,7 +323,7 @@ int RunSweep() {
     const auto it =
         stored.find(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m));
     if (it == stored.end()) {
-      throw InputError(store.path() + ": plant c_s=" + Num(k.cs_m) + ", c_d=" + Num(k.cd_m) +
+      throw InputError(store->path() + ": plant c_s=" + Num(k.cs_m) + ", c_d=" + Num(k.cd_m) +
                        " missing after the sweep");
     }
     Row row{k, it->second.design_feasible, {}};
@@ -345,6 +390,8 @@ int RunSweep() {
                       {"infeasible_cases", s.infeasible_cases},
                       {"elapsed_s", s.elapsed_s},
                       {"mean_plant_s", s.mean_plant_s},
+                      {"ranks", mpi.size()},
+                      {"evaluated_by_rank", by_rank},
                       {"grid", {ns, nd}},
                       {"cs_range_m", {grid.cs.min, grid.cs.max}},
                       {"cd_range_m", {grid.cd.min, grid.cd.max}},

@@ -93,10 +93,11 @@ const Command kCommands[] = {
      "  unstable or untrimmable design is a result (feasible=false, reason).\n"},
     {"sweep", fowtccd::cli::RunSweep,
      {"config", "grid", "cs_range", "cd_range", "theta_max_deg", "omega_max_radps",
-      "cost_factors", "threads", "plot", "out"},
+      "cost_factors", "threads", "warm_start", "plot", "out"},
      "fowtccd sweep [--config=F] [--grid=NSxND] [--cs-range=MIN,MAX] [--cd-range=MIN,MAX]\n"
      "    [--theta-max-deg=T1,T2,...] [--omega-max-radps=Y] [--cost-factors=FS,FD]\n"
-     "    [--threads=N] [--plot] --out=DIR\n"
+     "    [--threads=N] [--warm-start=true|false] [--plot] --out=DIR\n"
+     "mpirun -np K fowtccd sweep ... (the same flags; --threads per process)\n"
      "  The outer loop: a plant evaluation (as evaluate) of every design of the\n"
      "  c_s x c_d grid at every pitch limit, stored in DIR/results.sqlite as it\n"
      "  finishes, so a rerun after a kill resumes and a finished sweep reruns\n"
@@ -105,7 +106,9 @@ const Command kCommands[] = {
      "  nothing). Writes lcoe.csv (one row per design and pitch limit) and\n"
      "  summary.json (optimum per pitch limit, plants evaluated and reused);\n"
      "  --plot adds the maps of scripts/plot_sweep.py. The models are the ROM's,\n"
-     "  the only source with a plant dimension (no --source).\n"},
+     "  the only source with a plant dimension (no --source). Under mpirun the\n"
+     "  plants are shared out one at a time to every process; rank 0 alone writes\n"
+     "  the store and the files (docs/cli.md).\n"},
 };
 
 void PrintOverview() {

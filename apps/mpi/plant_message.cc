@@ -1,0 +1,135 @@
+#include "apps/mpi/plant_message.h"
+
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+namespace fowtccd {
+
+namespace {
+
+constexpr std::uint32_t kMagic = 0x314D5046;  // "FPM1" little-endian
+
+class Writer {
+ public:
+  template <class T>
+  void Put(T v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void Str(const std::string& s) {
+    Put(static_cast<std::uint32_t>(s.size()));
+    out_ += s;
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& in) : in_(in) {}
+  template <class T>
+  T Get() {
+    Need(sizeof(T));
+    T v;
+    std::memcpy(&v, in_.data() + at_, sizeof v);
+    at_ += sizeof v;
+    return v;
+  }
+  std::string Str() {
+    const std::uint32_t n = Get<std::uint32_t>();
+    Need(n);
+    std::string s = in_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  void End() const {
+    if (at_ != in_.size()) {
+      throw std::runtime_error("plant message: " + std::to_string(in_.size() - at_) +
+                               " bytes after the message");
+    }
+  }
+
+ private:
+  void Need(size_t n) const {
+    if (in_.size() - at_ < n) {
+      throw std::runtime_error("plant message: truncated at byte " + std::to_string(at_) +
+                               " of " + std::to_string(in_.size()));
+    }
+  }
+  const std::string& in_;
+  size_t at_ = 0;
+};
+
+}  // namespace
+
+std::string PackPlantMessage(const PlantMessage& m) {
+  Writer w;
+  w.Put(kMagic);
+  w.Put(static_cast<std::uint64_t>(m.index));
+  const PlantRecord& r = m.record;
+  w.Put(r.key.cs_m);
+  w.Put(r.key.cd_m);
+  w.Put(r.key.theta_max_deg);
+  w.Put(r.key.omega_max_radps);
+  w.Put(static_cast<std::uint8_t>(r.design_feasible ? 1 : 0));
+  w.Str(r.reason);
+  w.Put(static_cast<std::uint32_t>(r.solves.size()));
+  for (const SolveRecord& s : r.solves) {
+    w.Put(static_cast<std::int32_t>(s.wind_case));
+    w.Put(s.wind_mean_mps);
+    w.Str(s.status);
+    w.Put(s.avg_power_W);
+    w.Put(s.objective);
+    w.Put(static_cast<std::int32_t>(s.iterations));
+    w.Put(s.solve_time_s);
+  }
+  w.Put(r.elapsed_s);
+  w.Put(m.summary.aep_net_MWh);
+  w.Put(m.summary.capital_per_kw);
+  w.Put(m.summary.lcoe_per_MWh);
+  w.Put(static_cast<std::int32_t>(m.summary.infeasible_cases));
+  w.Put(m.evaluate_s);
+  return w.Take();
+}
+
+PlantMessage UnpackPlantMessage(const std::string& bytes) {
+  Reader rd(bytes);
+  if (rd.Get<std::uint32_t>() != kMagic) {
+    throw std::runtime_error("plant message: wrong magic (not a fowtccd plant message)");
+  }
+  PlantMessage m;
+  m.index = static_cast<size_t>(rd.Get<std::uint64_t>());
+  PlantRecord& r = m.record;
+  r.key.cs_m = rd.Get<double>();
+  r.key.cd_m = rd.Get<double>();
+  r.key.theta_max_deg = rd.Get<double>();
+  r.key.omega_max_radps = rd.Get<double>();
+  const std::uint8_t feasible = rd.Get<std::uint8_t>();
+  if (feasible > 1) throw std::runtime_error("plant message: design_feasible is not 0 or 1");
+  r.design_feasible = feasible == 1;
+  r.reason = rd.Str();
+  const std::uint32_t n = rd.Get<std::uint32_t>();
+  if (n > bytes.size()) throw std::runtime_error("plant message: truncated solve list");
+  r.solves.resize(n);
+  for (SolveRecord& s : r.solves) {
+    s.wind_case = rd.Get<std::int32_t>();
+    s.wind_mean_mps = rd.Get<double>();
+    s.status = rd.Str();
+    s.avg_power_W = rd.Get<double>();
+    s.objective = rd.Get<double>();
+    s.iterations = rd.Get<std::int32_t>();
+    s.solve_time_s = rd.Get<double>();
+  }
+  r.elapsed_s = rd.Get<double>();
+  m.summary.aep_net_MWh = rd.Get<double>();
+  m.summary.capital_per_kw = rd.Get<double>();
+  m.summary.lcoe_per_MWh = rd.Get<double>();
+  m.summary.infeasible_cases = rd.Get<std::int32_t>();
+  m.evaluate_s = rd.Get<double>();
+  rd.End();
+  return m;
+}
+
+}  // namespace fowtccd

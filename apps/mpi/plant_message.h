@@ -1,0 +1,40 @@
+// A finished plant as bytes, from the rank that evaluated it to rank 0,
+// which stores it (one PutPlant, as a plant evaluated on rank 0).
+//
+// Layout (native byte order and IEEE doubles: every rank runs the same
+// build on one kind of host, so a double crosses bit for bit):
+//   u32 magic "FPM1" | u64 index into the sweep order | PlantKey (4 f64)
+//   | u8 design_feasible | str reason | u32 n, n x SolveRecord
+//     (i32 wind_case, f64 wind_mean_mps, str status, f64 avg_power_W,
+//      f64 objective, i32 iterations, f64 solve_time_s)
+//   | f64 record.elapsed_s | PlantSummary (f64 aep_net_MWh,
+//     f64 capital_per_kw, f64 lcoe_per_MWh, i32 infeasible_cases)
+//   | f64 evaluate_s (wall clock of the evaluate call)
+// with str = u32 length and the bytes.
+#ifndef FOWTCCD_APPS_MPI_PLANT_MESSAGE_H_
+#define FOWTCCD_APPS_MPI_PLANT_MESSAGE_H_
+
+#include <cstddef>
+#include <string>
+
+#include "core/outer/plant_record.h"
+#include "core/outer/results_store.h"
+
+namespace fowtccd {
+
+struct PlantMessage {
+  std::size_t index = 0;  // into the sweep order
+  PlantRecord record;
+  PlantSummary summary;
+  double evaluate_s = 0;
+};
+
+std::string PackPlantMessage(const PlantMessage& m);
+
+// Throws std::runtime_error "plant message: ..." for bytes that are not
+// exactly one packed message (wrong magic, truncated, trailing bytes).
+PlantMessage UnpackPlantMessage(const std::string& bytes);
+
+}  // namespace fowtccd
+
+#endif  // FOWTCCD_APPS_MPI_PLANT_MESSAGE_H_
