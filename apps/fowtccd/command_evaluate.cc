@@ -31,8 +31,7 @@ std::string Fixed(double v, int digits) {
 }  // namespace
 
 int RunEvaluate() {
-  // The flags are checked before any model is built; a plant outside the
-  // grid of --plant-model=grid is refused by the evaluator (naming the box).
+  // Everything the flags say is checked before any model is built.
   const StudyConfig config = LoadConfigFromFlags();
   StagedOutput out(OutFromFlags());
   if (!FlagGiven("cs") && !FlagGiven("cd")) {
@@ -46,6 +45,7 @@ int RunEvaluate() {
   o.theta_max_deg = ThetaMaxFromFlags();
   o.omega_max_radps = OmegaMaxFromFlags();
   o.plant_model = ForFlag("plant_model", [] { return ParsePlantModel(FLAGS_plant_model); });
+  if (o.plant_model == PlantModel::kGrid) CheckInsidePlantGrid(config.plant_grid, cs, cd);
   o.threads = ThreadsFromFlags(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   o.on_case_done = [](int, const SolveRecord& r) {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)

@@ -156,11 +156,6 @@ PlantEvaluator::PlantEvaluator(const StudyConfig& config, PlantEvaluatorOptions 
 
 PlantEvaluator::~PlantEvaluator() = default;
 
-bool PlantEvaluator::InsideGrid(double cs, double cd) const {
-  return Inside(config_.plant_grid.column_spacing_m, cs) &&
-         Inside(config_.plant_grid.column_diameter_m, cd);
-}
-
 PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
                                          const PlantEvaluation* neighbour) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -168,14 +163,7 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
     throw InputError("plant evaluation: expected a positive, finite design, got c_s=" + Num(cs) +
                      " m, c_d=" + Num(cd) + " m");
   }
-  const AxisGrid& gs = config_.plant_grid.column_spacing_m;
-  const AxisGrid& gd = config_.plant_grid.column_diameter_m;
-  if (options_.plant_model == PlantModel::kGrid && !InsideGrid(cs, cd)) {
-    throw InputError("plant design c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
-                     " m is outside the plant grid [" + Num(gs.min) + ", " + Num(gs.max) +
-                     "] x [" + Num(gd.min) + ", " + Num(gd.max) +
-                     "] m that the grid plant model interpolates");
-  }
+  if (options_.plant_model == PlantModel::kGrid) CheckInsidePlantGrid(config_.plant_grid, cs, cd);
   PlantEvaluation ev;
   PlantRecord& rec = ev.record;
   rec.key = {cs, cd, theta_max_deg_, omega_max_radps_};
@@ -271,6 +259,15 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
   ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, cases);
   rec.elapsed_s = SecondsSince(t0);
   return ev;
+}
+
+void CheckInsidePlantGrid(const PlantGridConfig& grid, double cs, double cd) {
+  const AxisGrid& gs = grid.column_spacing_m;
+  const AxisGrid& gd = grid.column_diameter_m;
+  if (Inside(gs, cs) && Inside(gd, cd)) return;
+  throw InputError("plant design c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
+                   " m is outside the plant grid [" + Num(gs.min) + ", " + Num(gs.max) + "] x [" +
+                   Num(gd.min) + ", " + Num(gd.max) + "] m that the grid plant model interpolates");
 }
 
 const PlantEvaluation* NearestEvaluated(const std::vector<PlantEvaluation>& done,

@@ -122,9 +122,6 @@ class PlantEvaluator {
   PlantEvaluation Evaluate(double column_spacing_m, double column_diameter_m,
                            const PlantEvaluation* neighbour = nullptr) const;
 
-  // Whether (c_s, c_d) lies in the config's plant grid (closed box).
-  bool InsideGrid(double column_spacing_m, double column_diameter_m) const;
-
   const StudyConfig& config() const { return config_; }
   const PlantEvaluatorOptions& options() const { return options_; }
   // The resolved bounds (deg, rad/s).
@@ -143,6 +140,14 @@ class PlantEvaluator {
   CapitalCostModel capital_;
   std::unique_ptr<const PlantGridModels> grid_;  // kGrid only
 };
+
+// Throws InputError (one line naming the grid's box) unless (c_s, c_d) lies
+// in the config's plant grid (closed box, 1e-9 relative): the plants the
+// grid plant model can interpolate. Evaluate checks it for kGrid; callers
+// check it before constructing an evaluator, which builds the grid's
+// database first.
+void CheckInsidePlantGrid(const PlantGridConfig& grid, double column_spacing_m,
+                          double column_diameter_m);
 
 // The design-feasible evaluation in `done` nearest to (c_s, c_d), distances
 // measured in units of the plant grid's spans (c_s and c_d weigh alike), or
