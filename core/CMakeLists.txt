@@ -49,6 +49,7 @@ target_link_libraries(fowtccd_wind PUBLIC Eigen3::Eigen)
 fowtccd_add_layer(ocp DIR core/ocp
   SOURCES ocp/ocp_problem.cc ocp/ocp_solution.cc ocp/ipopt_solver.cc
           ocp/ceres_solver.cc ocp/kkt_newton.cc ocp/banded_lu.cc
+          ocp/infeasibility_certificate.cc
   PUBLIC config lpv wind
   PRIVATE util)
 target_link_libraries(fowtccd_ocp
@@ -62,8 +63,8 @@ fowtccd_add_layer(economics DIR core/economics
   PRIVATE model util)
 
 fowtccd_add_layer(outer DIR core/outer
-  SOURCES outer/infeasibility_certificate.cc outer/plant_evaluation.cc
-          outer/results_store.cc outer/sweep.cc outer/progress.cc
+  SOURCES outer/plant_evaluation.cc outer/results_store.cc
+          outer/sweep.cc outer/progress.cc
   PUBLIC config economics ocp wind
   PRIVATE linear lpv model util)
 target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)

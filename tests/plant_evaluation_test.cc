@@ -18,7 +18,7 @@
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
 #include "core/linear/model_database.h"
-#include "core/outer/infeasibility_certificate.h"
+#include "core/ocp/infeasibility_certificate.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/wind/turbulence.h"
 #include "tests/test_util.h"

@@ -12,7 +12,7 @@
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ocp_problem.h"
-#include "core/outer/infeasibility_certificate.h"
+#include "core/ocp/infeasibility_certificate.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 

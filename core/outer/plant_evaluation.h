@@ -30,7 +30,7 @@
 //   neighbour infeasible: no solve if its defect and output-bound
 //                         multipliers, repaired for this plant, certify this
 //                         problem infeasible by weak duality
-//                         (infeasibility_certificate.h; milliseconds, and a
+//                         (core/ocp/infeasibility_certificate.h; ms, and a
 //                         proof, not a heuristic); else if the certificate of
 //                         a least-violation point, minimized from the
 //                         neighbour's point (at most 150 LM iterations), does;

@@ -38,8 +38,8 @@
 // Rounding: the repaired components are zero only to rounding, and Phi is a
 // sum of ~N (n + 2 + nb) terms; the problem counts as certified infeasible only
 // when Phi > kMargin * (sum of the magnitudes of those terms), kMargin = 1e-9.
-#ifndef FOWTCCD_CORE_OUTER_INFEASIBILITY_CERTIFICATE_H_
-#define FOWTCCD_CORE_OUTER_INFEASIBILITY_CERTIFICATE_H_
+#ifndef FOWTCCD_CORE_OCP_INFEASIBILITY_CERTIFICATE_H_
+#define FOWTCCD_CORE_OCP_INFEASIBILITY_CERTIFICATE_H_
 
 #include <vector>
 
@@ -86,4 +86,4 @@ InfeasibilityCertificate CertifyByLeastViolation(
 
 }  // namespace fowtccd
 
-#endif  // FOWTCCD_CORE_OUTER_INFEASIBILITY_CERTIFICATE_H_
+#endif  // FOWTCCD_CORE_OCP_INFEASIBILITY_CERTIFICATE_H_

@@ -1,4 +1,4 @@
-#include "core/outer/infeasibility_certificate.h"
+#include "core/ocp/infeasibility_certificate.h"
 
 #include <ceres/ceres.h>
 
