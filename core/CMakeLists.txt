@@ -49,7 +49,7 @@ target_link_libraries(fowtccd_wind PUBLIC Eigen3::Eigen)
 fowtccd_add_layer(ocp DIR core/ocp
   SOURCES ocp/ocp_problem.cc ocp/ocp_solution.cc ocp/ipopt_solver.cc
           ocp/ceres_solver.cc ocp/kkt_newton.cc ocp/banded_lu.cc
-          ocp/infeasibility_certificate.cc
+          ocp/banded_cholesky.cc ocp/infeasibility_certificate.cc
   PUBLIC config lpv wind
   PRIVATE util)
 target_link_libraries(fowtccd_ocp

@@ -21,6 +21,7 @@ set(FOWTCCD_TESTS
   ocp_test
   banded_lu_test
   economics_test
+  infeasibility_certificate_test
   plant_evaluation_test
   reader_mutation_test
   results_store_test

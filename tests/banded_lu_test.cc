@@ -1,4 +1,6 @@
-// The banded LU of the active-set sweep against Eigen's dense LU.
+// The banded LU of the active-set sweep and the banded Cholesky of the
+// least-violation Newton method against Eigen's dense factorizations.
+#include "core/ocp/internal/banded_cholesky.h"
 #include "core/ocp/internal/banded_lu.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 namespace fowtccd {
 namespace {
 
+using internal::BandedCholesky;
 using internal::BandedLu;
 
 // A deterministic banded matrix; zero_diagonal: every diagonal entry 0, so
@@ -71,6 +74,43 @@ TEST(BandedLu, ReportsSingularAndNonFiniteMatrices) {
   }
   EXPECT_THROW(BandedLu(0, 1, 1), std::invalid_argument);
   EXPECT_THROW(BandedLu(5, -1, 1), std::invalid_argument);
+}
+
+// A = B B^T + I with B banded (kd sub- and superdiagonals in A), filled
+// twice into the same storage (after SetZero and by assigning a copy), as
+// the Newton method does at every step; an indefinite matrix fails Factor.
+TEST(BandedCholesky, SolvesLikeADenseCholesky) {
+  const int n = 50, kd = 5;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = r; c <= std::min(n - 1, r + 2); ++c) B(r, c) = std::sin(1.3 * r + 0.7 * c + 0.2);
+  }
+  const Eigen::MatrixXd A = B * B.transpose() + Eigen::MatrixXd::Identity(n, n);
+  BandedCholesky base(n, kd), chol(n, kd);
+  for (int c = 0; c < n; ++c) {
+    for (int r = c; r < n; ++r) {
+      if (base.InBand(r, c)) {
+        base(r, c) = A(r, c);
+      } else {
+        ASSERT_EQ(A(r, c), 0.0) << r << "," << c;
+      }
+    }
+  }
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) b(i) = std::cos(0.4 * i);
+  const Eigen::VectorXd expected = A.llt().solve(b);
+  for (int round = 0; round < 2; ++round) {
+    chol = base;
+    ASSERT_TRUE(chol.Factor());
+    Eigen::VectorXd x = b;
+    ASSERT_TRUE(chol.Solve(x.data()));
+    EXPECT_LE((x - expected).norm(), 1e-12 * expected.norm()) << round;
+  }
+  chol.SetZero();
+  for (int i = 0; i < n; ++i) chol(i, i) = i == n / 2 ? -1.0 : 1.0;
+  EXPECT_FALSE(chol.Factor());
+  EXPECT_THROW(BandedCholesky(0, 1), std::invalid_argument);
+  EXPECT_THROW(BandedCholesky(3, -1), std::invalid_argument);
 }
 
 }  // namespace

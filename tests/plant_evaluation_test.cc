@@ -183,10 +183,10 @@ TEST(InfeasibilityCertificate, NeverCertifiesAFeasibleProblem) {
     }
     // The least-violation certificate, from the infeasible case's point and
     // from a random one.
-    EXPECT_FALSE(CertifyByLeastViolation(p, infeasible->z, 150, nullptr).infeasible);
+    EXPECT_FALSE(CertifyByLeastViolation(p, infeasible->z, infeasible->lambda_defect, 150, nullptr).infeasible);
     std::vector<double> z(infeasible->z.size());
     for (double& v : z) v = normal(rng);
-    EXPECT_FALSE(CertifyByLeastViolation(p, z, 150, nullptr).infeasible);
+    EXPECT_FALSE(CertifyByLeastViolation(p, z, {}, 150, nullptr).infeasible);
   }
   EXPECT_EQ(tried, 60);
 }
@@ -209,10 +209,10 @@ TEST(InfeasibilityCertificate, CertifiesAnImpossibleSpeedBound) {
   // The least-violation certificate proves it from z = 0, without multipliers.
   int iterations = -1;
   const InfeasibilityCertificate lv =
-      CertifyByLeastViolation(p, std::vector<double>(r.z.size(), 0.0), 150, &iterations);
+      CertifyByLeastViolation(p, std::vector<double>(r.z.size(), 0.0), {}, 150, &iterations);
   EXPECT_TRUE(lv.infeasible) << "Phi " << lv.phi << ", magnitude " << lv.magnitude;
   EXPECT_GT(iterations, 0);
-  EXPECT_FALSE(CertifyByLeastViolation(p, std::vector<double>(3, 0.0), 150, nullptr).infeasible);
+  EXPECT_FALSE(CertifyByLeastViolation(p, std::vector<double>(3, 0.0), {}, 150, nullptr).infeasible);
 }
 
 TEST(PlantEvaluation, LcoeIsThatOfItsOwnRecords) {

@@ -1,101 +1,26 @@
 #include "core/ocp/infeasibility_certificate.h"
 
-#include <ceres/ceres.h>
-
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
+#include "core/ocp/internal/banded_cholesky.h"
 #include "core/ocp/internal/hinge_layout.h"
-#include "core/ocp/internal/scaled_transcription.h"
 
 namespace fowtccd {
 
 namespace {
 
 constexpr double kMargin = 1e-9;
-
-// The defect c_k = M0 z_k + M1 z_{k+1} + c0 as a Ceres residual.
-class DefectResidual : public ceres::CostFunction {
- public:
-  DefectResidual(const internal::ScaledTranscription& t, int k) : t_(t), k_(k) {
-    set_num_residuals(t.n);
-    mutable_parameter_block_sizes()->assign({t.nz, t.nz});
-  }
-  bool Evaluate(const double* const* z, double* r,
-                double** jac) const override {
-    Eigen::Map<Eigen::VectorXd> c(r, t_.n);
-    c = t_.M0[k_] * Eigen::Map<const Eigen::VectorXd>(z[0], t_.nz) +
-        t_.M1[k_] * Eigen::Map<const Eigen::VectorXd>(z[1], t_.nz) + t_.c0[k_];
-    if (jac) {
-      if (jac[0]) Eigen::Map<RowMajorMatrix>(jac[0], t_.n, t_.nz) = t_.M0[k_];
-      if (jac[1]) Eigen::Map<RowMajorMatrix>(jac[1], t_.n, t_.nz) = t_.M1[k_];
-    }
-    return true;
-  }
-
- private:
-  const internal::ScaledTranscription& t_;
-  int k_;
-  double s_ = 1;
-};
-
-// The output-bound violations max(0, g_{j,k}(z_k)) of node k.
-class OutputViolation : public ceres::CostFunction {
- public:
-  OutputViolation(const internal::ScaledTranscription& t, int k, double s)
-      : t_(t), k_(k), s_(s) {
-    set_num_residuals(t.nb);
-    mutable_parameter_block_sizes()->assign({t.nz});
-  }
-  bool Evaluate(const double* const* z, double* r,
-                double** jac) const override {
-    for (int j = 0; j < t_.nb; ++j) {
-      const double g = t_.OutputBound(k_, j, z[0]);
-      r[j] = s_ * std::max(0.0, g);
-      if (jac && jac[0]) {
-        for (int i = 0; i < t_.nz; ++i)
-          jac[0][j * t_.nz + i] = g > 0 ? s_ * t_.G[k_](j, i) : 0.0;
-      }
-    }
-    return true;
-  }
-
- private:
-  const internal::ScaledTranscription& t_;
-  int k_;
-  double s_ = 1;
-};
-
-// The distances s (z_k - proj_{B_k} z_k) of node k's variables from their
-// bounds (node 0's fixed states excluded).
-class BoundViolation : public ceres::CostFunction {
- public:
-  BoundViolation(const internal::ScaledTranscription& t, int k, double s)
-      : t_(t), k_(k), s_(s) {
-    set_num_residuals(t.nz);
-    mutable_parameter_block_sizes()->assign({t.nz});
-  }
-  bool Evaluate(const double* const* z, double* r,
-                double** jac) const override {
-    for (int i = 0; i < t_.nz; ++i) {
-      const bool fixed = k_ == 0 && i < t_.n;
-      const double p = std::min(t_.hi[k_](i), std::max(t_.lo[k_](i), z[0][i]));
-      const bool out = !fixed && p != z[0][i];
-      r[i] = out ? s_ * (z[0][i] - p) : 0.0;
-      if (jac && jac[0]) {
-        for (int l = 0; l < t_.nz; ++l)
-          jac[0][i * t_.nz + l] = (out && l == i) ? s_ : 0.0;
-      }
-    }
-    return true;
-  }
-
- private:
-  const internal::ScaledTranscription& t_;
-  int k_;
-  double s_;
-};
+// The least-violation windows: nodes whose violation exceeds this share of
+// the largest are inside, with a lead-in of kLeadIn nodes (doubling) before
+// the first and a quarter of it after the last.
+constexpr double kWindowShare = 1e-3;
+constexpr int kLeadIn = 100;
+constexpr double kViolationShare = 1e-2;
 
 }  // namespace
 
@@ -222,93 +147,309 @@ InfeasibilityCertificate CertifyInfeasible(
 
 namespace {
 
-// Checks the certificate of the current point every kCheckEvery iterations
-// and ends the minimization once it holds.
-class CheckCertificate : public ceres::IterationCallback {
+// V restricted to the window of nodes k1..k2 (see the header): the defects
+// of intervals k1..k2-1, the output bounds and simple bounds of nodes
+// k1..k2, node 0's states held at 0 when k1 = 0 and z_k1 otherwise free in
+// B_k1; and the pieces of its generalized Newton method. Window vectors
+// hold z_k1..z_k2.
+class WindowViolation {
  public:
-  CheckCertificate(const OcpProblem& p, const internal::ScaledTranscription& t,
-                   const std::vector<double>& z, double weight,
-                   InfeasibilityCertificate* cert)
-      : p_(p), t_(t), z_(z), weight_(weight), cert_(cert) {}
-  ceres::CallbackReturnType operator()(
-      const ceres::IterationSummary& s) override {
-    // V = 0 to rounding: a feasible point, no certificate to find.
-    if (s.cost < kFeasibleCost) return ceres::SOLVER_ABORT;
-    if (s.iteration == 0 || s.iteration % kCheckEvery != 0)
-      return ceres::SOLVER_CONTINUE;
-    *cert_ = Check();
-    return cert_->infeasible ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                             : ceres::SOLVER_CONTINUE;
-  }
-  // The certificate from lambda = c(z), nu = w max(0, g(z)).
-  InfeasibilityCertificate Check() const {
-    const int N = t_.N, n = t_.n, m = t_.nz, nb = t_.nb;
-    std::vector<double> lambda((N - 1) * n), nu(N * nb, 0.0);
-    for (int k = 0; k + 1 < N; ++k)
-      p_.Defect(z_.data(), k, lambda.data() + k * n);
-    for (int k = 0; k < N; ++k) {
-      if (!p_.StateBoundsAt(k)) continue;
-      for (int j = 0; j < nb; ++j) {
-        nu[k * nb + j] =
-            weight_ * std::max(0.0, t_.OutputBound(k, j, z_.data() + k * m));
+  WindowViolation(const OcpProblem& p, int k1, int k2)
+      : p_(p), k1_(k1), nw_(k2 - k1 + 1), n_(p.num_states()), nz_(n_ + 2),
+        nb_(p.num_outputs_bounded()), dim_(nw_ * nz_), fixed_(k1 == 0 ? n_ : 0),
+        base_(dim_, 2 * nz_ - 1), h_(dim_, 2 * nz_ - 1) {
+    M0_.resize(nw_ - 1), M1_.resize(nw_ - 1), c0_.resize(nw_ - 1);
+    G_.assign(nw_, RowMajorMatrix::Zero(nb_, nz_));
+    g0_.assign(nw_, Eigen::VectorXd::Zero(nb_));
+    lo_.resize(dim_), hi_.resize(dim_);
+    for (int i = 0; i < nw_; ++i) {
+      const int k = k1 + i;
+      if (i + 1 < nw_) p.DefectBlocks(k, &M0_[i], &M1_[i], &c0_[i]);
+      bounds_at_.push_back(nb_ > 0 && p.StateBoundsAt(k));
+      for (int j = 0; j < nb_ && bounds_at_[i]; ++j) {
+        Eigen::RowVectorXd row;
+        p.ScaledOutputBound(j, k, &row, &g0_[i](j));
+        G_[i].row(j) = row;
+      }
+      p.VariableBounds(k, lo_.data() + i * nz_, hi_.data() + i * nz_);
+    }
+    // J^T J: interval i adds [M0 M1]^T [M0 M1] to the block of (z_i,
+    // z_{i+1}); the held states' rows and columns are the identity.
+    RowMajorMatrix M(n_, 2 * nz_);
+    for (int i = 0; i + 1 < nw_; ++i) {
+      M << M0_[i], M1_[i];
+      const Eigen::MatrixXd Q = M.transpose() * M;
+      for (int c = 0; c < 2 * nz_; ++c) {
+        for (int r = c; r < 2 * nz_; ++r) {
+          const int gr = i * nz_ + r, gc = i * nz_ + c;
+          if (gc >= fixed_) base_(gr, gc) += Q(r, c);
+        }
       }
     }
+    double scale = 1;
+    for (int i = 0; i < dim_; ++i) scale = std::max(scale, base_(i, i));
+    scale_ = scale;
+    for (int i = 0; i < fixed_; ++i) base_(i, i) = 1.0;
+  }
+
+  // The window's part of a full vector z and back.
+  Eigen::VectorXd Restrict(const std::vector<double>& z) const {
+    Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(z.data() + k1_ * nz_, dim_);
+    w.head(fixed_).setZero();
+    return w;
+  }
+  void Extend(const Eigen::VectorXd& w, std::vector<double>* z) const {
+    std::copy(w.data(), w.data() + dim_, z->begin() + k1_ * nz_);
+  }
+
+  // A point's residuals: the defects c, the output-bound values g (0 where
+  // the bounds do not hold), the bound distances e = z - P_B z (0 for held
+  // states); V; the gradient J^T c + G^T max(0, g) + e (0 for held states);
+  // and the piece of V it lies in (which g > 0, which e > 0 or < 0).
+  struct Point {
+    Eigen::VectorXd z, c, g, e, grad;
+    double value = 0;
+    std::vector<char> piece;
+  };
+  Point Evaluate(Eigen::VectorXd z) const {
+    Point q;
+    q.z = std::move(z);
+    q.c.resize((nw_ - 1) * n_);
+    q.g.setZero(nw_ * nb_);
+    q.grad.setZero(dim_);
+    q.piece.assign(nw_ * nb_ + dim_, 0);
+    for (int i = 0; i + 1 < nw_; ++i) {
+      auto ci = q.c.segment(i * n_, n_);
+      ci = M0_[i] * q.z.segment(i * nz_, nz_) + M1_[i] * q.z.segment((i + 1) * nz_, nz_) + c0_[i];
+      q.grad.segment(i * nz_, nz_) += M0_[i].transpose() * ci;
+      q.grad.segment((i + 1) * nz_, nz_) += M1_[i].transpose() * ci;
+    }
+    double gp2 = 0;
+    for (int i = 0; i < nw_; ++i) {
+      if (!bounds_at_[i]) continue;
+      q.g.segment(i * nb_, nb_) = G_[i] * q.z.segment(i * nz_, nz_) + g0_[i];
+      for (int j = 0; j < nb_; ++j) {
+        const double g = q.g(i * nb_ + j);
+        if (!(g > 0)) continue;
+        q.piece[i * nb_ + j] = 1;
+        q.grad.segment(i * nz_, nz_) += g * G_[i].row(j).transpose();
+        gp2 += g * g;
+      }
+    }
+    q.e = q.z - q.z.cwiseMax(lo_).cwiseMin(hi_);
+    q.e.head(fixed_).setZero();
+    q.grad += q.e;
+    q.grad.head(fixed_).setZero();
+    for (int i = 0; i < dim_; ++i) q.piece[nw_ * nb_ + i] = q.e(i) > 0 ? 1 : q.e(i) < 0 ? 2 : 0;
+    q.value = 0.5 * (q.c.squaredNorm() + gp2 + q.e.squaredNorm());
+    return q;
+  }
+
+  // The regularized Newton step d = -(J^T J + W + mu I)^-1 grad, W the
+  // generalized Hessian of the output-bound and bound terms of q's piece;
+  // false if the factorization fails.
+  bool Step(const Point& q, double mu, Eigen::VectorXd* d) {
+    h_ = base_;
+    for (int i = fixed_; i < dim_; ++i) h_(i, i) += mu * scale_;
+    for (int i = 0; i < nw_; ++i) {
+      for (int j = 0; j < nb_; ++j) {
+        if (!q.piece[i * nb_ + j]) continue;
+        const auto row = G_[i].row(j);
+        for (int c = std::max(0, fixed_ - i * nz_); c < nz_; ++c) {
+          for (int r = c; r < nz_; ++r) h_(i * nz_ + r, i * nz_ + c) += row(r) * row(c);
+        }
+      }
+    }
+    for (int i = 0; i < dim_; ++i) {
+      if (q.piece[nw_ * nb_ + i]) h_(i, i) += 1;
+    }
+    if (!h_.Factor()) return false;
+    *d = -q.grad;
+    return h_.Solve(d->data());
+  }
+
+  // The exact minimizer t >= 0 of phi(t) = V(z + t d), a convex piecewise
+  // quadratic: phi' is continuous, piecewise linear and nondecreasing, its
+  // slope changing where an output bound or a simple bound is crossed; the
+  // breakpoints are walked in order until phi' reaches 0.
+  double LineSearch(const Point& q, const Eigen::VectorXd& d) const {
+    double slope = 0;                               // phi'' on the current piece
+    std::vector<std::pair<double, double>> events;  // (t, change of phi'')
+    for (int i = 0; i + 1 < nw_; ++i) {
+      slope += (M0_[i] * d.segment(i * nz_, nz_) + M1_[i] * d.segment((i + 1) * nz_, nz_))
+                   .squaredNorm();
+    }
+    for (int i = 0; i < nw_; ++i) {
+      if (!bounds_at_[i]) continue;
+      for (int j = 0; j < nb_; ++j) {
+        const double a = q.g(i * nb_ + j), b = G_[i].row(j).dot(d.segment(i * nz_, nz_));
+        if (a > 0 || (a == 0 && b > 0)) slope += b * b;
+        if (b != 0 && -a / b > 0) events.emplace_back(-a / b, b > 0 ? b * b : -b * b);
+      }
+    }
+    for (int i = fixed_; i < dim_; ++i) {
+      const double di = d(i), v = q.z(i);
+      if (di == 0) continue;
+      const double d2 = di * di;
+      if (v > hi_(i) || v < lo_(i) || (v == hi_(i) && di > 0) || (v == lo_(i) && di < 0)) {
+        slope += d2;
+      }
+      // Moving up, crossing lo leaves a violation and crossing hi enters
+      // one; moving down, the other way round.
+      const double t_lo = (lo_(i) - v) / di, t_hi = (hi_(i) - v) / di;
+      if (std::isfinite(t_lo) && t_lo > 0) events.emplace_back(t_lo, di > 0 ? -d2 : d2);
+      if (std::isfinite(t_hi) && t_hi > 0) events.emplace_back(t_hi, di > 0 ? d2 : -d2);
+    }
+    std::sort(events.begin(), events.end());
+    double t = 0, dphi = q.grad.dot(d);  // phi'(t)
+    if (!(dphi < 0)) return 0;
+    for (const auto& [te, change] : events) {
+      if (slope > 0 && dphi + slope * (te - t) >= 0) return t - dphi / slope;
+      dphi += slope * (te - t);
+      t = te;
+      slope = std::max(0.0, slope + change);
+    }
+    return slope > 0 ? t - dphi / slope : t;
+  }
+
+  // The certificate of the full problem from lambda = c(z), nu = max(0,
+  // g(z)) on the window, extended by zero.
+  InfeasibilityCertificate Certificate(const Point& q) const {
+    const int N = p_.nodes();
+    std::vector<double> lambda((N - 1) * n_, 0.0), nu(N * nb_, 0.0);
+    std::copy(q.c.data(), q.c.data() + q.c.size(), lambda.begin() + k1_ * n_);
+    for (int i = 0; i < nw_ * nb_; ++i) nu[k1_ * nb_ + i] = std::max(0.0, q.g(i));
     return CertifyInfeasible(p_, lambda, nu);
   }
-  static constexpr int kCheckEvery = 10;
-  static constexpr double kFeasibleCost = 1e-20;
 
  private:
   const OcpProblem& p_;
-  const internal::ScaledTranscription& t_;
-  const std::vector<double>& z_;
-  double weight_;
-  InfeasibilityCertificate* cert_;
+  const int k1_, nw_, n_, nz_, nb_, dim_, fixed_;
+  std::vector<RowMajorMatrix> M0_, M1_, G_;
+  std::vector<Eigen::VectorXd> c0_, g0_;
+  std::vector<char> bounds_at_;
+  Eigen::VectorXd lo_, hi_;
+  internal::BandedCholesky base_, h_;
+  double scale_ = 1;
 };
+
+// V at or below this is a feasible point to rounding: no certificate exists.
+constexpr double kFeasibleValue = 1e-20;
+// A step that lowers V by less than this fraction has stalled.
+constexpr double kStall = 1e-13;
+// The proximal weight mu, relative to the largest diagonal entry of J^T J:
+// its start and floor (V is flat along the dynamics' free directions, where
+// only mu keeps the system definite), its ceiling 1.
+constexpr double kProximalStart = 1e-6;
+constexpr double kProximalMin = 1e-10;
+
+// Newton's method on the window from w (at most *budget iterations, which it
+// spends); the certificate it ends with, w its last point.
+InfeasibilityCertificate MinimizeWindow(WindowViolation& lv, Eigen::VectorXd* w, int* budget) {
+  InfeasibilityCertificate cert;
+  WindowViolation::Point q = lv.Evaluate(std::move(*w));
+  Eigen::VectorXd d;
+  bool checked = false;  // the certificate of q has been checked
+  double mu = kProximalStart;
+  while (*budget > 0 && q.value > kFeasibleValue) {
+    if (!lv.Step(q, mu, &d)) break;
+    --*budget;
+    // The full step when it lowers V (it solves the quadratic of q's piece),
+    // else the exact minimum along it.
+    double t = 1;
+    WindowViolation::Point next = lv.Evaluate(q.z + d);
+    if (!(next.value < q.value)) {
+      t = lv.LineSearch(q, d);
+      next = lv.Evaluate(q.z + t * d);
+    }
+    const bool stalled = !(next.value < q.value * (1 - kStall));
+    const bool same_piece = next.piece == q.piece;
+    if (next.value <= q.value) q = std::move(next), checked = false;
+    // Levenberg's rule on the proximal weight: smaller after a full step,
+    // larger after a step the kinks cut short.
+    if (t == 1) {
+      mu = std::max(kProximalMin, mu / 3);
+    } else if (t < 0.9) {
+      mu = std::min(1.0, mu * 2);
+    }
+    // Near a minimizer: a full step, one that stayed in its piece of V (a
+    // Newton step of the right quadratic), or one that made no progress.
+    if (t == 1 || same_piece || stalled) {
+      cert = lv.Certificate(q);
+      checked = true;
+      if (cert.infeasible || stalled) break;
+    }
+  }
+  if (!checked && q.value > kFeasibleValue) cert = lv.Certificate(q);
+  *w = std::move(q.z);
+  return cert;
+}
+
+// The nodes where a certificate of p lives: the first and last interval
+// whose multiplier |lambda_k| exceeds kWindowShare of the largest (-1, -1
+// when lambda is 0 or of the wrong size).
+std::pair<int, int> Supported(const OcpProblem& p, const std::vector<double>& lambda) {
+  const int N = p.nodes(), n = p.num_states();
+  if (lambda.size() != static_cast<size_t>((N - 1) * n)) return {-1, -1};
+  std::vector<double> v(N - 1);
+  for (int k = 0; k + 1 < N; ++k) {
+    v[k] = Eigen::Map<const Eigen::VectorXd>(lambda.data() + k * n, n).norm();
+  }
+  const double top = *std::max_element(v.begin(), v.end());
+  if (!(top > 0) || !std::isfinite(top)) return {-1, -1};
+  int a = -1, b = -1;
+  for (int k = 0; k + 1 < N; ++k) {
+    if (v[k] > kWindowShare * top) b = k + 1, a = a < 0 ? k : a;
+  }
+  return {a, b};
+}
+
+// The nodes where z violates p's output bounds or simple bounds: the first
+// and last whose squared violation exceeds kViolationShare of the largest
+// (-1, -1 when there is none).
+std::pair<int, int> Violated(const OcpProblem& p, const std::vector<double>& z) {
+  const WindowViolation all(p, 0, p.nodes() - 1);
+  const WindowViolation::Point q = all.Evaluate(all.Restrict(z));
+  const int N = p.nodes(), m = p.vars_per_node(), nb = p.num_outputs_bounded();
+  std::vector<double> v(N, 0.0);
+  for (int k = 0; k < N; ++k) {
+    for (int j = 0; j < nb; ++j) v[k] += std::pow(std::max(0.0, q.g(k * nb + j)), 2);
+    v[k] += q.e.segment(k * m, m).squaredNorm();
+  }
+  const double top = *std::max_element(v.begin(), v.end());
+  int a = -1, b = -1;
+  for (int k = 0; k < N && top > 0; ++k) {
+    if (v[k] > kViolationShare * top) b = k, a = a < 0 ? k : a;
+  }
+  return {a, b};
+}
 
 }  // namespace
 
 InfeasibilityCertificate CertifyByLeastViolation(
-    const OcpProblem& p, const std::vector<double>& z_start, int max_iterations,
-    int* iterations, std::vector<double>* z_end) {
-  constexpr double kWeight = 1;
+    const OcpProblem& p, const std::vector<double>& z_start,
+    const std::vector<double>& lambda_start, int max_iterations, int* iterations,
+    std::vector<double>* z_end) {
   InfeasibilityCertificate cert;
   if (iterations) *iterations = 0;
-  const internal::ScaledTranscription t(p);
-  const int N = t.N, n = t.n, m = t.nz, nb = t.nb;
-  if (z_start.size() != static_cast<size_t>(N * m)) return cert;
+  if (z_start.size() != static_cast<size_t>(p.num_vars())) return cert;
+  const int N = p.nodes();
   std::vector<double> z = z_start;
-  for (int i = 0; i < n; ++i) z[i] = 0;
-  const double sw = std::sqrt(kWeight);
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  internal::AddNodeBlocks(t, z.data(), &problem);
-  for (int k = 0; k + 1 < N; ++k) {
-    problem.AddResidualBlock(new DefectResidual(t, k), nullptr,
-                             z.data() + k * m, z.data() + (k + 1) * m);
+  auto [a, b] = Supported(p, lambda_start);
+  if (a < 0 || b - a > N / 2) std::tie(a, b) = Violated(p, z);
+  if (a < 0) a = 0, b = N - 1;
+  int budget = max_iterations;
+  // Windows about the multipliers' support, the lead-in doubling from
+  // kLeadIn nodes, until the whole horizon.
+  for (int lead = kLeadIn; budget > 0; lead *= 2) {
+      const int k1 = std::max(0, a - lead), k2 = std::min(N - 1, b + lead / 4);
+      WindowViolation lv(p, k1, k2);
+        Eigen::VectorXd w = lv.Restrict(z);
+      cert = MinimizeWindow(lv, &w, &budget);
+      lv.Extend(w, &z);
+      if (cert.infeasible || (k1 == 0 && k2 == N - 1)) break;
   }
-  for (int k = 0; k < N; ++k) {
-    double* zk = z.data() + k * m;
-    if (nb > 0 && p.StateBoundsAt(k)) {
-      problem.AddResidualBlock(new OutputViolation(t, k, sw), nullptr, zk);
-    }
-    problem.AddResidualBlock(new BoundViolation(t, k, sw), nullptr, zk);
-  }
-  CheckCertificate check(p, t, z, kWeight, &cert);
-  ceres::Solver::Options so = internal::LevenbergMarquardtOptions();
-  so.max_num_iterations = max_iterations;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  so.max_trust_region_radius = 1e8;  // keeps the LM damping off zero: V is flat
-                                     // along the dynamics' free directions
-  so.update_state_every_iteration = true;
-  so.callbacks.push_back(&check);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (iterations) *iterations = static_cast<int>(summary.iterations.size());
-  if (!cert.infeasible) cert = check.Check();
+  if (iterations) *iterations = max_iterations - budget;
   if (z_end) *z_end = std::move(z);
   return cert;
 }

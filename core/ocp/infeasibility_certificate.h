@@ -68,21 +68,51 @@ InfeasibilityCertificate CertifyInfeasible(
 std::vector<double> OutputBoundMultipliers(
     const OcpProblem& problem, const std::vector<double>& lambda_hinge);
 
-// The certificate from a least-violation point instead of given multipliers:
-// Levenberg-Marquardt from z_start on
-//   V(z) = 1/2 |c(z)|^2 + w/2 |max(0, g(z))|^2 + w/2 |z - P_B z|^2   (w = 1,
-//   P_B the projection on B, node 0's states fixed at 0),
-// a convex piecewise quadratic, checking every 10 iterations (and at the
-// end) the certificate from lambda = c(z), nu = w max(0, g(z)). At a
-// minimizer J^T lambda + G^T nu = -w (z - P_B z), so q_k is non-zero only
-// where z_k leaves B, with the sign of the violated bound, and
-//   Phi(lambda, nu) = |c|^2 + w |max(0, g)|^2 + w |z - P_B z|^2,
+// The certificate from a least-violation point instead of given multipliers.
+//
+// V(z) = 1/2 |c(z)|^2 + 1/2 |max(0, g(z))|^2 + 1/2 |z - P_B z|^2 (P_B the
+// projection on B, node 0's states held at 0) is a convex piecewise
+// quadratic. At a minimizer J^T lambda + G^T nu = -(z - P_B z) for
+// lambda = c(z), nu = max(0, g(z)), so q_k is non-zero only where z_k
+// leaves B, with the sign of the violated bound, and
+//   Phi(lambda, nu) = |c|^2 + |max(0, g)|^2 + |z - P_B z|^2 = 2 V(z),
 // positive exactly when the problem is infeasible: near the minimizer the
-// certificate holds. Optional outputs: the LM iterations spent and the last
-// point (a start for a neighbouring problem).
+// certificate holds (CertifyInfeasible is the proof; nothing else is).
+//
+// Windows. For nodes k1..k2, V_W is V of the defects of intervals
+// k1..k2-1 and the bounds of nodes k1..k2, with z_k1 free in B_k1 (held at
+// 0 only if k1 = 0): a relaxation of a piece of the problem, so a
+// certificate of it is one of the whole problem. Its lambda, nu extended by
+// zero give the same Phi for the full problem: q_k1 has no lambda_{k1-1}
+// term, q_k2 no lambda_k2 term, and every q_k outside the window is 0. The
+// window is the support of lambda_start (intervals with |lambda_k| >
+// 1e-3 max; a neighbouring infeasible result's defect multipliers), or,
+// where that spans more than half the horizon or lambda_start does not fit,
+// the nodes where z_start violates the output or simple bounds (squared
+// violation > 1e-2 of the largest), or everything; it starts 100 nodes
+// before and ends 25 after, and the lead-in doubles (the lead-out with it)
+// until the window is the whole horizon or the certificate holds.
+//
+// The minimizer of V_W from z_start's window: a generalized Newton method.
+// At z, J^T J + W(z) is a generalized Hessian of V_W (J the block-bidiagonal
+// defect Jacobian, W the Gauss-Newton terms G_j^T G_j of the violated output
+// bounds and the unit diagonal of the violated simple bounds); the step
+// solves (J^T J + W + mu s I) d = -grad V_W (s the largest diagonal entry of
+// J^T J), banded with 2 nz - 1 subdiagonals, by Cholesky (LAPACK dpbtrf).
+// The full step is taken when it lowers V_W (it minimizes the quadratic of
+// z's piece), else the exact minimum of V_W along d (phi(t) = V_W(z + t d)
+// is a convex piecewise quadratic: its breakpoints are walked in order). mu
+// starts at 1e-6, divides by 3 after a full step (floor 1e-10) and doubles
+// after a step the kinks cut below 0.9 (ceiling 1). The certificate is
+// checked after a full step, a step that stayed in its piece of V_W, or a
+// stall; a point with V_W <= 1e-20 is feasible to rounding and ends that
+// window uncertified. At most max_iterations Newton steps in all;
+// iterations: the steps spent; z_end: z_start with the windows' points (a
+// start for a neighbouring problem).
 InfeasibilityCertificate CertifyByLeastViolation(
     const OcpProblem& problem, const std::vector<double>& z_start,
-    int max_iterations, int* iterations, std::vector<double>* z_end = nullptr);
+    const std::vector<double>& lambda_start, int max_iterations, int* iterations,
+    std::vector<double>* z_end = nullptr);
 
 }  // namespace fowtccd
 

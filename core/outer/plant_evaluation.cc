@@ -29,7 +29,7 @@ bool Inside(const AxisGrid& axis, double q) {
   return q >= axis.min - tol && q <= axis.max + tol;
 }
 
-// Levenberg-Marquardt iterations of the least-violation certificate before
+// Newton iterations of the least-violation certificate before
 // a cold solve.
 constexpr int kLeastViolationIterations = 150;
 
@@ -60,7 +60,8 @@ CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
     const bool own_multipliers = cert.infeasible;
     std::vector<double> z = previous->z;  // not a point of this problem
     if (!own_multipliers) {
-      cert = CertifyByLeastViolation(problem, previous->z, kLeastViolationIterations,
+      cert = CertifyByLeastViolation(problem, previous->z, previous->lambda_defect,
+                                     kLeastViolationIterations,
                                      &s.iterations, &z);
       from = "a least-violation point from the neighbour's";
     }

@@ -32,9 +32,10 @@
 //                         problem infeasible by weak duality
 //                         (core/ocp/infeasibility_certificate.h; ms, and a
 //                         proof, not a heuristic); else if the certificate of
-//                         a least-violation point, minimized from the
-//                         neighbour's point (at most 150 LM iterations), does;
-//                         otherwise cold. (A
+//                         a least-violation point does (CertifyByLeastViolation:
+//                         Newton on a time window about the neighbour's
+//                         multipliers, from the neighbour's point, at most
+//                         150 steps); otherwise cold. (A
 //                         warm start from an infeasible result was measured
 //                         1.5-2.5x slower than a cold solve: its multipliers
 //                         are large and the penalty starts high.)
