@@ -22,7 +22,10 @@ Marks: a star at the grid optimum (the feasible design of least finite
 LCOE; the first in file order on a tie), annotated with the map's value
 there and its coordinates; a grey x on each statically infeasible design;
 a small black dot with the count on each design some of whose wind cases
-were infeasible. Grid points absent from the file (a sweep that has not
+were infeasible. On a dense grid (more than 15 values on an axis) the ticks
+are numeric, the statically infeasible designs are grey cells and red
+contours labelled "n|n+1" separate regions of different numbers of
+infeasible wind cases. Grid points absent from the file (a sweep that has not
 finished) are left blank and counted in the subtitle; the axes are the
 distinct c_s and c_d values present.
 
@@ -180,6 +183,58 @@ def optimum_of(rows):
                 best = row
     return best
 
+# Above this many values on an axis a map is dense: numeric ticks, the
+# statically infeasible designs as grey cells and the infeasible wind cases
+# as contours of their count instead of one mark and label per design.
+DENSE = 15
+
+
+def mark_sparse(ax, rows, xs, infeasible, with_cases):
+    """An x on each infeasible design, a dot and the count on each design
+    with infeasible wind cases."""
+    if infeasible:
+        ax.scatter([r["cs_m"] for r in infeasible], [r["cd_m"] for r in infeasible],
+                   marker="x", s=70, color="0.45", linewidths=2,
+                   label="statically infeasible design", zorder=3)
+    if with_cases:
+        ax.scatter([r["cs_m"] for r in with_cases], [r["cd_m"] for r in with_cases],
+                   marker="o", s=12, color="black", zorder=3,
+                   label="n of its wind cases infeasible")
+        dx = (cell_edges(xs)[-1] - cell_edges(xs)[0]) * 0.012
+        for r in with_cases:
+            ax.annotate(str(r["n_infeasible_cases"]), (r["cs_m"], r["cd_m"]),
+                        xytext=(r["cs_m"] + dx, r["cd_m"]), fontsize=8,
+                        va="center", ha="left", zorder=3,
+                        bbox=dict(boxstyle="round,pad=0.1", fc="white",
+                                  ec="none", alpha=0.7))
+
+
+def mark_dense(plt, np, ax, rows, xs, ys, infeasible):
+    """Grey cells for the infeasible designs; red contours, labelled with
+    the count, between regions of different numbers of infeasible wind
+    cases."""
+    if infeasible:
+        grey = np.full((len(ys), len(xs)), np.nan)
+        for r in infeasible:
+            grey[ys.index(r["cd_m"]), xs.index(r["cs_m"])] = 1.0
+        ax.pcolormesh(cell_edges(xs), cell_edges(ys), np.ma.masked_invalid(grey),
+                      cmap=plt.matplotlib.colors.ListedColormap(["0.6"]),
+                      shading="flat", zorder=2)
+        ax.fill_between([], [], color="0.6", label="statically infeasible design")
+    counts = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        if r["feasible"]:
+            counts[ys.index(r["cd_m"]), xs.index(r["cs_m"])] = r["n_infeasible_cases"]
+    present = sorted({int(c) for c in counts[np.isfinite(counts)]})
+    if len(present) > 1:
+        levels = [c + 0.5 for c in present[:-1]]
+        lines = ax.contour(xs, ys, np.ma.masked_invalid(counts), levels=levels,
+                           colors="red", linewidths=1.0, zorder=3)
+        ax.clabel(lines, fmt=lambda v: f"{int(v + 0.5)}|{int(v + 1.5)}",
+                  fontsize=7, inline=True)
+        ax.plot([], [], color="red", lw=1.0,
+                label="n | n+1 infeasible wind cases")
+
 
 def render(plt, np, rows, theta, stem, column, scale, label, value_format,
            best, target):
@@ -198,31 +253,22 @@ def render(plt, np, rows, theta, stem, column, scale, label, value_format,
         fig.colorbar(mesh, ax=ax, label=label)
     ax.set_xlim(cell_edges(xs)[0], cell_edges(xs)[-1])
     ax.set_ylim(cell_edges(ys)[0], cell_edges(ys)[-1])
-    ax.set_xticks(xs)
-    ax.set_yticks(ys)
-    ax.set_xticklabels([format_coord(x) for x in xs],
-                       rotation=45 if len(xs) > 8 else 0)
-    ax.set_yticklabels([format_coord(y) for y in ys])
+    dense = max(len(xs), len(ys)) > DENSE
+    if not dense:
+        ax.set_xticks(xs)
+        ax.set_yticks(ys)
+        ax.set_xticklabels([format_coord(x) for x in xs],
+                           rotation=45 if len(xs) > 8 else 0)
+        ax.set_yticklabels([format_coord(y) for y in ys])
     ax.set_xlabel("column spacing $c_s$ [m]")
     ax.set_ylabel("column diameter $c_d$ [m]")
 
     infeasible = [r for r in rows if not r["feasible"]]
-    if infeasible:
-        ax.scatter([r["cs_m"] for r in infeasible], [r["cd_m"] for r in infeasible],
-                   marker="x", s=70, color="0.45", linewidths=2,
-                   label="statically infeasible design", zorder=3)
     with_cases = [r for r in rows if r["feasible"] and r["n_infeasible_cases"] > 0]
-    if with_cases:
-        ax.scatter([r["cs_m"] for r in with_cases], [r["cd_m"] for r in with_cases],
-                   marker="o", s=12, color="black", zorder=3,
-                   label="n of its wind cases infeasible")
-        dx = (cell_edges(xs)[-1] - cell_edges(xs)[0]) * 0.012
-        for r in with_cases:
-            ax.annotate(str(r["n_infeasible_cases"]), (r["cs_m"], r["cd_m"]),
-                        xytext=(r["cs_m"] + dx, r["cd_m"]), fontsize=8,
-                        va="center", ha="left", zorder=3,
-                        bbox=dict(boxstyle="round,pad=0.1", fc="white",
-                                  ec="none", alpha=0.7))
+    if dense:
+        mark_dense(plt, np, ax, rows, xs, ys, infeasible)
+    else:
+        mark_sparse(ax, rows, xs, infeasible, with_cases)
     if best is not None:
         ax.scatter([best["cs_m"]], [best["cd_m"]], marker="*", s=320,
                    color="gold", edgecolors="black", linewidths=1.0, zorder=4,
@@ -257,7 +303,8 @@ def render(plt, np, rows, theta, stem, column, scale, label, value_format,
                  f"{format_theta(theta)}°\n{subtitle}", fontsize=10)
     handles, _ = ax.get_legend_handles_labels()
     if handles:
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3,
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13 if not dense else -0.1),
+                  ncol=3 if not dense else 2,
                   fontsize=8, frameon=False, scatterpoints=1)
     fig.tight_layout()
     fig.savefig(target, format="png")
