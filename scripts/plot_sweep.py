@@ -25,7 +25,11 @@ a small black dot with the count on each design some of whose wind cases
 were infeasible. On a dense grid (more than 15 values on an axis) the ticks
 are numeric, the statically infeasible designs are grey cells and red
 contours labelled "n|n+1" separate regions of different numbers of
-infeasible wind cases. Grid points absent from the file (a sweep that has not
+infeasible wind cases. The LCOE colour scale ends at the 90th percentile
+of the map's values and the AEP scale starts at the 10th (a case that turns
+infeasible makes both jump); the designs beyond saturate, shown by an arrow
+on the colorbar.
+Grid points absent from the file (a sweep that has not
 finished) are left blank and counted in the subtitle; the axes are the
 distinct c_s and c_d values present.
 
@@ -230,10 +234,28 @@ def mark_dense(plt, np, ax, rows, xs, ys, infeasible):
         levels = [c + 0.5 for c in present[:-1]]
         lines = ax.contour(xs, ys, np.ma.masked_invalid(counts), levels=levels,
                            colors="red", linewidths=1.0, zorder=3)
-        ax.clabel(lines, fmt=lambda v: f"{int(v + 0.5)}|{int(v + 1.5)}",
+        ax.clabel(lines, fmt=lambda v: f"{round(v - 0.5)}|{round(v + 0.5)}",
                   fontsize=7, inline=True)
         ax.plot([], [], color="red", lw=1.0,
                 label="n | n+1 infeasible wind cases")
+
+
+def colour_limits(np, values, column):
+    """(vmin, vmax, colorbar extend) of a map's finite values. LCOE and AEP
+    jump where a wind case turns infeasible (its energy counts as zero),
+    which would squeeze the rest of the map into one colour: the LCOE scale
+    ends at the 90th percentile and the AEP scale starts at the 10th, and
+    the designs beyond saturate (an arrow on the colorbar). Capital cost is
+    never clipped."""
+    finite = values.compressed()
+    if column == "capex_per_kW" or finite.size < 10:
+        return None, None, "neither"
+    lo, hi = float(finite.min()), float(finite.max())
+    if column == "lcoe_per_MWh":
+        cut = float(np.percentile(finite, 90))
+        return (lo, cut, "max") if lo < cut < hi else (None, None, "neither")
+    cut = float(np.percentile(finite, 10))
+    return (cut, hi, "min") if lo < cut < hi else (None, None, "neither")
 
 
 def render(plt, np, rows, theta, stem, column, scale, label, value_format,
@@ -248,9 +270,10 @@ def render(plt, np, rows, theta, stem, column, scale, label, value_format,
 
     fig, ax = plt.subplots(figsize=(7.0, 5.6), dpi=120)
     if values.count() > 0:
+        vmin, vmax, extend = colour_limits(np, values, column)
         mesh = ax.pcolormesh(cell_edges(xs), cell_edges(ys), values,
-                             cmap="viridis", shading="flat")
-        fig.colorbar(mesh, ax=ax, label=label)
+                             cmap="viridis", shading="flat", vmin=vmin, vmax=vmax)
+        fig.colorbar(mesh, ax=ax, label=label, extend=extend)
     ax.set_xlim(cell_edges(xs)[0], cell_edges(xs)[-1])
     ax.set_ylim(cell_edges(ys)[0], cell_edges(ys)[-1])
     dense = max(len(xs), len(ys)) > DENSE
