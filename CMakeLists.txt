@@ -26,8 +26,8 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET GLOBAL ipopt)    # reference so
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(FowtccdLayers)
 
+add_subdirectory(surrogate)  # independent maths, below the outer loop
 add_subdirectory(core)
-add_subdirectory(surrogate)
 add_subdirectory(apps)
 fowtccd_write_layer_table(${PROJECT_BINARY_DIR}/fowtccd_layers.cmake)
 

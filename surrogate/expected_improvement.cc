@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <nlopt.hpp>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
-#include "surrogate/sobol.h"
+#include "surrogate/multistart.h"
 #include "surrogate/unit_box.h"
 
 namespace fowtccd {
@@ -66,24 +65,18 @@ InfillPoint MaximizeExpectedImprovement(const Surrogate& model, double best,
   const int d = lower.size();
   const UnitBox box = UnitBox::FromData(lower, upper, Eigen::MatrixXd(0, d));
   const Scorer score{model, best, box, options};
-  const Eigen::MatrixXd cand = SobolPoints(1, std::max(1, options.candidates), d);
-  std::vector<double> merit(cand.rows());
-  for (int i = 0; i < cand.rows(); ++i) merit[i] = score(cand.row(i).transpose(), nullptr);
-
-  std::vector<int> order(cand.rows());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return merit[a] > merit[b]; });
-  if (merit[order[0]] < 0) {
+  const MultistartResult r = MaximizeOverUnitBox(
+      [&](const Eigen::VectorXd& u) { return score(u, nullptr); }, d,
+      {options.candidates, options.refine, options.max_local_evaluations});
+  if (r.merit < 0) {
     throw std::runtime_error("MaximizeExpectedImprovement: no admissible candidate");
   }
   InfillPoint best_point;
-  double best_merit = -1;
-  if (merit[order[0]] == 0) {  // EI underflows everywhere: explore
+  if (r.merit == 0) {  // EI underflows everywhere: explore
     double far = -1;
-    for (int i = 0; i < cand.rows(); ++i) {
-      if (merit[i] < 0) continue;
-      const Eigen::VectorXd u = cand.row(i).transpose();
+    for (int i = 0; i < r.candidates.rows(); ++i) {
+      if (r.candidate_merit[i] < 0) continue;
+      const Eigen::VectorXd u = r.candidates.row(i).transpose();
       const double dist = model.DistanceToNearestSite(box.FromUnit(u));
       if (dist > far) {
         far = dist;
@@ -93,52 +86,7 @@ InfillPoint MaximizeExpectedImprovement(const Surrogate& model, double best,
     }
     return best_point;
   }
-  // Local refinement from the best distinct candidates.
-  std::vector<Eigen::VectorXd> starts;
-  for (int i : order) {
-    if (int(starts.size()) >= std::max(1, options.refine) || merit[i] <= 0) break;
-    const Eigen::VectorXd u = cand.row(i).transpose();
-    bool distinct = true;
-    for (const auto& s : starts) distinct = distinct && (s - u).norm() > 0.05;
-    if (distinct) starts.push_back(u);
-  }
-  for (const Eigen::VectorXd& u0 : starts) {
-    InfillPoint p;
-    const double m0 = score(u0, &p);
-    if (m0 > best_merit) {
-      best_merit = m0;
-      best_point = p;
-    }
-    struct Ctx {
-      const Scorer* s;
-      int d;
-    } ctx{&score, d};
-    nlopt::opt solver(nlopt::LN_BOBYQA, d);
-    solver.set_lower_bounds(std::vector<double>(d, 0.0));
-    solver.set_upper_bounds(std::vector<double>(d, 1.0));
-    solver.set_max_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* data) {
-          const Ctx* c = static_cast<const Ctx*>(data);
-          return (*c->s)(Eigen::Map<const Eigen::VectorXd>(x.data(), c->d), nullptr);
-        },
-        &ctx);
-    solver.set_maxeval(std::max(1, options.max_local_evaluations));
-    solver.set_xtol_abs(1e-10);
-    solver.set_initial_step(0.02);
-    std::vector<double> x(u0.data(), u0.data() + d);
-    double value = m0;
-    try {
-      solver.optimize(x, value);
-    } catch (const std::exception&) {
-      // roundoff-limited: x holds the best point found.
-    }
-    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x.data(), d);
-    const double m = score(u, &p);
-    if (m > best_merit) {
-      best_merit = m;
-      best_point = p;
-    }
-  }
+  score(r.u, &best_point);
   return best_point;
 }
 

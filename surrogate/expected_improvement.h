@@ -20,9 +20,9 @@
 //     EFI(x) = EI(x) prod_j PF_j(x),  PF_j = Phi(-mu_j / sigma_j)
 //   (PF_j = [mu_j <= 0] where sigma_j = 0).
 //
-// Maximization over the box, deterministic: the merit at `candidates`
-// Sobol points of the unit box (sobol.h), then NLopt BOBYQA (bounded,
-// derivative-free) from the `refine` best distinct candidates; points
+// Maximization over the box, deterministic (multistart.h): the merit at
+// `candidates` Sobol points of the unit box, then NLopt BOBYQA from the
+// `refine` best distinct candidates; points
 // closer than min_site_distance (unit box) to a site score 0 (the duplicate
 // guard). If every candidate scores 0 (EI underflows everywhere), the
 // admissible candidate farthest from the sites is returned.

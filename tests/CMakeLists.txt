@@ -27,6 +27,7 @@ set(FOWTCCD_TESTS
   reader_mutation_test
   results_store_test
   sweep_test
+  optimizer_test
   sweep_cli_test
   plant_message_test
 )

@@ -7,8 +7,8 @@
 #
 # 1. The table allows no upward include: each core layer may include only
 #    itself and layers earlier in util, config, model, linear, io, lpv, wind,
-#    ocp, economics, outer; surrogate only itself; no core layer apps/ or
-#    surrogate/.
+#    ocp, economics, outer; surrogate only itself; no core layer apps/, and
+#    none but outer (the optimizer's driver) surrogate/.
 # 2. The real tree passes the check, layer by layer.
 # 3. In a scratch tree, a file of layer L that includes a header of any
 #    folder L may not include (every other layer, apps/, surrogate/, tests/,
@@ -50,6 +50,9 @@ endforeach()
 set(below "")
 foreach(layer IN LISTS order)
   list(APPEND below "core/${layer}")
+  if(layer STREQUAL "outer")
+    list(APPEND below "surrogate")
+  endif()
   string(REPLACE "," ";" allowed "${FOWTCCD_LAYER_${layer}_ALLOWED}")
   foreach(a IN LISTS allowed)
     if(NOT a IN_LIST below)

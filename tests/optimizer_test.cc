@@ -1,0 +1,297 @@
+// The outer loop's optimizer (core/outer/optimizer.h) on analytic problems:
+// Branin, and a plant-like problem whose optimum sits on a feasibility edge
+// (a case turns infeasible as the cheap numerator falls) with a known
+// infeasible corner; determinism and reuse accounting; bad input.
+#include "core/outer/optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+
+double Branin(const Eigen::VectorXd& x) {
+  const double b = 5.1 / (4 * M_PI * M_PI), c = 5 / M_PI, t = 1 / (8 * M_PI);
+  return std::pow(x(1) - b * x(0) * x(0) + c * x(0) - 6, 2) + 10 * (1 - t) * std::cos(x(0)) + 10;
+}
+constexpr double kBraninMin = 0.397887357729738;
+
+// Evaluations until the best value is within `rel` of `optimum` (-1: never).
+int EvaluationsTo(const OptimizerResult& r, double optimum, double rel) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < r.history.size(); ++i) {
+    best = std::min(best, r.history[i].outcome.objective);
+    if (best <= optimum * (1 + rel)) return i + 1;
+  }
+  return -1;
+}
+
+TEST(Optimizer, FindsTheBraninMinimumWithinFortyEvaluations) {
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(-5, 0);
+  p.upper = Eigen::Vector2d(10, 15);
+  int calls = 0;
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) out.push_back({Branin(x), {}, {}, false});
+    calls += xs.size();
+    return out;
+  };
+  OptimizerOptions o;
+  o.model = OptimizerModel::kSingle;
+  o.initial = LatinHypercube(p.lower, p.upper, 10, 1);
+  o.budget = 40;
+  const OptimizerResult r = RunOptimizer(p, o);
+  RecordProperty("evaluations_to_1e-3", EvaluationsTo(r, kBraninMin, 1e-3));
+  EXPECT_LE(r.objective, kBraninMin * (1 + 1e-3)) << "stop " << r.stop_reason;
+  EXPECT_LE(int(r.history.size()), 40);
+  EXPECT_EQ(calls, int(r.history.size()));
+  EXPECT_NEAR(r.objective, Branin(r.x), 0);
+}
+
+// A plant-like problem on [36, 78] x [6, 24]: f = N / E with the numerator
+// N = 1000 + (c_s - 36) + 5 (c_d - 6) (cost rising with both), three cases
+// of weights (0.3, 0.5, 0.2) and smooth powers P_k = p_k (1 + 0.004
+// sin(c_s / 9) + 0.003 c_d / 24); case 1 is feasible only above the edge
+// c_d >= 15 + 6 ((78 - c_s) / 42)^2, case 2 everywhere, case 3 nowhere.
+// The corner (c_s - 36) / 42 + (c_d - 6) / 18 < 0.35 is inadmissible (known
+// constraint, like static instability). The optimum lies on the edge.
+struct EdgeProblem {
+  static constexpr double kW[3] = {0.3, 0.5, 0.2};
+  static constexpr double kP[3] = {5.0, 12.0, 15.0};
+  static double Numerator(const Eigen::VectorXd& x) {
+    return 1000 + (x(0) - 36) + 5 * (x(1) - 6);
+  }
+  static double Edge(double cs) { return 15 + 6 * std::pow((78 - cs) / 42, 2); }
+  static bool CaseFeasible(int k, const Eigen::VectorXd& x) {
+    return k == 1 || (k == 0 && x(1) >= Edge(x(0)));
+  }
+  static double Power(int k, const Eigen::VectorXd& x) {
+    return kP[k] * (1 + 0.004 * std::sin(x(0) / 9) + 0.003 * x(1) / 24);
+  }
+  static bool Admissible(const Eigen::VectorXd& x) {
+    return (x(0) - 36) / 42 + (x(1) - 6) / 18 >= 0.35;
+  }
+  static Outcome Evaluate(const Eigen::VectorXd& x) {
+    Outcome o;
+    double e = 0;
+    for (int k = 0; k < 3; ++k) {
+      o.case_feasible.push_back(CaseFeasible(k, x));
+      o.case_value.push_back(o.case_feasible.back() ? Power(k, x) : 0.0);
+      e += kW[k] * o.case_value.back();
+    }
+    o.objective = e > 0 ? Numerator(x) / e : std::numeric_limits<double>::infinity();
+    return o;
+  }
+  // The optimum, on the edge (above it N rises, below it case 1 is lost):
+  // a fine scan of c_s along it.
+  static double Optimum(Eigen::Vector2d* at) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 200000; ++i) {
+      const double cs = 36 + 42.0 * i / 200000;
+      const Eigen::Vector2d x(cs, Edge(cs));
+      const double f = Evaluate(x).objective;
+      if (Admissible(x) && f < best) {
+        best = f;
+        *at = x;
+      }
+    }
+    return best;
+  }
+};
+
+OptimizerProblem MakeEdgeProblem(int* calls, std::vector<Eigen::VectorXd>* evaluated) {
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(36, 6);
+  p.upper = Eigen::Vector2d(78, 24);
+  p.admissible = EdgeProblem::Admissible;
+  p.numerator = EdgeProblem::Numerator;
+  p.case_weights = {EdgeProblem::kW[0], EdgeProblem::kW[1], EdgeProblem::kW[2]};
+  p.evaluate = [=](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) {
+      out.push_back(EdgeProblem::Evaluate(x));
+      evaluated->push_back(x);
+    }
+    *calls += xs.size();
+    return out;
+  };
+  return p;
+}
+
+struct EdgeRun {
+  OptimizerResult result;
+  int to_1e3 = -1;
+  double error = 0;
+};
+
+EdgeRun RunEdge(OptimizerModel model, OptimizerSurrogate surrogate, int batch,
+                std::vector<Eigen::VectorXd>* evaluated) {
+  int calls = 0;
+  const OptimizerProblem p = MakeEdgeProblem(&calls, evaluated);
+  OptimizerOptions o;
+  o.model = model;
+  o.surrogate = surrogate;
+  o.batch = batch;
+  o.initial = GridDesign(p.lower, p.upper, 4, 4);
+  o.budget = 40;
+  EdgeRun run;
+  run.result = RunOptimizer(p, o);
+  Eigen::Vector2d at;
+  const double opt = EdgeProblem::Optimum(&at);
+  run.to_1e3 = EvaluationsTo(run.result, opt, 1e-3);
+  run.error = run.result.objective / opt - 1;
+  EXPECT_EQ(calls, int(run.result.history.size()));
+  std::printf("edge problem, %s model, %s, q=%d: %d evaluations, error %.2e, "
+              "to 1e-3: %d, stop %s (optimum %.6f at %.3f, %.3f; found %.3f, %.3f)\n",
+              model == OptimizerModel::kCases ? "cases" : "single",
+              surrogate == OptimizerSurrogate::kKriging ? "kriging" : "rbf", batch,
+              int(run.result.history.size()), run.error, run.to_1e3,
+              run.result.stop_reason.c_str(), opt, at(0), at(1),
+              run.result.x.size() ? run.result.x(0) : 0.0,
+              run.result.x.size() ? run.result.x(1) : 0.0);
+  return run;
+}
+
+TEST(Optimizer, CasesModelLocatesTheCliffEdgeOptimum) {
+  std::vector<Eigen::VectorXd> evaluated;
+  const EdgeRun run = RunEdge(OptimizerModel::kCases, OptimizerSurrogate::kKriging, 1, &evaluated);
+  RecordProperty("evaluations_to_1e-3", run.to_1e3);
+  EXPECT_LE(run.error, 1e-3);
+  EXPECT_GE(run.error, 0.0);  // no evaluated point beats the optimum
+  EXPECT_LE(int(run.result.history.size()), 40);
+  // The known constraint: nothing inadmissible was evaluated, and the
+  // initial grid's inadmissible points were dropped.
+  for (const auto& x : evaluated) EXPECT_TRUE(EdgeProblem::Admissible(x)) << x.transpose();
+  EXPECT_GT(run.result.inadmissible_initial, 0);
+  EXPECT_TRUE(std::isfinite(run.result.loo_rmse));
+}
+
+TEST(Optimizer, CasesModelWithBatchesAndWithRbf) {
+  std::vector<Eigen::VectorXd> evaluated;
+  const EdgeRun q3 = RunEdge(OptimizerModel::kCases, OptimizerSurrogate::kKriging, 3, &evaluated);
+  EXPECT_LE(q3.error, 1e-3);
+  // RBF (no variance, its exploration term instead of EI): better than the
+  // initial design, and the known constraint kept.
+  const EdgeRun rbf = RunEdge(OptimizerModel::kCases, OptimizerSurrogate::kRbf, 1, &evaluated);
+  double initial_best = std::numeric_limits<double>::infinity();
+  for (const auto& h : rbf.result.history) {
+    if (h.iteration == 0) initial_best = std::min(initial_best, h.outcome.objective);
+  }
+  EXPECT_LT(rbf.result.objective, initial_best);
+  RecordProperty("rbf_final_error", std::to_string(rbf.error));
+  for (const auto& x : evaluated) EXPECT_TRUE(EdgeProblem::Admissible(x)) << x.transpose();
+}
+
+// The naive model on the same problem, for docs/optimize.md's comparison
+// (its figures are recorded, not asserted: it is the baseline).
+TEST(Optimizer, SingleKrigingOfTheObjectiveOnTheEdgeProblem) {
+  std::vector<Eigen::VectorXd> evaluated;
+  const EdgeRun run = RunEdge(OptimizerModel::kSingle, OptimizerSurrogate::kKriging, 1, &evaluated);
+  RecordProperty("evaluations_to_1e-3", run.to_1e3);
+  RecordProperty("final_error", std::to_string(run.error));
+  EXPECT_GE(run.error, 0.0);
+  for (const auto& x : evaluated) EXPECT_TRUE(EdgeProblem::Admissible(x)) << x.transpose();
+}
+
+// Same problem, same answers: a second run asks for the same points, and an
+// evaluate that serves them from a memo has every one counted as reused.
+TEST(Optimizer, RerunAsksForTheSamePointsAndCountsReuse) {
+  std::map<std::vector<double>, Outcome> memo;
+  int computed = 0;
+  OptimizerProblem p;
+  int unused = 0;
+  std::vector<Eigen::VectorXd> ev;
+  p = MakeEdgeProblem(&unused, &ev);
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) {
+      const std::vector<double> key(x.data(), x.data() + 2);
+      auto it = memo.find(key);
+      if (it == memo.end()) {
+        ++computed;
+        it = memo.emplace(key, EdgeProblem::Evaluate(x)).first;
+        out.push_back(it->second);
+      } else {
+        out.push_back(it->second);
+        out.back().reused = true;
+      }
+    }
+    return out;
+  };
+  OptimizerOptions o;
+  o.initial = GridDesign(p.lower, p.upper, 4, 4);
+  o.budget = 24;
+  const OptimizerResult a = RunOptimizer(p, o);
+  const int first = computed;
+  const OptimizerResult b = RunOptimizer(p, o);
+  EXPECT_EQ(a.reused, 0);
+  EXPECT_EQ(first, int(a.history.size()));
+  EXPECT_EQ(computed, first);
+  EXPECT_EQ(b.reused, int(b.history.size()));
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (size_t i = 0; i < a.history.size(); ++i) {
+    EXPECT_EQ((a.history[i].x - b.history[i].x).norm(), 0.0) << i;
+  }
+  EXPECT_EQ(a.stop_reason, b.stop_reason);
+}
+
+TEST(Optimizer, RejectsBadInput) {
+  int calls = 0;
+  std::vector<Eigen::VectorXd> ev;
+  const OptimizerProblem p = MakeEdgeProblem(&calls, &ev);
+  OptimizerOptions o;
+  o.initial = GridDesign(p.lower, p.upper, 2, 2);
+  auto with = [&](auto edit) {
+    OptimizerOptions oo = o;
+    OptimizerProblem pp = p;
+    edit(pp, oo);
+    return [pp, oo] { RunOptimizer(pp, oo); };
+  };
+  EXPECT_TRUE(testing::ThrowsWith(with([](auto&, auto& oo) { oo.budget = 0; }), "budget"));
+  EXPECT_TRUE(testing::ThrowsWith(with([](auto&, auto& oo) { oo.batch = 0; }), "batch"));
+  EXPECT_TRUE(testing::ThrowsWith(with([](auto&, auto& oo) { oo.tolerance = 0; }), "tolerance"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto& pp, auto&) { pp.upper = pp.lower; }), "lower < upper"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto&, auto& oo) { oo.initial(0, 0) = 100; }), "outside the box"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto& pp, auto&) { pp.admissible = [](const Eigen::VectorXd&) { return false; }; }),
+      "no point of the initial design is admissible"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto& pp, auto&) { pp.case_weights.pop_back(); }), "cases, expected 2"));
+  EXPECT_TRUE(testing::ThrowsWith([] { LatinHypercube(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), 1, 1); },
+                                  "n >= 2"));
+  EXPECT_TRUE(testing::ThrowsWith([] { ParseOptimizerSurrogate("gp"); }, "kriging or rbf"));
+}
+
+TEST(Optimizer, DesignsLieInTheBox) {
+  const Eigen::Vector2d lo(36, 6), hi(78, 24);
+  const Eigen::MatrixXd g = GridDesign(lo, hi, 4, 4);
+  ASSERT_EQ(g.rows(), 16);
+  EXPECT_EQ(g(15, 0), 78.0);
+  EXPECT_EQ(g(15, 1), 24.0);
+  EXPECT_EQ(g(0, 0), 36.0);
+  const Eigen::MatrixXd l = LatinHypercube(lo, hi, 8, 7);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<int> strata;
+    for (int i = 0; i < 8; ++i) {
+      const double u = (l(i, k) - lo(k)) / (hi(k) - lo(k));
+      EXPECT_GE(u, 0);
+      EXPECT_LT(u, 1);
+      strata.push_back(int(u * 8));
+    }
+    std::sort(strata.begin(), strata.end());
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(strata[i], i);  // one point per stratum
+  }
+  EXPECT_EQ((LatinHypercube(lo, hi, 8, 7) - l).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace fowtccd
