@@ -22,7 +22,8 @@ add_executable(fowtccd
   fowtccd/command_wind.cc
   fowtccd/command_solve.cc
   fowtccd/command_evaluate.cc
-  fowtccd/command_sweep.cc)
+  fowtccd/command_sweep.cc
+  fowtccd/command_optimize.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_apps_mpi fowtccd_core gflags
                       nlohmann_json::nlohmann_json)
 

@@ -29,6 +29,7 @@ set(FOWTCCD_TESTS
   sweep_test
   optimizer_test
   sweep_cli_test
+  optimize_cli_test
   plant_message_test
 )
 foreach(t ${FOWTCCD_TESTS})
@@ -41,6 +42,7 @@ foreach(t ${FOWTCCD_TESTS})
 endforeach()
 add_dependencies(cli_test fowtccd)
 add_dependencies(sweep_cli_test fowtccd)
+add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)

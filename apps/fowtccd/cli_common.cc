@@ -1,14 +1,27 @@
 #include "apps/fowtccd/cli_common.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
+#include "core/config/canonical_settings.h"
 #include "core/io/openfast_lin.h"
+#include "core/outer/plant_evaluation.h"
 #include "core/util/paths.h"
 #include "core/util/text.h"
 
+DEFINE_string(cost_factors, "",
+              "capital-cost factors FS,FD > 0 (default: the config's "
+              "cost.spacing_cost_factor, cost.diameter_cost_factor)");
+DEFINE_bool(plot, false,
+            "also draw the maps into --out (sweep: scripts/plot_sweep.py; optimize: "
+            "scripts/plot_optimize.py)");
 DEFINE_string(config, "", "study YAML file (default: data/iea15-volturnus-s.yaml)");
 DEFINE_double(cs, 0.0, "column spacing c_s, m, with --cd (default: the nominal design)");
 DEFINE_double(cd, 0.0, "outer column diameter c_d, m, with --cs (default: the nominal design)");
@@ -207,6 +220,129 @@ std::string Csv(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.17g", v);
   return buf;
+}
+
+std::string CsvOrEmpty(bool have, double v) {
+  if (!have) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return Csv(v);
+}
+
+namespace {
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+// Bump when a code change alters stored results (solves or records): the
+// store then keeps the old plants invisible instead of reusing them.
+constexpr int kResultsVersion = 1;
+
+bool OuterLoopOwnFile(const std::string& name) {
+  const auto ends = [&](const std::string& s) {
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  for (const char* own : {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm",
+                          "results.sqlite-journal", "lcoe.csv", "history.csv", "summary.json",
+                          "surrogate_map.csv", "stored_plants.csv"}) {
+    if (name == own || name == "." + std::string(own) + ".tmp") return true;
+  }
+  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // the plot scripts
+}
+
+}  // namespace
+
+std::pair<double, double> PositivePair(const char* flag, const std::string& what) {
+  const std::string value = gflags::GetCommandLineFlagInfoOrDie(flag).current_value;
+  const std::vector<std::string> parts = SplitComma(value);
+  double a = 0, b = 0;
+  if (parts.size() != 2 || !ParseDouble(parts[0], &a) || !ParseDouble(parts[1], &b) ||
+      !(a > 0) || !(b > 0) || !std::isfinite(a) || !std::isfinite(b)) {
+    throw FlagError(flag, "expected " + what + ", got '" + value + "'");
+  }
+  return {a, b};
+}
+
+std::string OuterLoopSettingsText(const StudyConfig& config) {
+  const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
+  return CanonicalSettingsText(config_path) + "plant_model=" +
+         PlantModelName(PlantModel::kDirect) +
+         "\nsolver_backend=" + config.solver.backend +
+         "\nnodes=" + std::to_string(config.solver.nodes) +
+         "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+}
+
+void PrepareOuterLoopFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (!OuterLoopOwnFile(name)) {
+        throw FlagError("out", dir + " holds " + name +
+                                   ", not a file of sweep or optimize (results.sqlite, "
+                                   "lcoe.csv, history.csv, summary.json, plots): use a new "
+                                   "folder or one of theirs");
+      }
+    }
+    return;
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
+}
+
+StudyConfig CostedFromFlags(const StudyConfig& config) {
+  StudyConfig costed = config;
+  if (FlagGiven("cost_factors")) {
+    std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
+        PositivePair("cost_factors", "FS,FD, both > 0");
+  }
+  return costed;
+}
+
+std::vector<CaseResult> CaseResults(const PlantRecord& record) {
+  std::vector<CaseResult> cases;
+  for (const SolveRecord& r : record.solves) {
+    const bool ok = r.status == "optimal";
+    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
+  }
+  return cases;
+}
+
+void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {
+  namespace fs = std::filesystem;
+  const std::string final_path = (fs::path(dir) / name).string();
+  const std::string tmp = (fs::path(dir) / ("." + name + ".tmp")).string();
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError(tmp + ": cannot write: " + std::strerror(err));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), final_path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(final_path + ": cannot write: " + std::strerror(err));
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 }  // namespace fowtccd::cli

@@ -16,7 +16,9 @@
 
 #include "apps/common/lpv_source.h"
 #include "core/config/study_config.h"
+#include "core/economics/aep.h"
 #include "core/lpv/lpv_model.h"
+#include "core/outer/plant_record.h"
 #include "core/util/error.h"
 
 DECLARE_string(config);
@@ -31,6 +33,8 @@ DECLARE_string(reduction);
 DECLARE_string(theta_max_deg);
 DECLARE_double(omega_max_radps);
 DECLARE_int32(threads);
+DECLARE_string(cost_factors);
+DECLARE_bool(plot);
 
 namespace fowtccd::cli {
 
@@ -98,6 +102,31 @@ nlohmann::json Finite(double v);
 
 // Formats a double for CSV with round-trip precision.
 std::string Csv(double v);
+// "" when !have, "inf"/"-inf" for infinities, else Csv(v).
+std::string CsvOrEmpty(bool have, double v);
+
+// "A,B" in `flag` with A, B finite and > 0; else FlagError naming `what`.
+std::pair<double, double> PositivePair(const char* flag, const std::string& what);
+
+// The outer loop's commands (sweep, optimize) share a folder and its store.
+//
+// The canonical settings text of the results store (docs/store-format.md):
+// the config file's canonical text (--config or the default) and what else
+// changes an inner solve (plant model, solver backend, nodes, the version of
+// the stored results). Cost settings are not in it.
+std::string OuterLoopSettingsText(const StudyConfig& config);
+// Creates `dir` or checks that it holds only files of sweep or optimize
+// (results.sqlite and its journals, lcoe.csv, history.csv, summary.json,
+// their temporaries, plots and the plot data); FlagError("out") otherwise.
+void PrepareOuterLoopFolder(const std::string& dir);
+// `config` with --cost-factors=FS,FD applied (when given).
+StudyConfig CostedFromFlags(const StudyConfig& config);
+// The AEP's inputs from a stored plant: every case that is not optimal
+// earns nothing.
+std::vector<CaseResult> CaseResults(const PlantRecord& record);
+// Writes `text` to dir/name via a temporary file in dir: write, fsync,
+// rename, fsync the folder. A reader sees the old file or the new one.
+void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text);
 
 }  // namespace fowtccd::cli
 

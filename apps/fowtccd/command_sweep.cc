@@ -23,7 +23,6 @@
 #include "apps/fowtccd/commands.h"
 #include "apps/mpi/distributed_sweep.h"
 #include "apps/mpi/mpi_session.h"
-#include "core/config/canonical_settings.h"
 #include "core/economics/lcoe.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/outer/results_store.h"
@@ -37,10 +36,6 @@ DEFINE_string(cs_range, "",
               "sweep: column spacing range MIN,MAX in m (default: the config's plant_grid)");
 DEFINE_string(cd_range, "",
               "sweep: column diameter range MIN,MAX in m (default: the config's plant_grid)");
-DEFINE_string(cost_factors, "",
-              "sweep: capital-cost factors FS,FD > 0 (default: the config's "
-              "cost.spacing_cost_factor, cost.diameter_cost_factor)");
-DEFINE_bool(plot, false, "sweep: also run scripts/plot_sweep.py on lcoe.csv into --out");
 DEFINE_bool(warm_start, true,
             "sweep: warm-start each plant from the nearest plant this process evaluated; "
             "false: every case cold, so the results do not depend on the evaluation order "
@@ -51,33 +46,6 @@ namespace fowtccd::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Bump when a code change alters stored results (solves or records): the
-// store then keeps the old plants invisible instead of reusing them.
-constexpr int kResultsVersion = 1;
-
-std::vector<std::string> SplitComma(const std::string& s) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-// "A,B" with A, B finite positive numbers.
-std::pair<double, double> PositivePair(const char* flag, const std::string& what) {
-  const std::string value = gflags::GetCommandLineFlagInfoOrDie(flag).current_value;
-  const std::vector<std::string> parts = SplitComma(value);
-  double a = 0, b = 0;
-  if (parts.size() != 2 || !ParseDouble(parts[0], &a) || !ParseDouble(parts[1], &b) ||
-      !(a > 0) || !(b > 0) || !std::isfinite(a) || !std::isfinite(b)) {
-    throw FlagError(flag, "expected " + what + ", got '" + value + "'");
-  }
-  return {a, b};
-}
 
 // --grid=NSxND, both counts >= 1.
 void GridCounts(const StudyConfig& config, int* ns, int* nd) {
@@ -110,57 +78,6 @@ AxisSpec Axis(const char* flag, const AxisGrid& fallback, int count) {
   return a;
 }
 
-// The files the sweep writes into its folder; anything else there is
-// refused, so a typo in --out never mixes a sweep into another folder.
-bool SweepOwnFile(const std::string& name) {
-  const auto ends = [&](const std::string& s) {
-    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-  };
-  if (name == "results.sqlite" || name == "results.sqlite-wal" ||
-      name == "results.sqlite-shm" || name == "results.sqlite-journal" ||
-      name == "lcoe.csv" || name == "summary.json" || name == ".lcoe.csv.tmp" ||
-      name == ".summary.json.tmp") {
-    return true;
-  }
-  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // plot_sweep.py
-}
-
-// Writes `text` to dir/name via a temporary file in dir: write, fsync,
-// rename, fsync the folder. A reader sees the old file or the new one.
-void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string final_path = (fs::path(dir) / name).string();
-  const std::string tmp = (fs::path(dir) / ("." + name + ".tmp")).string();
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError(tmp + ": cannot write: " + std::strerror(err));
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(final_path + ": cannot write: " + std::strerror(err));
-  }
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-}
-
-std::string CsvOrEmpty(bool have, double v) {
-  if (!have) return "";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return Csv(v);
-}
-
 // One row of lcoe.csv.
 struct Row {
   PlantKey key;
@@ -191,18 +108,13 @@ int RunSweep() {
   const auto setup = [&] {
     // Every flag and the folder are checked before any model is built.
     config = LoadConfigFromFlags();
-    const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
     dir = OutFromFlags();
     GridCounts(config, &ns, &nd);
     grid.cs = Axis("cs_range", config.plant_grid.column_spacing_m, ns);
     grid.cd = Axis("cd_range", config.plant_grid.column_diameter_m, nd);
     thetas = ThetaMaxListFromFlags(config.constraints.platform_pitch_max_deg);
     omega = OmegaMaxFromFlags().value_or(config.constraints.gen_speed_max_radps);
-    costed = config;
-    if (FlagGiven("cost_factors")) {
-      std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
-          PositivePair("cost_factors", "FS,FD, both > 0");
-    }
+    costed = CostedFromFlags(config);
     // Default: this host's hardware threads shared by its ranks.
     const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
@@ -212,27 +124,9 @@ int RunSweep() {
     }
     order = ForFlag("grid", [&] { return fowtccd::SweepOrder(grid, thetas, {omega}); });
     if (!root) return;
-    if (fs::exists(dir)) {
-      for (const auto& e : fs::directory_iterator(dir)) {
-        const std::string name = e.path().filename().string();
-        if (!SweepOwnFile(name)) {
-          throw FlagError("out", dir + " holds " + name +
-                                     ", not a sweep's file (results.sqlite, lcoe.csv, "
-                                     "summary.json, plots): use a new or a sweep's folder");
-        }
-      }
-    } else {
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
-    }
-    const std::string settings = CanonicalSettingsText(config_path) +
-                                 "plant_model=" + PlantModelName(PlantModel::kDirect) +
-                                 "\nsolver_backend=" + config.solver.backend +
-                                 "\nnodes=" + std::to_string(config.solver.nodes) +
-                                 "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
-    store.emplace(
-        ResultsStore::Open((fs::path(dir) / "results.sqlite").string(), settings));
+    PrepareOuterLoopFolder(dir);
+    store.emplace(ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
+                                     OuterLoopSettingsText(config)));
     if (mpi.size() > 1) writer.emplace(order, &*store, store->hash(), &progress);
   };
   std::exception_ptr setup_error;
@@ -328,12 +222,8 @@ int RunSweep() {
     }
     Row row{k, it->second.design_feasible, {}};
     if (row.feasible) {
-      std::vector<CaseResult> cases;
-      for (const SolveRecord& r : it->second.solves) {
-        const bool ok = r.status == "optimal";
-        cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
-      }
-      row.economics = EvaluatePlantEconomics(costed, capital, k.cs_m, k.cd_m, cases);
+      row.economics =
+          EvaluatePlantEconomics(costed, capital, k.cs_m, k.cd_m, CaseResults(it->second));
     }
     rows.push_back(std::move(row));
   }

@@ -14,6 +14,7 @@ int RunWind();
 int RunSolve();
 int RunEvaluate();
 int RunSweep();
+int RunOptimize();
 
 }  // namespace fowtccd::cli
 

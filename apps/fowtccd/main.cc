@@ -109,6 +109,23 @@ const Command kCommands[] = {
      "  the only source with a plant dimension (no --source). Under mpirun the\n"
      "  plants are shared out one at a time to every process; rank 0 alone writes\n"
      "  the store and the files (docs/cli.md).\n"},
+    {"optimize", fowtccd::cli::RunOptimize,
+     {"config", "theta_max_deg", "omega_max_radps", "cost_factors", "surrogate", "model",
+      "initial", "budget", "batch", "tolerance", "threads", "plot", "out"},
+     "fowtccd optimize [--config=F] [--theta-max-deg=6] [--omega-max-radps=Y]\n"
+     "    [--cost-factors=FS,FD] [--surrogate=kriging|rbf] [--model=cases|lcoe]\n"
+     "    [--initial=4x4|lhs:N] [--budget=N] [--batch=q] [--tolerance=1e-4] [--threads=N]\n"
+     "    [--plot] --out=DIR\n"
+     "  The LCOE optimum over the config's plant box in a few dozen plant evaluations:\n"
+     "  an initial design, then surrogate fits and expected-improvement infill\n"
+     "  (docs/optimize.md) until the best expected improvement is below the\n"
+     "  tolerance times the incumbent LCOE or the budget is spent. Designs that are\n"
+     "  statically unstable or untrimmable are outside the search. Every plant is\n"
+     "  evaluated (as evaluate) through DIR/results.sqlite, the sweep's store, so\n"
+     "  plants a sweep or an earlier run stored there are reused. Writes history.csv\n"
+     "  (one row per plant evaluation) and summary.json (the optimum, evaluations,\n"
+     "  solves, reuse, stop reason); one progress line per iteration on stderr;\n"
+     "  --plot adds the surrogate's LCOE map (scripts/plot_optimize.py).\n"},
 };
 
 void PrintOverview() {

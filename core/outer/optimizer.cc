@@ -721,7 +721,12 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
 
   if (best >= 0) {
     result.x = samples[best].x;
-    result.loo_rmse = Model(problem, options, box, samples).LooRmse(samples);
+    auto model = std::make_shared<const Model>(problem, options, box, samples);
+    result.loo_rmse = model->LooRmse(samples);
+    const double fstar = result.objective;
+    result.predict = [model, fstar](const Eigen::VectorXd& x) {
+      return model->Predict(x, fstar).mean;
+    };
   } else {
     result.loo_rmse = kNaN;
   }

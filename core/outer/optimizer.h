@@ -176,6 +176,10 @@ struct OptimizerResult {
   double max_ei = 0;       // at the last search (NaN if none ran)
   double loo_rmse = 0;     // NaN with fewer than 3 finite evaluations
   std::string stop_reason; // "tolerance", "budget" or "no_candidate"
+  // The final model's predicted f (kCases: the most probable verdicts),
+  // valid while the problem and options given to RunOptimizer live; null if
+  // nothing finite was evaluated.
+  std::function<double(const Eigen::VectorXd&)> predict;
 };
 
 // The n1 x n2 grid of the box's corners-included lattice (axis values

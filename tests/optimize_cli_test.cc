@@ -1,0 +1,146 @@
+// fowtccd optimize as a user runs it (on 60 s of each wind case, 241
+// nodes): against a 12 x 12 sweep in the same folder (its store reused, its
+// grid minimum matched within 0.1 % in <= 40 plant evaluations), a rerun
+// that solves nothing, and bad input refused with one line naming the flag
+// and nothing written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/test_util.h"
+
+namespace fowtccd {
+namespace {
+namespace fs = std::filesystem;
+
+testing::CommandRun Cli(const std::string& args) {
+  return testing::RunCommand("nice -n 19 " + std::string(FOWTCCD_CLI_PATH) + " " + args);
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path, std::string* header) {
+  std::istringstream in(testing::ReadFile(path));
+  std::string line;
+  std::getline(in, *header);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+nlohmann::json Summary(const std::string& dir) {
+  return nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+}
+
+TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
+  const std::string dir = testing::TempDir("optimize_cli") + "/run";
+  const std::string config = testing::ShortSweepConfig(testing::TempDir("optimize_cli_cfg"));
+  const std::string common = "--config=" + config + " --threads=2 --out=" + dir;
+  const testing::CommandRun sweep = Cli("sweep --grid=12x12 " + common);
+  ASSERT_EQ(sweep.code, 0) << sweep.out;
+  std::string header;
+  const auto grid = ReadCsv(dir + "/lcoe.csv", &header);
+  double grid_min = std::numeric_limits<double>::infinity();
+  std::set<std::pair<double, double>> swept;
+  for (const auto& r : grid) {
+    swept.insert({std::stod(r[0]), std::stod(r[1])});
+    if (r[3] == "1" && !r[6].empty() && r[6] != "inf") grid_min = std::min(grid_min, std::stod(r[6]));
+  }
+  ASSERT_TRUE(std::isfinite(grid_min));
+
+  const testing::CommandRun run = Cli("optimize " + common);
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("fowtccd optimize: iteration 1,"), std::string::npos) << run.out;
+  const nlohmann::json s = Summary(dir);
+  const double lcoe = s["lcoe_per_MWh"].get<double>();
+  RecordProperty("optimize_lcoe", std::to_string(lcoe));
+  RecordProperty("grid_min_lcoe", std::to_string(grid_min));
+  EXPECT_LE(lcoe, grid_min * (1 + 1e-3)) << run.out;
+  EXPECT_LE(s["plant_evaluations"].get<int>(), 40);
+  for (const char* key : {"cs_m", "cd_m", "aep_MWh", "capex_per_kW", "inner_solves", "reused",
+                          "elapsed_s", "loo_rmse_per_MWh", "stop_reason"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  // history.csv: one row per plant evaluation; the optimum is its least
+  // LCOE; plants the sweep stored are exactly the ones counted as reused.
+  const auto hist = ReadCsv(dir + "/history.csv", &header);
+  EXPECT_EQ(header,
+            "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
+            "expected_improvement");
+  ASSERT_EQ(int(hist.size()), s["plant_evaluations"].get<int>());
+  double hist_min = std::numeric_limits<double>::infinity();
+  int on_grid = 0;
+  for (const auto& r : hist) {
+    ASSERT_EQ(r.size(), 8u);
+    if (r[4] == "1") hist_min = std::min(hist_min, std::stod(r[3]));
+    on_grid += swept.count({std::stod(r[1]), std::stod(r[2])});
+  }
+  EXPECT_EQ(hist_min, lcoe);
+  EXPECT_EQ(s["reused"].get<int>(), on_grid);
+  EXPECT_GT(s["inner_solves"].get<int>(), 0);
+
+  // A rerun asks for the same plants and finds every one stored.
+  const std::string first_history = testing::ReadFile(dir + "/history.csv");
+  const testing::CommandRun again = Cli("optimize " + common);
+  ASSERT_EQ(again.code, 0) << again.out;
+  const nlohmann::json s2 = Summary(dir);
+  EXPECT_EQ(s2["reused"], s["plant_evaluations"]);
+  EXPECT_EQ(s2["inner_solves"].get<int>(), 0);
+  EXPECT_EQ(s2["lcoe_per_MWh"].get<double>(), lcoe);
+  EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), first_history);
+}
+
+TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
+  const std::string base = testing::TempDir("optimize_cli") + "/bad";
+  const std::string config = testing::ShortSweepConfig(testing::TempDir("optimize_cli_cfg2"));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--surrogate=gp", "--surrogate"},
+      {"--model=both", "--model"},
+      {"--initial=5", "--initial"},
+      {"--initial=lhs:1", "--initial"},
+      {"--initial=0x4", "--initial"},
+      {"--budget=0", "--budget"},
+      {"--batch=0", "--batch"},
+      {"--tolerance=0", "--tolerance"},
+      {"--tolerance=2", "--tolerance"},
+      {"--cost-factors=1", "--cost-factors"},
+      {"--theta-max-deg=100", "--theta-max-deg"},
+      {"--omega-max-radps=-1", "--omega-max-radps"},
+      {"--threads=-3", "--threads"},
+  };
+  int i = 0;
+  for (const auto& [flag, name] : cases) {
+    const std::string dir = base + std::to_string(i++);
+    const testing::CommandRun r =
+        Cli("optimize --config=" + config + " " + flag + " --out=" + dir);
+    EXPECT_EQ(r.code, 1) << flag << ": " << r.out;
+    EXPECT_NE(r.out.find(name), std::string::npos) << flag << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << flag << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir)) << flag;
+  }
+  // A folder holding another command's files is refused before anything.
+  const std::string other = base + "_other";
+  fs::create_directories(other);
+  testing::WriteFile(other + "/notes.txt", "x");
+  const testing::CommandRun r = Cli("optimize --config=" + config + " --out=" + other);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(other + "/results.sqlite"));
+  // A sweep-only flag is foreign to optimize.
+  const testing::CommandRun f = Cli("optimize --grid=3x3 --out=" + base + "_f");
+  EXPECT_EQ(f.code, 2) << f.out;
+  EXPECT_NE(f.out.find("--grid"), std::string::npos) << f.out;
+}
+
+}  // namespace
+}  // namespace fowtccd
