@@ -100,6 +100,31 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), first_history);
 }
 
+// --plot: the plot data (the surrogate on a 61 x 61 lattice, the stored
+// plants) and scripts/plot_optimize.py's PNG; a short budget (the initial
+// grid and one infill plant).
+TEST(OptimizeCli, PlotDrawsTheSurrogateMap) {
+  const std::string dir = testing::TempDir("optimize_cli") + "/plot";
+  const std::string config = testing::ShortSweepConfig(testing::TempDir("optimize_cli_cfg3"));
+  const testing::CommandRun r = Cli("optimize --config=" + config +
+                                    " --budget=12 --threads=2 --plot --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::string header;
+  const auto map = ReadCsv(dir + "/surrogate_map.csv", &header);
+  EXPECT_EQ(header, "cs_m,cd_m,predicted_lcoe,admissible");
+  EXPECT_EQ(map.size(), 61u * 61u);
+  int admissible = 0;
+  for (const auto& row : map) admissible += row[3] == "1";
+  EXPECT_GT(admissible, 0);
+  EXPECT_LT(admissible, int(map.size()));  // the unstable corner is outside
+  const auto plants = ReadCsv(dir + "/stored_plants.csv", &header);
+  EXPECT_EQ(plants.size(), std::size_t(Summary(dir)["plant_evaluations"].get<int>()));
+  const std::string png = testing::ReadFile(dir + "/optimize_map.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(dir + "/optimize_map.png.tmp"));
+}
+
 TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
   const std::string base = testing::TempDir("optimize_cli") + "/bad";
   const std::string config = testing::ShortSweepConfig(testing::TempDir("optimize_cli_cfg2"));

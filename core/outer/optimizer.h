@@ -33,7 +33,8 @@
 // Models.
 // kSingle: one surrogate of f over the evaluations with finite f (the naive
 //   choice: across a jump of f it is poor). Infill: EI times the classifier's
-//   PF (kriging), batches by kriging believer (ProposeBatch).
+//   PF, batches by kriging believer (the fantasized refit of
+//   expected_improvement.h, hyperparameters held).
 // kCases: f has the structure
 //     f(x) = N(x) / E(x),   E(x) = sum_k w_k Z_k(x) P_k(x),
 //   with N(x) > 0 known exactly and cheaply (for fowtccd: the annual cost
