@@ -266,6 +266,8 @@ TEST(Optimizer, RejectsBadInput) {
       "no point of the initial design is admissible"));
   EXPECT_TRUE(testing::ThrowsWith(
       with([](auto& pp, auto&) { pp.case_weights.pop_back(); }), "cases, expected 2"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto& pp, auto&) { pp.case_weights[1] *= 1.01; }), "is not N / sum w_k P_k"));
   EXPECT_TRUE(testing::ThrowsWith([] { LatinHypercube(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), 1, 1); },
                                   "n >= 2"));
   EXPECT_TRUE(testing::ThrowsWith([] { ParseOptimizerSurrogate("gp"); }, "kriging or rbf"));

@@ -491,7 +491,17 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
         Check(int(out[i].case_feasible.size()) == K && int(out[i].case_value.size()) == K,
               "an outcome has " + std::to_string(out[i].case_feasible.size()) +
                   " cases, expected " + std::to_string(K));
-        Check(problem.numerator(xs[i]) > 0, "the numerator must be > 0");
+        const double n = problem.numerator(xs[i]);
+        Check(n > 0, "the numerator must be > 0");
+        double e = 0;
+        for (int k = 0; k < K; ++k) {
+          if (out[i].case_feasible[k]) e += problem.case_weights[k] * out[i].case_value[k];
+        }
+        const double f = e > 0 ? n / e : kInf;
+        Check(f == out[i].objective ||
+                  std::abs(f - out[i].objective) <= 1e-9 * std::abs(out[i].objective),
+              "an outcome's objective " + std::to_string(out[i].objective) +
+                  " is not N / sum w_k P_k = " + std::to_string(f));
       }
       OptimizerSample s{iteration, xs[i], out[i], preds[i].mean, preds[i].sd, preds[i].ei};
       samples.push_back(s);

@@ -196,8 +196,9 @@ Eigen::MatrixXd LatinHypercube(const Eigen::VectorXd& lower, const Eigen::Vector
 
 // Throws InputError for a bad box, budget < 1, batch < 1, tolerance <= 0,
 // an empty initial design or one outside the box, a missing evaluate (or,
-// for kCases, numerator or weights), an outcome of the wrong case count,
-// and a non-positive N(x) at an evaluated point.
+// for kCases, numerator or weights), an outcome of the wrong case count, a
+// non-positive N(x) at an evaluated point, and (kCases) an objective that
+// is not N / sum_k w_k Z_k P_k of its own cases (1e-9 relative).
 OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOptions& options);
 
 }  // namespace fowtccd
