@@ -28,7 +28,9 @@ set(FOWTCCD_TESTS
   reader_mutation_test
   results_store_test
   sweep_test
+  optimizer_test
   sweep_cli_test
+  optimize_cli_test
   plant_message_test
 )
 foreach(t ${FOWTCCD_TESTS})
@@ -41,6 +43,7 @@ foreach(t ${FOWTCCD_TESTS})
 endforeach()
 add_dependencies(cli_test fowtccd)
 add_dependencies(sweep_cli_test fowtccd)
+add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)
