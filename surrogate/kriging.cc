@@ -178,40 +178,17 @@ void Kriging::FitImpl(const Eigen::MatrixXd& points,
 
   // Distinct sites; exact duplicates (max-norm distance <= tolerance in the
   // unit box) carry the mean of their values.
-  const Eigen::MatrixXd U = box_.RowsToUnit(points);
-  std::vector<int> rep;
-  std::vector<double> sum;
-  std::vector<int> count;
-  for (int i = 0; i < n_in; ++i) {
-    int found = -1;
-    for (size_t s = 0; s < rep.size(); ++s) {
-      if ((U.row(i) - U.row(rep[s])).cwiseAbs().maxCoeff() <= opt_.duplicate_tolerance) {
-        found = int(s);
-        break;
-      }
-    }
-    if (found < 0) {
-      rep.push_back(i);
-      sum.push_back(values(i));
-      count.push_back(1);
-    } else {
-      sum[found] += values(i);
-      ++count[found];
-    }
-  }
-  const int n = rep.size();
+  DistinctSites distinct =
+      MergeDuplicateSites(box_.RowsToUnit(points), values, opt_.duplicate_tolerance);
+  const int n = distinct.sites.rows();
   const int p = opt_.trend == KrigingTrend::kConstant ? 1 : d + 1;
   if (n < p + 1) {
     throw std::invalid_argument("Kriging::Fit: " + std::to_string(n) +
                                 " distinct sites; the trend needs at least " +
                                 std::to_string(p + 1));
   }
-  U_.resize(n, d);
-  Eigen::VectorXd f(n);
-  for (int s = 0; s < n; ++s) {
-    U_.row(s) = U.row(rep[s]);
-    f(s) = sum[s] / count[s];
-  }
+  U_ = std::move(distinct.sites);
+  const Eigen::VectorXd f = std::move(distinct.values);
   y_mean_ = f.mean();
   y_sd_ = n > 1 ? std::sqrt((f.array() - y_mean_).square().sum() / (n - 1)) : 0.0;
   if (!(y_sd_ > 0)) y_sd_ = 1.0;

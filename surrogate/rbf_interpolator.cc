@@ -34,33 +34,11 @@ void RbfInterpolator::Fit(const Eigen::MatrixXd& points,
     throw std::invalid_argument("RbfInterpolator::Fit: smoothing must be >= 0");
   }
   box_ = UnitBox::FromData(opt_.lower, opt_.upper, points);
-  const Eigen::MatrixXd U = box_.RowsToUnit(points);
-  std::vector<int> rep;
-  std::vector<double> sum;
-  std::vector<int> count;
-  for (int i = 0; i < n_in; ++i) {
-    int found = -1;
-    for (size_t s = 0; s < rep.size() && found < 0; ++s) {
-      if ((U.row(i) - U.row(rep[s])).cwiseAbs().maxCoeff() <= opt_.duplicate_tolerance) {
-        found = int(s);
-      }
-    }
-    if (found < 0) {
-      rep.push_back(i);
-      sum.push_back(values(i));
-      count.push_back(1);
-    } else {
-      sum[found] += values(i);
-      ++count[found];
-    }
-  }
-  const int n = rep.size();
-  U_.resize(n, d);
-  Eigen::VectorXd f(n);
-  for (int s = 0; s < n; ++s) {
-    U_.row(s) = U.row(rep[s]);
-    f(s) = sum[s] / count[s];
-  }
+  DistinctSites distinct =
+      MergeDuplicateSites(box_.RowsToUnit(points), values, opt_.duplicate_tolerance);
+  const int n = distinct.sites.rows();
+  U_ = std::move(distinct.sites);
+  const Eigen::VectorXd f = std::move(distinct.values);
   Eigen::MatrixXd P(n, d + 1);
   P.col(0).setOnes();
   P.rightCols(d) = U_;

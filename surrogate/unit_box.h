@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace fowtccd {
 
@@ -58,6 +59,43 @@ struct UnitBox {
     return u;
   }
 };
+
+// The distinct sites of the rows of U (unit box): a row within `tolerance`
+// (max norm) of an earlier kept row joins it, and each kept site, in the
+// order first seen, carries the mean of the values of the rows it holds.
+struct DistinctSites {
+  Eigen::MatrixXd sites;   // n x d
+  Eigen::VectorXd values;  // n means
+};
+
+inline DistinctSites MergeDuplicateSites(const Eigen::MatrixXd& U,
+                                         const Eigen::VectorXd& values,
+                                         double tolerance) {
+  std::vector<int> rep, count;
+  std::vector<double> sum;
+  for (int i = 0; i < U.rows(); ++i) {
+    int found = -1;
+    for (size_t s = 0; s < rep.size() && found < 0; ++s) {
+      if ((U.row(i) - U.row(rep[s])).cwiseAbs().maxCoeff() <= tolerance) found = int(s);
+    }
+    if (found < 0) {
+      rep.push_back(i);
+      sum.push_back(values(i));
+      count.push_back(1);
+    } else {
+      sum[found] += values(i);
+      ++count[found];
+    }
+  }
+  DistinctSites out;
+  out.sites.resize(rep.size(), U.cols());
+  out.values.resize(rep.size());
+  for (size_t s = 0; s < rep.size(); ++s) {
+    out.sites.row(s) = U.row(rep[s]);
+    out.values(s) = sum[s] / count[s];
+  }
+  return out;
+}
 
 }  // namespace fowtccd
 
