@@ -20,16 +20,7 @@
 namespace fowtccd {
 namespace {
 
-const LpvModel& RomLpv() {
-  static const LpvModel lpv = [] {
-    const StudyConfig& c = testing::DefaultConfig();
-    return LpvModel::Build(*DesignModelSet(
-        BuildDesign(c, LoadRotorPerformance(c), c.platform.nominal_column_spacing_m,
-                    c.platform.nominal_column_diameter_m),
-        "rom"));
-  }();
-  return lpv;
-}
+const LpvModel& RomLpv() { return testing::NominalRomLpv(); }
 
 // Wind case `index` (1-based) on `nodes` nodes over `horizon_s`.
 WindOnMesh Wind(int index, int nodes, double horizon_s) {

@@ -19,6 +19,7 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
+#include "tests/store_count.h"
 #include "tests/test_util.h"
 
 extern char** environ;
@@ -34,21 +35,7 @@ testing::CommandRun Sweep(const std::string& args, bool mpi) {
   return testing::RunCommand((mpi ? kMpirun : "") + FOWTCCD_CLI_PATH + " sweep " + args);
 }
 
-long long StoreCount(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  long long n = -1;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_busy_timeout(db, 1000);
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK &&
-        sqlite3_step(st) == SQLITE_ROW) {
-      n = sqlite3_column_int64(st, 0);
-    }
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(db);
-  return n;
-}
+using testing::StoreCount;
 
 // Every plant of the grid stored once, with its 11 solves if feasible.
 void ExpectEachPlantOnce(const std::string& dir, int plants) {

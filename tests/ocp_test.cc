@@ -22,14 +22,7 @@
 namespace fowtccd {
 namespace {
 
-const LpvModel& RomLpv() {
-  static const LpvModel lpv = [] {
-    const StudyConfig& c = testing::DefaultConfig();
-    return LpvModel::Build(*DesignModelSet(
-        BuildDesign(c, LoadRotorPerformance(c), 51.75, 12.5), "rom"));
-  }();
-  return lpv;
-}
+const LpvModel& RomLpv() { return testing::NominalRomLpv(); }
 
 // A short horizon of wind case `index` (to keep the tests quick).
 WindOnMesh ShortCase(int index, double horizon, int nodes) {

@@ -24,6 +24,7 @@
 
 #include "core/config/canonical_settings.h"
 #include "core/util/paths.h"
+#include "tests/store_count.h"
 #include "tests/test_util.h"
 
 extern char** environ;
@@ -82,22 +83,7 @@ nlohmann::json Summary(const std::string& dir) {
   return nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
 }
 
-// A count from the store, read with the SQLite C API (read-only).
-long long StoreCount(const std::string& path, const char* sql) {
-  sqlite3* db = nullptr;
-  long long n = -1;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    sqlite3_busy_timeout(db, 1000);
-    sqlite3_stmt* st = nullptr;
-    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK &&
-        sqlite3_step(st) == SQLITE_ROW) {
-      n = sqlite3_column_int64(st, 0);
-    }
-    sqlite3_finalize(st);
-  }
-  sqlite3_close(db);
-  return n;
-}
+using testing::StoreCount;
 
 std::map<std::string, std::string> FolderBytes(const std::string& dir) {
   std::map<std::string, std::string> m;

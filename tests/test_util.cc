@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 
+#include "core/lpv/lpv_model.h"
+#include "core/lpv/plant_grid.h"
 #include "core/util/paths.h"
 
 namespace fowtccd::testing {
@@ -18,6 +20,17 @@ namespace fs = std::filesystem;
 const StudyConfig& DefaultConfig() {
   static const StudyConfig c = LoadStudyConfig(DefaultConfigPath());
   return c;
+}
+
+const LpvModel& NominalRomLpv() {
+  static const LpvModel lpv = [] {
+    const StudyConfig& c = DefaultConfig();
+    return LpvModel::Build(*DesignModelSet(
+        BuildDesign(c, LoadRotorPerformance(c), c.platform.nominal_column_spacing_m,
+                    c.platform.nominal_column_diameter_m),
+        "rom"));
+  }();
+  return lpv;
 }
 
 std::string TempDir(const std::string& tag) {

@@ -13,10 +13,17 @@
 #include "core/config/study_config.h"
 #include "core/util/error.h"
 
+namespace fowtccd {
+class LpvModel;
+}  // namespace fowtccd
+
 namespace fowtccd::testing {
 
 // The shipped default study, loaded once.
 const StudyConfig& DefaultConfig();
+
+// The ROM LPV model of the default study's nominal plant, built once.
+const LpvModel& NominalRomLpv();
 
 // A fresh empty folder under the system temp dir.
 std::string TempDir(const std::string& tag);
