@@ -5,10 +5,10 @@ fowtccd_add_layer(apps_common DIR apps/common
   PUBLIC config io linear lpv
   PRIVATE util)
 
-# The sweep across the processes of an MPI job: rank 0's work queue and
-# store, the plant messages; the only code that includes <mpi.h>.
+# The processes of an MPI job as rank 0's pool of plant evaluators (the
+# sweep, the optimizer), the plant messages; the only code with <mpi.h>.
 fowtccd_add_layer(apps_mpi DIR apps/mpi
-  SOURCES mpi/mpi_session.cc mpi/plant_message.cc mpi/distributed_sweep.cc
+  SOURCES mpi/mpi_session.cc mpi/plant_message.cc mpi/plant_pool.cc mpi/distributed_sweep.cc
   PUBLIC outer
   PRIVATE util)
 target_link_libraries(fowtccd_apps_mpi PRIVATE MPI::MPI_CXX Threads::Threads)

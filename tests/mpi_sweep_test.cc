@@ -1,8 +1,9 @@
-// fowtccd sweep under mpirun (2 ranks, OpenMPI) on 60 s of each wind case:
-// the same table as one process, bit for bit with cold starts; a failing
-// evaluation aborts the job with one line; a rank killed by SIGKILL ends
-// the job within a bounded time, and a rerun in one process finishes the
-// store with each plant once and the uninterrupted table.
+// fowtccd sweep and optimize under mpirun (2 ranks, OpenMPI) on 60 s of
+// each wind case: the same table (sweep) and history (optimize) as one
+// process, bit for bit with cold starts; a failing evaluation aborts the
+// job with one line; a rank killed by SIGKILL ends the job within a bounded
+// time, and a rerun in one process finishes the store with each plant once
+// and the uninterrupted table.
 #include <gtest/gtest.h>
 #include <dirent.h>
 #include <fcntl.h>
@@ -120,6 +121,37 @@ TEST(MpiSweep, SameTableAsOneProcess) {
       ExpectSameTable(one, mpi, 1e-6);
     }
   }
+}
+
+// optimize with batches of 2: mpirun -np 2 (the batch defaults to the
+// process count) proposes and evaluates exactly what one process does with
+// --batch=2 (cold starts: a plant's result does not depend on the process);
+// each plant is stored once.
+TEST(MpiOptimize, SameHistoryAsOneProcess) {
+  const std::string base = testing::TempDir("mpi_sweep") + "/optimize";
+  const std::string config = testing::ShortSweepConfig(base);
+  const std::string args = std::string(FOWTCCD_CLI_PATH) + " optimize --config=" + config +
+                           " --initial=3x3 --budget=13 --warm-start=false --threads=1 ";
+  const testing::CommandRun one =
+      testing::RunCommand(args + "--batch=2 --out=" + base + "/one");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const testing::CommandRun mpi = testing::RunCommand(kMpirun + args + "--out=" + base + "/mpi");
+  ASSERT_EQ(mpi.code, 0) << mpi.out;
+  EXPECT_EQ(testing::ReadFile(base + "/mpi/history.csv"),
+            testing::ReadFile(base + "/one/history.csv"));
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadFile(base + "/one/summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(testing::ReadFile(base + "/mpi/summary.json"));
+  EXPECT_EQ(b["ranks"], 2);
+  EXPECT_EQ(b["batch"], 2);
+  for (const char* k : {"cs_m", "cd_m", "lcoe_per_MWh", "plant_evaluations", "inner_solves"}) {
+    EXPECT_EQ(a[k], b[k]) << k;
+  }
+  const std::string store = base + "/mpi/results.sqlite";
+  const long long plants = StoreCount(store, "SELECT count(*) FROM plants");
+  EXPECT_EQ(plants, b["plant_evaluations"].get<long long>());
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM (SELECT DISTINCT cs_m, cd_m FROM plants)"),
+            plants);
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"), b["inner_solves"].get<long long>());
 }
 
 // An evaluation that throws (the plant evaluator refuses solver.backend

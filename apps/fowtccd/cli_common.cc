@@ -19,6 +19,10 @@
 DEFINE_string(cost_factors, "",
               "capital-cost factors FS,FD > 0 (default: the config's "
               "cost.spacing_cost_factor, cost.diameter_cost_factor)");
+DEFINE_bool(warm_start, true,
+            "sweep, optimize: warm-start each plant from the nearest plant this process "
+            "evaluated; false: every case cold, so the results do not depend on which "
+            "process evaluated what, nor in which order (default: true)");
 DEFINE_bool(plot, false,
             "also draw the maps into --out (sweep: scripts/plot_sweep.py; optimize: "
             "scripts/plot_optimize.py)");

@@ -35,6 +35,7 @@ DECLARE_double(omega_max_radps);
 DECLARE_int32(threads);
 DECLARE_string(cost_factors);
 DECLARE_bool(plot);
+DECLARE_bool(warm_start);
 
 namespace fowtccd::cli {
 

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "apps/fowtccd/cli_common.h"
+#include "apps/mpi/mpi_session.h"
+#include "apps/mpi/plant_pool.h"
 #include "apps/fowtccd/commands.h"
 #include "core/economics/lcoe.h"
 #include "core/linear/model_database.h"
@@ -38,7 +40,9 @@ DEFINE_string(initial, "4x4",
               "optimize: initial design, NSxND grid over the plant box or lhs:N (a Latin "
               "hypercube of N points, fixed seed) (default: 4x4)");
 DEFINE_int32(budget, 40, "optimize: plant evaluations, the initial design included (default: 40)");
-DEFINE_int32(batch, 1, "optimize: plants proposed per iteration, q >= 1 (default: 1)");
+DEFINE_int32(batch, 1,
+             "optimize: plants proposed per iteration, q >= 1 (default: the number of MPI "
+             "processes, 1 without mpirun)");
 DEFINE_double(tolerance, 1e-4,
               "optimize: stop when the maximum expected improvement is below this fraction "
               "of the incumbent LCOE (default: 1e-4)");
@@ -83,45 +87,122 @@ std::string Fixed(double v, int digits) {
 
 int RunOptimize() {
   const double t0 = SteadySeconds();
-  // Every flag and the folder are checked before any model is built.
-  const StudyConfig config = LoadConfigFromFlags();
-  const std::string dir = OutFromFlags();
-  const double theta =
-      ThetaMaxFromFlags().value_or(config.constraints.platform_pitch_max_deg);
-  const double omega = OmegaMaxFromFlags().value_or(config.constraints.gen_speed_max_radps);
-  const StudyConfig costed = CostedFromFlags(config);
-  const OptimizerSurrogate surrogate =
-      ForFlag("surrogate", [] { return ParseOptimizerSurrogate(FLAGS_surrogate); });
-  if (FLAGS_model != "cases" && FLAGS_model != "lcoe") {
-    throw FlagError("model", "expected cases or lcoe, got '" + FLAGS_model + "'");
+  // Under an MPI launcher every rank checks the flags and builds the
+  // problem; rank 0 alone touches the folder and the store and runs the
+  // optimizer, the other ranks evaluate the plants it hands out.
+  const MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  StudyConfig config, costed;
+  std::string dir, script;
+  double theta = 0, omega = 0;
+  OptimizerSurrogate surrogate = OptimizerSurrogate::kKriging;
+  int threads = 1, batch = 1;
+  Eigen::Vector2d lo, hi;
+  Eigen::MatrixXd initial;
+  std::shared_ptr<const RotorPerformance> rotor;
+  std::optional<ResultsStore> store;
+  // The known constraint: design feasibility (static stability, trim).
+  const auto admissible = [&](const Eigen::VectorXd& x) {
+    return BuildDesign(config, rotor, x(0), x(1)).status == DesignStatus::kOk;
+  };
+  const auto setup = [&] {
+    // Every flag and the folder are checked before any model is built.
+    config = LoadConfigFromFlags();
+    dir = OutFromFlags();
+    theta = ThetaMaxFromFlags().value_or(config.constraints.platform_pitch_max_deg);
+    omega = OmegaMaxFromFlags().value_or(config.constraints.gen_speed_max_radps);
+    costed = CostedFromFlags(config);
+    surrogate = ForFlag("surrogate", [] { return ParseOptimizerSurrogate(FLAGS_surrogate); });
+    if (FLAGS_model != "cases" && FLAGS_model != "lcoe") {
+      throw FlagError("model", "expected cases or lcoe, got '" + FLAGS_model + "'");
+    }
+    if (FLAGS_budget < 1 || FLAGS_budget > 100000) {
+      throw FlagError("budget", "expected 1..100000 plant evaluations, got " +
+                                    std::to_string(FLAGS_budget));
+    }
+    // Default: one plant per process, so every process has work.
+    batch = FlagGiven("batch") ? FLAGS_batch : mpi.size();
+    if (batch < 1 || batch > 1024) {
+      throw FlagError("batch", "expected 1..1024 plants per iteration, got " +
+                                   std::to_string(batch));
+    }
+    if (!(FLAGS_tolerance > 0) || !(FLAGS_tolerance < 1)) {
+      throw FlagError("tolerance", "expected a fraction in (0, 1), got " + Num(FLAGS_tolerance));
+    }
+    // Default: this host's hardware threads shared by its ranks.
+    const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
+    const AxisGrid& acs = config.plant_grid.column_spacing_m;
+    const AxisGrid& acd = config.plant_grid.column_diameter_m;
+    if (!(acs.min < acs.max) || !(acd.min < acd.max)) {
+      throw InputError("plant_grid: optimize needs min < max on both axes");
+    }
+    lo = Eigen::Vector2d(acs.min, acd.min);
+    hi = Eigen::Vector2d(acs.max, acd.max);
+    initial = InitialFromFlags(lo, hi);
+    rotor = LoadRotorPerformance(config);
+    if (!root) return;
+    // The initial design's admissible plants are all evaluated first.
+    int usable = 0;
+    for (Eigen::Index i = 0; i < initial.rows(); ++i) {
+      usable += admissible(initial.row(i).transpose()) ? 1 : 0;
+    }
+    if (usable == 0) {
+      throw FlagError("initial", "no plant of the initial design '" + FLAGS_initial +
+                                     "' is statically stable and trimmable");
+    }
+    if (usable > FLAGS_budget) {
+      throw FlagError("budget", "the initial design '" + FLAGS_initial + "' has " +
+                                    std::to_string(usable) + " admissible plants, more than " +
+                                    std::to_string(FLAGS_budget) + " evaluations");
+    }
+    script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
+    if (FLAGS_plot && !fs::exists(script)) throw FlagError("plot", script + " not found");
+    PrepareOuterLoopFolder(dir);
+    store.emplace(ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
+                                     OuterLoopSettingsText(config)));
+  };
+  if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd optimize", setup)) return *rc;
+
+  // One plant evaluation, on one thread per process; warm starts from the
+  // nearest plant this process evaluated in this run.
+  PlantEvaluatorOptions eo;
+  eo.theta_max_deg = theta;
+  eo.omega_max_radps = omega;
+  eo.plant_model = PlantModel::kDirect;
+  eo.threads = threads;
+  std::unique_ptr<PlantEvaluator> evaluator;
+  std::vector<PlantEvaluation> done;
+  const bool warm_start = FLAGS_warm_start;
+  const Evaluate evaluate_plant = [&](const PlantKey& key, const EvaluatedPlant*) {
+    if (!evaluator) evaluator = std::make_unique<PlantEvaluator>(config, eo);
+    const PlantEvaluation* warm =
+        warm_start ? NearestEvaluated(done, config.plant_grid, key.cs_m, key.cd_m) : nullptr;
+    PlantEvaluation e = evaluator->Evaluate(key.cs_m, key.cd_m, warm);
+    e.record.key = key;
+    EvaluatedPlant out;
+    out.record = e.record;
+    if (e.economics) {
+      out.summary = {e.economics->aep_net_MWh, e.economics->capital_per_kw,
+                     e.economics->lcoe_per_MWh, e.economics->infeasible_cases};
+    } else {
+      out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
+    }
+    if (warm_start) done.push_back(std::move(e));
+    return out;
+  };
+  const PlantJob job = [&](std::size_t index, const PlantKey& key) {
+    const double t = SteadySeconds();
+    EvaluatedPlant e = evaluate_plant(key, nullptr);
+    return PlantMessage{index, std::move(e.record), e.summary, SteadySeconds() - t};
+  };
+  if (!root) {
+    ServePlants(mpi, job, "fowtccd optimize");
+    return 0;
   }
-  if (FLAGS_budget < 1 || FLAGS_budget > 100000) {
-    throw FlagError("budget", "expected 1..100000 plant evaluations, got " +
-                                  std::to_string(FLAGS_budget));
-  }
-  if (FLAGS_batch < 1 || FLAGS_batch > 1024) {
-    throw FlagError("batch", "expected 1..1024 plants per iteration, got " +
-                                 std::to_string(FLAGS_batch));
-  }
-  if (!(FLAGS_tolerance > 0) || !(FLAGS_tolerance < 1)) {
-    throw FlagError("tolerance", "expected a fraction in (0, 1), got " + Num(FLAGS_tolerance));
-  }
-  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int threads = ThreadsFromFlags(hw);
-  const AxisGrid& acs = config.plant_grid.column_spacing_m;
-  const AxisGrid& acd = config.plant_grid.column_diameter_m;
-  if (!(acs.min < acs.max) || !(acd.min < acd.max)) {
-    throw InputError("plant_grid: optimize needs min < max on both axes");
-  }
-  const Eigen::Vector2d lo(acs.min, acd.min), hi(acs.max, acd.max);
-  const Eigen::MatrixXd initial = InitialFromFlags(lo, hi);
-  const std::string script =
-      (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
-  if (FLAGS_plot && !fs::exists(script)) throw FlagError("plot", script + " not found");
-  PrepareOuterLoopFolder(dir);
-  ResultsStore store = ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
-                                          OuterLoopSettingsText(config));
-  const std::string hash = store.hash();
+  std::optional<PlantPool> pool;
+  if (mpi.size() > 1) pool.emplace(mpi, "fowtccd optimize");
+  const std::string hash = store->hash();
 
   // Economics: the exact capital cost; N(x) and w_k from the same code as
   // every plant's LCOE (a plant with every case at 1 W, one case at 1 W).
@@ -147,53 +228,36 @@ int RunOptimize() {
     problem.case_weights.push_back(
         EvaluatePlantEconomics(costed, capital, lo(0), lo(1), unit_cases(k)).aep_net_MWh);
   }
-  // The known constraint: design feasibility (static stability, trim).
-  const std::shared_ptr<const RotorPerformance> rotor = LoadRotorPerformance(config);
-  problem.admissible = [&](const Eigen::VectorXd& x) {
-    return BuildDesign(config, rotor, x(0), x(1)).status == DesignStatus::kOk;
-  };
+  problem.admissible = admissible;
 
-  // Evaluation through the store; warm starts from the nearest plant this
-  // run evaluated.
-  PlantEvaluatorOptions eo;
-  eo.theta_max_deg = theta;
-  eo.omega_max_radps = omega;
-  eo.plant_model = PlantModel::kDirect;
-  eo.threads = threads;
-  std::unique_ptr<PlantEvaluator> evaluator;
-  std::vector<PlantEvaluation> done;
+  // A batch through the store: plants stored before are reused, the others
+  // evaluated (here, or spread over the processes of an MPI job) and stored
+  // as each finishes.
   int inner_solves = 0;
-  const Evaluate evaluate_plant = [&](const PlantKey& key, const EvaluatedPlant*) {
-    if (!evaluator) evaluator = std::make_unique<PlantEvaluator>(config, eo);
-    const PlantEvaluation* warm =
-        NearestEvaluated(done, config.plant_grid, key.cs_m, key.cd_m);
-    PlantEvaluation e = evaluator->Evaluate(key.cs_m, key.cd_m, warm);
-    e.record.key = key;
-    EvaluatedPlant out;
-    out.record = e.record;
-    if (e.economics) {
-      out.summary = {e.economics->aep_net_MWh, e.economics->capital_per_kw,
-                     e.economics->lcoe_per_MWh, e.economics->infeasible_cases};
-    } else {
-      out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
-    }
-    inner_solves += e.record.solves.size();
-    done.push_back(std::move(e));
-    return out;
-  };
   std::map<std::pair<double, double>, PlantEconomics> economics;  // per evaluated plant
   problem.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
     std::vector<PlantKey> keys;
     std::vector<bool> stored;
     for (const Eigen::VectorXd& x : xs) {
       keys.push_back({x(0), x(1), theta, omega});
-      stored.push_back(store.HasPlant(hash, keys.back()));
+      stored.push_back(store->HasPlant(hash, keys.back()));
     }
-    fowtccd::RunSweep(keys, &store, hash, evaluate_plant, SweepOptions{}, nullptr);
+    if (!pool) {
+      fowtccd::RunSweep(keys, &*store, hash, evaluate_plant, SweepOptions{}, nullptr);
+    } else {
+      SweepWriter writer(keys, &*store, hash, nullptr);
+      const std::vector<std::size_t> pending = writer.pending();
+      std::vector<PlantKey> todo;
+      for (std::size_t i : pending) todo.push_back(keys[i]);
+      pool->Run(todo, job, [&](const PlantMessage& m, int) {
+        writer.Store(pending[m.index], m.record, m.summary, m.evaluate_s);
+      });
+    }
     std::vector<Outcome> out;
     for (size_t i = 0; i < keys.size(); ++i) {
-      const std::optional<PlantRecord> r = store.FindPlant(hash, keys[i]);
-      if (!r) throw InputError(store.path() + ": plant missing after its evaluation");
+      const std::optional<PlantRecord> r = store->FindPlant(hash, keys[i]);
+      if (!r) throw InputError(store->path() + ": plant missing after its evaluation");
+      if (!stored[i]) inner_solves += r->solves.size();
       Outcome o;
       o.reused = stored[i];
       o.objective = std::numeric_limits<double>::infinity();
@@ -202,8 +266,9 @@ int RunOptimize() {
       if (r->design_feasible) {
         const std::vector<CaseResult> cases = CaseResults(*r);
         if (cases.size() != means.size()) {
-          throw InputError(store.path() + ": a stored plant has " + std::to_string(cases.size()) +
-                           " cases, the config " + std::to_string(means.size()));
+          throw InputError(store->path() + ": a stored plant has " +
+                           std::to_string(cases.size()) + " cases, the config " +
+                           std::to_string(means.size()));
         }
         const PlantEconomics e =
             EvaluatePlantEconomics(costed, capital, keys[i].cs_m, keys[i].cd_m, cases);
@@ -224,7 +289,7 @@ int RunOptimize() {
   oo.surrogate = surrogate;
   oo.initial = initial;
   oo.budget = FLAGS_budget;
-  oo.batch = FLAGS_batch;
+  oo.batch = batch;
   oo.tolerance = FLAGS_tolerance;
   oo.on_progress = [&](const OptimizerProgress& p) {
     std::cerr << "fowtccd optimize: iteration " << p.iteration << ", " << p.evaluations
@@ -232,7 +297,14 @@ int RunOptimize() {
               << " $/MWh, max EI " << (std::isnan(p.max_ei) ? "-" : Num(p.max_ei))
               << " $/MWh, " << Fixed(SteadySeconds() - t0, 1) << " s\n";
   };
-  const OptimizerResult r = RunOptimizer(problem, oo);
+  OptimizerResult r;
+  try {
+    r = RunOptimizer(problem, oo);
+  } catch (const std::exception& e) {
+    if (!pool) throw;
+    AbortJob(mpi, "fowtccd optimize", e);  // the other ranks wait for work
+  }
+  if (pool) pool->Close();
 
   // history.csv and summary.json.
   std::ostringstream csv;
@@ -274,7 +346,9 @@ int RunOptimize() {
   j["model"] = FLAGS_model;
   j["initial"] = FLAGS_initial;
   j["budget"] = FLAGS_budget;
-  j["batch"] = FLAGS_batch;
+  j["batch"] = batch;
+  j["ranks"] = mpi.size();
+  j["warm_start"] = warm_start;
   j["tolerance"] = FLAGS_tolerance;
   j["settings_hash"] = hash;
   WriteAtomically(dir, "history.csv", csv.str());
@@ -308,7 +382,7 @@ int RunOptimize() {
     }
     std::ostringstream plants;
     plants << "cs_m,cd_m,feasible,lcoe_per_MWh\n";
-    for (const PlantRecord& p : store.Plants(hash)) {
+    for (const PlantRecord& p : store->Plants(hash)) {
       if (p.key.theta_max_deg != theta || p.key.omega_max_radps != omega) continue;
       double f = std::numeric_limits<double>::infinity();
       if (p.design_feasible) {

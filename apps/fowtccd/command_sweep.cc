@@ -36,10 +36,6 @@ DEFINE_string(cs_range, "",
               "sweep: column spacing range MIN,MAX in m (default: the config's plant_grid)");
 DEFINE_string(cd_range, "",
               "sweep: column diameter range MIN,MAX in m (default: the config's plant_grid)");
-DEFINE_bool(warm_start, true,
-            "sweep: warm-start each plant from the nearest plant this process evaluated; "
-            "false: every case cold, so the results do not depend on the evaluation order "
-            "(default: true)");
 
 namespace fowtccd::cli {
 
@@ -129,31 +125,7 @@ int RunSweep() {
                                      OuterLoopSettingsText(config)));
     if (mpi.size() > 1) writer.emplace(order, &*store, store->hash(), &progress);
   };
-  std::exception_ptr setup_error;
-  try {
-    setup();
-  } catch (...) {
-    if (mpi.size() == 1) throw;
-    setup_error = std::current_exception();
-  }
-  if (mpi.size() > 1) {
-    const MpiSession::SetupVerdict v = mpi.AgreeOnSetup(setup_error != nullptr);
-    if (root && setup_error) std::rethrow_exception(setup_error);
-    if (v.any_failed) {
-      // One line from rank 0 if it failed, else from each rank that did.
-      if (root || !setup_error || v.root_failed) return 1;
-      try {
-        std::rethrow_exception(setup_error);
-      } catch (const InputError& e) {
-        std::cerr << "fowtccd sweep: rank " << mpi.rank() << ": " << e.what() << "\n";
-        return 1;
-      } catch (const std::exception& e) {
-        std::cerr << "fowtccd sweep: rank " << mpi.rank() << ": internal error: " << e.what()
-                  << "\n";
-        return 3;
-      }
-    }
-  }
+  if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd sweep", setup)) return *rc;
 
   // One evaluator per pitch limit, built when its first plant needs solving
   // (evaluate runs on one thread per process).

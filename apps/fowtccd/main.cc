@@ -111,11 +111,12 @@ const Command kCommands[] = {
      "  the store and the files (docs/cli.md).\n"},
     {"optimize", fowtccd::cli::RunOptimize,
      {"config", "theta_max_deg", "omega_max_radps", "cost_factors", "surrogate", "model",
-      "initial", "budget", "batch", "tolerance", "threads", "plot", "out"},
+      "initial", "budget", "batch", "tolerance", "threads", "warm_start", "plot", "out"},
      "fowtccd optimize [--config=F] [--theta-max-deg=6] [--omega-max-radps=Y]\n"
      "    [--cost-factors=FS,FD] [--surrogate=kriging|rbf] [--model=cases|lcoe]\n"
      "    [--initial=4x4|lhs:N] [--budget=N] [--batch=q] [--tolerance=1e-4] [--threads=N]\n"
-     "    [--plot] --out=DIR\n"
+     "    [--warm-start=true|false] [--plot] --out=DIR\n"
+     "mpirun -np K fowtccd optimize ... (the same flags; --threads per process)\n"
      "  The LCOE optimum over the config's plant box in a few dozen plant evaluations:\n"
      "  an initial design, then surrogate fits and expected-improvement infill\n"
      "  (docs/optimize.md) until the best expected improvement is below the\n"
@@ -125,7 +126,10 @@ const Command kCommands[] = {
      "  plants a sweep or an earlier run stored there are reused. Writes history.csv\n"
      "  (one row per plant evaluation) and summary.json (the optimum, evaluations,\n"
      "  solves, reuse, stop reason); one progress line per iteration on stderr;\n"
-     "  --plot adds the surrogate's LCOE map (scripts/plot_optimize.py).\n"},
+     "  --plot adds the surrogate's LCOE map (scripts/plot_optimize.py). Under\n"
+     "  mpirun the plants of each batch are shared out over the processes (rank 0\n"
+     "  runs the optimizer and alone writes the store and the files); --batch\n"
+     "  defaults to the number of processes.\n"},
 };
 
 void PrintOverview() {

@@ -5,9 +5,12 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <stdexcept>
 #include <thread>
+
+#include "core/util/error.h"
 
 namespace fowtccd {
 
@@ -125,6 +128,32 @@ void MpiSession::Broadcast(std::vector<std::size_t>* values) const {
           "MPI_Bcast");
   }
   values->assign(buf.begin(), buf.end());
+}
+
+std::optional<int> SetUpOnEveryRank(const MpiSession& mpi, const std::string& what,
+                                    const std::function<void()>& setup) {
+  std::exception_ptr error;
+  try {
+    setup();
+  } catch (...) {
+    if (mpi.size() == 1) throw;
+    error = std::current_exception();
+  }
+  if (mpi.size() == 1) return std::nullopt;
+  const MpiSession::SetupVerdict v = mpi.AgreeOnSetup(error != nullptr);
+  if (mpi.rank() == 0 && error) std::rethrow_exception(error);
+  if (!v.any_failed) return std::nullopt;
+  // One line from rank 0 if it failed, else from each rank that did.
+  if (mpi.rank() == 0 || !error || v.root_failed) return 1;
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    std::cerr << what << ": rank " << mpi.rank() << ": " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << what << ": rank " << mpi.rank() << ": internal error: " << e.what() << "\n";
+    return 3;
+  }
 }
 
 }  // namespace fowtccd

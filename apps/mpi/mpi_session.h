@@ -19,6 +19,8 @@
 #define FOWTCCD_APPS_MPI_MPI_SESSION_H_
 
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +76,16 @@ class MpiSession {
   int size_ = 1;
   int local_size_ = 1;
 };
+
+// Runs `setup` on this process; in a job of several processes they then
+// agree on whether every setup succeeded, before any work is handed out.
+// Returns nullopt when all did. A failure of rank 0 (or of the only
+// process) is rethrown, for its caller to report as usual; another rank
+// that failed writes one line "<what>: rank R: <message>" ("internal
+// error: " before the message unless it is an InputError) and gets exit
+// status 1 (InputError) or 3; a rank that did not fail gets 1, silently.
+std::optional<int> SetUpOnEveryRank(const MpiSession& mpi, const std::string& what,
+                                    const std::function<void()>& setup);
 
 }  // namespace fowtccd
 

@@ -8,7 +8,8 @@ namespace fowtccd {
 
 namespace {
 
-constexpr std::uint32_t kMagic = 0x314D5046;  // "FPM1" little-endian
+constexpr std::uint32_t kMagic = 0x314D5046;            // "FPM1" little-endian
+constexpr std::uint32_t kAssignmentMagic = 0x31415046;  // "FPA1"
 
 class Writer {
  public:
@@ -28,7 +29,7 @@ class Writer {
 
 class Reader {
  public:
-  explicit Reader(const std::string& in) : in_(in) {}
+  Reader(const std::string& in, const char* what = "plant message") : in_(in), what_(what) {}
   template <class T>
   T Get() {
     Need(sizeof(T));
@@ -46,7 +47,7 @@ class Reader {
   }
   void End() const {
     if (at_ != in_.size()) {
-      throw std::runtime_error("plant message: " + std::to_string(in_.size() - at_) +
+      throw std::runtime_error(std::string(what_) + ": " + std::to_string(in_.size() - at_) +
                                " bytes after the message");
     }
   }
@@ -54,11 +55,12 @@ class Reader {
  private:
   void Need(size_t n) const {
     if (in_.size() - at_ < n) {
-      throw std::runtime_error("plant message: truncated at byte " + std::to_string(at_) +
+      throw std::runtime_error(std::string(what_) + ": truncated at byte " + std::to_string(at_) +
                                " of " + std::to_string(in_.size()));
     }
   }
   const std::string& in_;
+  const char* what_;
   size_t at_ = 0;
 };
 
@@ -130,6 +132,32 @@ PlantMessage UnpackPlantMessage(const std::string& bytes) {
   m.evaluate_s = rd.Get<double>();
   rd.End();
   return m;
+}
+
+std::string PackPlantAssignment(const PlantAssignment& a) {
+  Writer w;
+  w.Put(kAssignmentMagic);
+  w.Put(static_cast<std::uint64_t>(a.index));
+  w.Put(a.key.cs_m);
+  w.Put(a.key.cd_m);
+  w.Put(a.key.theta_max_deg);
+  w.Put(a.key.omega_max_radps);
+  return w.Take();
+}
+
+PlantAssignment UnpackPlantAssignment(const std::string& bytes) {
+  Reader rd(bytes, "plant assignment");
+  if (rd.Get<std::uint32_t>() != kAssignmentMagic) {
+    throw std::runtime_error("plant assignment: wrong magic (not a fowtccd plant assignment)");
+  }
+  PlantAssignment a;
+  a.index = static_cast<size_t>(rd.Get<std::uint64_t>());
+  a.key.cs_m = rd.Get<double>();
+  a.key.cd_m = rd.Get<double>();
+  a.key.theta_max_deg = rd.Get<double>();
+  a.key.omega_max_radps = rd.Get<double>();
+  rd.End();
+  return a;
 }
 
 }  // namespace fowtccd

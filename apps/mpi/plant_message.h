@@ -1,5 +1,6 @@
 // A finished plant as bytes, from the rank that evaluated it to rank 0,
-// which stores it (one PutPlant, as a plant evaluated on rank 0).
+// which stores it (one PutPlant, as a plant evaluated on rank 0); and the
+// assignment of a plant, from rank 0 to the rank that evaluates it.
 //
 // Layout (native byte order and IEEE doubles: every rank runs the same
 // build on one kind of host, so a double crosses bit for bit):
@@ -23,7 +24,7 @@
 namespace fowtccd {
 
 struct PlantMessage {
-  std::size_t index = 0;  // into the sweep order
+  std::size_t index = 0;  // the assignment's index
   PlantRecord record;
   PlantSummary summary;
   double evaluate_s = 0;
@@ -34,6 +35,17 @@ std::string PackPlantMessage(const PlantMessage& m);
 // Throws std::runtime_error "plant message: ..." for bytes that are not
 // exactly one packed message (wrong magic, truncated, trailing bytes).
 PlantMessage UnpackPlantMessage(const std::string& bytes);
+
+// A plant handed out, from rank 0 to the rank that evaluates it:
+//   u32 magic "FPA1" | u64 index (the caller's job number) | PlantKey (4 f64).
+struct PlantAssignment {
+  std::size_t index = 0;
+  PlantKey key;
+};
+std::string PackPlantAssignment(const PlantAssignment& a);
+// Throws std::runtime_error "plant assignment: ..." for bytes that are not
+// exactly one packed assignment.
+PlantAssignment UnpackPlantAssignment(const std::string& bytes);
 
 }  // namespace fowtccd
 
