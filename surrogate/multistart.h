@@ -1,6 +1,5 @@
 // Deterministic multistart maximization of a cheap merit over the unit box
-// [0, 1]^d, the search behind every infill (expected_improvement.h and the
-// outer loop's optimizer).
+// [0, 1]^d, the search behind every infill of the outer loop's optimizer.
 //
 //   1. The merit at `candidates` Sobol points of the unit box (sobol.h).
 //   2. If the best candidate scores > 0: NLopt BOBYQA (bounded, derivative-

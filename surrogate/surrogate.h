@@ -19,7 +19,7 @@
 //                has no variance, and the duplicate guard of any infill.
 //   RefitWithSameHyperparameters(X, f)  a copy fitted to new data without
 //                re-estimating hyperparameters (the fantasized refit of a
-//                batch infill, expected_improvement.h).
+//                batch infill, the kriging believer).
 #ifndef FOWTCCD_SURROGATE_SURROGATE_H_
 #define FOWTCCD_SURROGATE_SURROGATE_H_
 

@@ -242,6 +242,60 @@ TEST(Optimizer, RerunAsksForTheSamePointsAndCountsReuse) {
   EXPECT_EQ(a.stop_reason, b.stop_reason);
 }
 
+// A smooth bowl: the loop stops by its tolerance (max EI < tol |f*|) well
+// before the budget, at a point whose value is within 1e-3 of the minimum.
+TEST(Optimizer, StopsByToleranceOnASmoothFunction) {
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(0, 0);
+  p.upper = Eigen::Vector2d(1, 1);
+  const auto f = [](const Eigen::VectorXd& x) {
+    return 1 + std::pow(x(0) - 0.3, 2) + 2 * std::pow(x(1) - 0.6, 2);
+  };
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) out.push_back({f(x), {}, {}, false});
+    return out;
+  };
+  OptimizerOptions o;
+  o.model = OptimizerModel::kSingle;
+  o.initial = GridDesign(p.lower, p.upper, 3, 3);
+  o.budget = 60;
+  o.tolerance = 1e-4;
+  const OptimizerResult r = RunOptimizer(p, o);
+  EXPECT_EQ(r.stop_reason, "tolerance");
+  EXPECT_LT(int(r.history.size()), o.budget);
+  EXPECT_LT(r.max_ei, o.tolerance * std::abs(r.objective));
+  EXPECT_LE(r.objective, 1 + 1e-3);
+}
+
+// Until three evaluations have a finite objective no surrogate can be
+// fitted: the loop explores instead of stopping on the zero EI of a
+// constant. Here only the quarter x > 0.5 has energy (a bowl, minimum 1 at
+// (0.7, 0.7)), and the 2 x 2 initial design holds one finite point.
+TEST(Optimizer, ExploresUntilThreeFiniteEvaluations) {
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(0, 0);
+  p.upper = Eigen::Vector2d(1, 1);
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) {
+      const bool energy = x(0) > 0.5 && x(1) > 0.5;
+      const double f = 1 + std::pow(x(0) - 0.7, 2) + std::pow(x(1) - 0.7, 2);
+      out.push_back({energy ? f : std::numeric_limits<double>::infinity(), {}, {}, false});
+    }
+    return out;
+  };
+  OptimizerOptions o;
+  o.model = OptimizerModel::kSingle;
+  o.initial = GridDesign(p.lower, p.upper, 2, 2);
+  o.budget = 40;
+  const OptimizerResult r = RunOptimizer(p, o);
+  int finite = 0;
+  for (const OptimizerSample& s : r.history) finite += std::isfinite(s.outcome.objective);
+  EXPECT_GE(finite, 3) << "stop " << r.stop_reason << " after " << r.history.size();
+  EXPECT_LE(r.objective, 1 + 1e-3) << "stop " << r.stop_reason;
+}
+
 TEST(Optimizer, RejectsBadInput) {
   int calls = 0;
   std::vector<Eigen::VectorXd> ev;
@@ -268,6 +322,22 @@ TEST(Optimizer, RejectsBadInput) {
       with([](auto& pp, auto&) { pp.case_weights.pop_back(); }), "cases, expected 2"));
   EXPECT_TRUE(testing::ThrowsWith(
       with([](auto& pp, auto&) { pp.case_weights[1] *= 1.01; }), "is not N / sum w_k P_k"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto&, auto& oo) {
+        oo.initial = GridDesign(Eigen::Vector2d(36, 6), Eigen::Vector2d(78, 24), 3, 3);
+        oo.budget = 5;
+      }),
+      "more than the budget"));
+  EXPECT_TRUE(testing::ThrowsWith(
+      with([](auto& pp, auto&) {
+        const auto inner = pp.evaluate;
+        pp.evaluate = [inner](const std::vector<Eigen::VectorXd>& xs) {
+          std::vector<Outcome> out = inner(xs);
+          out.back().objective = std::nan("");
+          return out;
+        };
+      }),
+      "NaN"));
   EXPECT_TRUE(testing::ThrowsWith([] { LatinHypercube(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), 1, 1); },
                                   "n >= 2"));
   EXPECT_TRUE(testing::ThrowsWith([] { ParseOptimizerSurrogate("gp"); }, "kriging or rbf"));

@@ -9,10 +9,12 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include "core/config/study_config.h"
 #include "core/util/error.h"
 #include "core/util/text.h"
+#include "surrogate/expected_improvement.h"
 #include "surrogate/kriging.h"
 #include "surrogate/multistart.h"
 #include "surrogate/rbf_interpolator.h"
@@ -26,8 +28,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMinSiteDistance = 1e-6;  // unit box
 constexpr double kClassifierMinLength = 0.1;  // unit box
-
-double Phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+constexpr int kMinFinite = 3;  // finite evaluations before any fit
+constexpr int kConvergedIterations = 2;  // the stopping rule met this many times in a row
 
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n).
 struct GaussLegendre {
@@ -60,7 +62,7 @@ const GaussLegendre& Gl24() {
 // E[max(f* - N / E, 0)], E ~ N(m, s^2) (the header's I(m, v)).
 double ImprovementOfEnergy(double fstar, double numerator, double m, double s) {
   if (!(m > 0) && !(s > 0)) return 0;
-  if (!(s > 1e-12 * std::abs(m))) return std::max(fstar - numerator / m, 0.0);
+  if (!(s > 1e-12 * std::abs(m))) return m > 0 ? std::max(fstar - numerator / m, 0.0) : 0.0;
   if (!(fstar > 0)) return 0;
   const double e0 = numerator / fstar;
   const double a = std::max(e0, m - 8 * s), b = m + 8 * s;
@@ -114,6 +116,7 @@ Scalar FitScalar(OptimizerSurrogate kind, const UnitBox& box, const Eigen::Matri
   Scalar s;
   s.X = X;
   s.y = y;
+  if (!y.allFinite()) throw std::logic_error("optimizer: a surrogate's data is not finite");
   s.constant = y.size() ? y.mean() : 0.0;
   if (y.size() >= 3) {
     auto m = NewSurrogate(kind, box, classifier);
@@ -188,7 +191,7 @@ double Feasibility(const Scalar& c, const Eigen::VectorXd& x) {
   const SurrogatePrediction p = c.Predict(x);
   const double sd = std::sqrt(std::max(p.variance, 0.0));
   if (!(sd > 0)) return p.mean <= 0 ? 1.0 : 0.0;
-  return Phi(-p.mean / sd);
+  return NormalCdf(-p.mean / sd);
 }
 
 struct Prediction {
@@ -255,13 +258,7 @@ class Model {
       const SurrogatePrediction s = objective_.Predict(x);
       p.mean = s.mean;
       p.sd = std::sqrt(std::max(s.variance, 0.0));
-      const double gap = fstar - p.mean;
-      if (!(p.sd > 0)) {
-        p.ei = std::max(gap, 0.0);
-      } else {
-        const double z = gap / p.sd;
-        p.ei = std::max(0.0, gap * Phi(z) + p.sd * std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI));
-      }
+      p.ei = ExpectedImprovement(fstar, p.mean, p.sd);
       if (classifier_.X.rows()) p.ei *= Feasibility(classifier_, x);
       return p;
     }
@@ -327,12 +324,19 @@ class Model {
   }
 
   // The classifier's mean for case k (kMixed cases; else nullopt).
+  // The classifier's mean at x: of case k's verdict (kCases), of "some
+  // energy" for k = -1 (kSingle); nullopt where there is none.
   std::optional<double> LabelMean(int k, const Eigen::VectorXd& x) const {
-    if (options_.model != OptimizerModel::kCases || cases_[k].state != Case::kMixed) {
-      return std::nullopt;
+    if (options_.model == OptimizerModel::kSingle) {
+      if (k != -1 || !classifier_.X.rows()) return std::nullopt;
+      return classifier_.Predict(x).mean;
     }
+    if (k < 0 || cases_[k].state != Case::kMixed) return std::nullopt;
     return cases_[k].label.Predict(x).mean;
   }
+
+  // kSingle: the objective surrogate's mean at x.
+  double ObjectiveMean(const Eigen::VectorXd& x) const { return objective_.Predict(x).mean; }
 
   // The leave-one-out root mean square error (header).
   double LooRmse(const std::vector<OptimizerSample>& samples) const {
@@ -481,12 +485,17 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
   std::vector<OptimizerSample>& samples = result.history;
   std::vector<Eigen::VectorXd> sites;  // unit box
   int best = -1;
+  int finite = 0;  // evaluations with a finite f
 
   const auto evaluate = [&](const std::vector<Eigen::VectorXd>& xs,
                             const std::vector<Prediction>& preds, int iteration) {
     const std::vector<Outcome> out = problem.evaluate(xs);
     if (out.size() != xs.size()) throw std::logic_error("optimizer: evaluate returned a wrong count");
     for (size_t i = 0; i < xs.size(); ++i) {
+      Check(!std::isnan(out[i].objective) && out[i].objective != -kInf,
+            std::string("an outcome's objective is ") +
+                (std::isnan(out[i].objective) ? "NaN" : "-infinity") +
+                ", expected a number or +infinity (no energy)");
       if (cases) {
         Check(int(out[i].case_feasible.size()) == K && int(out[i].case_value.size()) == K,
               "an outcome has " + std::to_string(out[i].case_feasible.size()) +
@@ -495,7 +504,10 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
         Check(n > 0, "the numerator must be > 0");
         double e = 0;
         for (int k = 0; k < K; ++k) {
-          if (out[i].case_feasible[k]) e += problem.case_weights[k] * out[i].case_value[k];
+          if (!out[i].case_feasible[k]) continue;
+          Check(std::isfinite(out[i].case_value[k]),
+                "a feasible case's value is " + std::to_string(out[i].case_value[k]));
+          e += problem.case_weights[k] * out[i].case_value[k];
         }
         const double f = e > 0 ? n / e : kInf;
         Check(f == out[i].objective ||
@@ -508,6 +520,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
       sites.push_back(box.ToUnit(xs[i]));
       if (out[i].reused) ++result.reused;
       const double f = out[i].objective;
+      if (std::isfinite(f)) ++finite;
       if (std::isfinite(f) && f < result.objective) {
         result.objective = f;
         best = samples.size() - 1;
@@ -530,9 +543,12 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
         ++result.inadmissible_initial;
         continue;
       }
-      if (int(xs.size()) < options.budget) xs.push_back(x);
+      xs.push_back(x);
     }
     Check(!xs.empty(), "no point of the initial design is admissible");
+    Check(int(xs.size()) <= options.budget,
+          "the initial design has " + std::to_string(xs.size()) +
+              " admissible points, more than the budget of " + std::to_string(options.budget));
     evaluate(xs, std::vector<Prediction>(xs.size()), 0);
     progress(0, kNaN);
   }
@@ -555,6 +571,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
   };
 
   const double w_cycle[] = {0.3, 0.5, 0.8, 0.95};
+  int converged = 0;  // consecutive searches that met the stopping rule
   int rbf_pick = 0;
   for (int iteration = 1;; ++iteration) {
     if (int(samples.size()) >= options.budget) {
@@ -566,7 +583,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
     std::vector<Prediction> preds;
     std::vector<Eigen::VectorXd> taken = sites;
 
-    if (best < 0) {  // nothing finite yet: explore
+    if (finite < kMinFinite) {  // too little to fit: explore
       for (int k = 0; k < q; ++k) {
         const auto u = explore(taken);
         if (!u) break;
@@ -588,13 +605,21 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
     double fstar = result.objective;
     const double negligible = 1e-3 * options.tolerance * std::abs(result.objective);
 
-    // The edge bracket (kCases), unresolved or not.
+    // The edge brackets (header), nearest first: the first unresolved one
+    // proposes the point where its classifier crosses zero.
     std::optional<Eigen::VectorXd> edge;
-    if (cases) {
-      const OptimizerSample& inc = samples[best];
+    const OptimizerSample& inc = samples[best];
+    std::vector<std::tuple<double, int, int>> brackets;  // distance, x_b, case (kSingle: -1)
+    if (!cases) {
+      for (size_t j = 0; j < samples.size(); ++j) {
+        const OptimizerSample& s = samples[j];
+        if (std::isfinite(s.outcome.objective)) continue;
+        const double gain = inc.outcome.objective - model.ObjectiveMean(s.x);
+        if (!(gain > options.tolerance * std::abs(inc.outcome.objective))) continue;
+        brackets.emplace_back((sites[j] - sites[best]).norm(), j, -1);
+      }
+    } else {
       const double n_inc = problem.numerator(inc.x);
-      double nearest = kInf;
-      int bracket = -1, flip = -1;
       for (size_t j = 0; j < samples.size(); ++j) {
         const OptimizerSample& s = samples[j];
         if (!(s.outcome.objective > inc.outcome.objective)) continue;
@@ -604,30 +629,47 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
         for (int k = 0; k < K && first < 0; ++k) {
           if (inc.outcome.case_feasible[k] && !s.outcome.case_feasible[k]) first = k;
         }
-        if (first < 0) continue;
-        const double dist = (sites[j] - sites[best]).norm();
-        if (dist < nearest) {
-          nearest = dist;
-          bracket = j;
-          flip = first;
+        if (first >= 0) brackets.emplace_back((sites[j] - sites[best]).norm(), j, first);
+      }
+    }
+    std::sort(brackets.begin(), brackets.end());
+    const auto verdict = [&](int i, int k) {
+      return k < 0 ? std::isfinite(samples[i].outcome.objective)
+                   : bool(samples[i].outcome.case_feasible[k]);
+    };
+    for (const auto& [dist, j, flip] : brackets) {
+      // The edge near x_b: x_a, the evaluated point nearest to x_b (unit
+      // box) where the verdict is kept (x* is one), and the segment
+      // u(t) = u_a + t (u_b - u_a), t in [0, 1].
+      int a = best;
+      for (size_t i = 0; i < samples.size(); ++i) {
+        if (verdict(i, flip) && (sites[i] - sites[j]).norm() < (sites[a] - sites[j]).norm()) {
+          a = i;
         }
       }
-      if (bracket >= 0) {
-        const Eigen::VectorXd a = inc.x, b = samples[bracket].x;
-        const auto at = [&](double t) { return Eigen::VectorXd(a + t * (b - a)); };
-        double t = 0.5;
-        const auto g = [&](double s) { return model.LabelMean(flip, at(s)).value_or(0.0); };
-        double lo = 0, hi = 1, glo = g(0), ghi = g(1);
-        if (glo <= 0 && ghi > 0) {
-          for (int it = 0; it < 50; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (g(mid) <= 0 ? lo : hi) = mid;
-          }
-          t = 0.5 * (lo + hi);
+      const Eigen::VectorXd ua = sites[a], dir = sites[j] - sites[a];
+      const auto at = [&](double t) { return box.FromUnit(ua + t * dir); };
+      // Resolved once a step across the edge at x_a cannot beat f* by the
+      // tolerance.
+      const double ratio =
+          cases ? problem.numerator(samples[j].x) / problem.numerator(samples[a].x)
+                : model.ObjectiveMean(samples[j].x) / model.ObjectiveMean(samples[a].x);
+      const double promise = samples[a].outcome.objective * ratio;
+      if (!(promise < fstar - options.tolerance * std::abs(fstar)) || dir.norm() < 1e-4) continue;
+      const auto g = [&](double t) { return model.LabelMean(flip, at(t)).value_or(0.0); };
+      double lo = 0, hi = 1, t = 0.5;
+      if (g(lo) <= 0 && g(hi) > 0) {
+        for (int it = 0; it < 50; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (g(mid) <= 0 ? lo : hi) = mid;
         }
-        if (t < 0.01 || t > 0.99) t = 0.5;
-        const Eigen::VectorXd x = at(t);
-        if (admissible(x) && MinDistance(sites, box.ToUnit(x)) >= kMinSiteDistance) edge = x;
+        t = 0.5 * (lo + hi);
+      }
+      if (t < 0.01 || t > 0.99) t = 0.5;
+      const Eigen::VectorXd x = at(t);
+      if (admissible(x) && MinDistance(sites, box.ToUnit(x)) >= kMinSiteDistance) {
+        edge = x;
+        break;
       }
     }
     const bool edge_slot = edge && (q > 1 || iteration % 2 == 1);
@@ -649,7 +691,9 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
     const MultistartResult top = MaximizeOverUnitBox(
         [&](const Eigen::VectorXd& u) { return merit(u, fstar); }, d, ms);
     result.max_ei = std::max(top.merit, 0.0);
-    if (result.max_ei < options.tolerance * std::abs(result.objective) && !edge) {
+    const bool small = result.max_ei < options.tolerance * std::abs(result.objective) && !edge;
+    converged = small ? converged + 1 : 0;
+    if (converged == kConvergedIterations) {
       result.stop_reason = "tolerance";
       progress(iteration, result.max_ei);
       break;

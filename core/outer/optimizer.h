@@ -33,8 +33,9 @@
 // Models.
 // kSingle: one surrogate of f over the evaluations with finite f (the naive
 //   choice: across a jump of f it is poor). Infill: EI times the classifier's
-//   PF, batches by kriging believer (the fantasized refit of
-//   expected_improvement.h, hyperparameters held).
+//   PF, batches by kriging believer (after each pick the surrogate is
+//   refitted with the predicted mean there, hyperparameters held, and
+//   f* = min(f*, that mean)).
 // kCases: f has the structure
 //     f(x) = N(x) / E(x),   E(x) = sum_k w_k Z_k(x) P_k(x),
 //   with N(x) > 0 known exactly and cheaply (for fowtccd: the annual cost
@@ -65,18 +66,30 @@
 //   power surrogates get the predicted mean, the classifiers the most likely
 //   label, hyperparameters held; f* = min(f*, predicted mean)).
 //
-// Edge refinement (kCases). Where f jumps (a case turns infeasible as N
-// falls) the optimum sits on the edge and EI alone may bracket it slowly.
-// The bracket: the incumbent x* and the evaluated point x_b nearest to it
-// (unit box) with N(x_b) < N(x*), a finite or infinite f(x_b) > f(x*) and a
-// case feasible at x* but not at x_b. It is unresolved while
-// N(x*) / N(x_b) - 1 > tolerance (a step across it could still gain more
-// than the tolerance). An unresolved bracket proposes the point of the
-// segment [x*, x_b] where the classifier of the first such case crosses 0
-// (mu = 0, by bisection; the midpoint if it does not change sign there, or
-// if that point is within 1 % of the segment of an end): it takes the last
-// slot of a batch of q > 1, and the slot of every other iteration for q = 1
-// (EI's pick in between).
+// Edge refinement. Where f jumps (kCases: a case turns infeasible as N
+// falls; kSingle: the energy vanishes) the optimum sits on the edge and EI
+// alone may bracket it slowly. A bracket: the incumbent x* and an evaluated
+// point x_b with
+//   kCases: N(x_b) < N(x*) with N(x*) / N(x_b) - 1 > tolerance, f(x_b) >
+//     f(x*) (finite or not), and a case k feasible at x* but not at x_b (the
+//     first such case);
+//   kSingle: f(x_b) infinite and f* - mu(x_b) > tolerance |f*| (mu: the
+//     objective surrogate, as if x_b had energy).
+// The edge near x_b is bracketed by x_b and x_a, the evaluated point
+// nearest to x_b (unit box) where the verdict (case k's; kSingle: some
+// energy) is kept (x* is one such point). Stepping across the edge there
+// changes f by about the ratio r = N(x_b) / N(x_a) (kSingle:
+// mu(x_b) / mu(x_a)), so the bracket is resolved once
+//   f(x_a) r >= f* - tolerance |f*|
+// (no step across it can beat the incumbent by the tolerance; for x_a = x*
+// this is the selection rule above) or |x_a - x_b| < 1e-4 (unit box). The nearest x_b whose bracket is
+// unresolved proposes the point of [x_a, x_b] where the verdict's
+// classifier crosses 0 (mu = 0, by bisection; the midpoint if it does not
+// change sign there, or if that point is within 1 % of the segment of an
+// end). A kept new point replaces x_a (it is nearer to x_b); a lost one is
+// a new x_b nearer to x_a. It takes the
+// last slot of a batch of q > 1, and the slot of every other iteration for
+// q = 1 (EI's pick in between).
 //
 // RBF (no variance): the infill is the candidate-based score of Regis &
 // Shoemaker (2007) over the admissible Sobol candidates (rbf_interpolator.h)
@@ -88,12 +101,15 @@
 // "expected improvement" is the degenerate max(f* - s(x), 0), maximized
 // over the box for the stopping rule.
 //
-// Stopping. stop_reason "tolerance": the maximum of EI over the box (RBF:
-// of the degenerate EI) is below tolerance |f*| and (kCases) no bracket is
-// unresolved; "budget": the budget is spent; "no_candidate": no admissible
-// point is farther than 1e-6 (unit box) from the evaluated ones. Until some
-// evaluation has a finite f, each pick is the admissible candidate farthest
-// from the evaluated points.
+// Stopping. stop_reason "tolerance": at two consecutive searches the
+// maximum of EI over the box (RBF: of the degenerate EI) is below
+// tolerance |f*| and no bracket is unresolved (one search is not enough:
+// where f* creeps along a flat valley, EI hovers about the tolerance from
+// one step to the next while the optimum is still several steps away); "budget": the budget is spent; "no_candidate": no admissible
+// point is farther than 1e-6 (unit box) from the evaluated ones. Until 3
+// evaluations have a finite f (fewer sites fit only a constant, whose EI
+// vanishes: a false "tolerance"), each pick is the admissible candidate
+// farthest from the evaluated and picked points.
 //
 // LOO. loo_rmse: the root mean square, over the evaluated points with
 // finite f, of f_i minus its prediction from the others (each surrogate
@@ -195,7 +211,9 @@ Eigen::MatrixXd LatinHypercube(const Eigen::VectorXd& lower, const Eigen::Vector
                                int n, std::uint64_t seed);
 
 // Throws InputError for a bad box, budget < 1, batch < 1, tolerance <= 0,
-// an empty initial design or one outside the box, a missing evaluate (or,
+// an empty initial design or one outside the box, one with more admissible
+// points than the budget, an objective that is NaN or -infinity, a feasible
+// case with a non-finite value, a missing evaluate (or,
 // for kCases, numerator or weights), an outcome of the wrong case count, a
 // non-positive N(x) at an evaluated point, and (kCases) an objective that
 // is not N / sum_k w_k Z_k P_k of its own cases (1e-9 relative).
