@@ -7,7 +7,8 @@ with the evaluated plants and the path to the optimum.
 Reads from DIR (written by `fowtccd optimize --plot`):
 
     history.csv        iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,
-                       predicted_sd,expected_improvement   (one row per plant)
+                       predicted_sd,expected_improvement,n_infeasible_cases
+                       (one row per plant)
     surrogate_map.csv  cs_m,cd_m,predicted_lcoe,admissible (a full lattice)
     stored_plants.csv  cs_m,cd_m,feasible,lcoe_per_MWh     (every stored plant)
 
@@ -36,7 +37,8 @@ import sys
 
 HEADERS = {
     "history.csv": ["iteration", "cs_m", "cd_m", "lcoe_per_MWh", "feasible",
-                    "predicted_lcoe", "predicted_sd", "expected_improvement"],
+                    "predicted_lcoe", "predicted_sd", "expected_improvement",
+                    "n_infeasible_cases"],
     "surrogate_map.csv": ["cs_m", "cd_m", "predicted_lcoe", "admissible"],
     "stored_plants.csv": ["cs_m", "cd_m", "feasible", "lcoe_per_MWh"],
 }

@@ -22,6 +22,9 @@ print(f"nominal design (51.75, 12.5) m: LCOE {s['lcoe_per_MWh']:.2f} $/MWh "
       f"(paper: 89.30 $/MWh with OpenFAST-based models), AEP {s['aep_MWh']:.0f} MWh, "
       f"capex {s['capex_per_kW']:.1f} $/kW, {s['n_infeasible_cases']} of 11 cases infeasible")
 o = json.load(open(sys.argv[2]))
+if o['cs_m'] is None:
+    sys.exit(f"fowtccd optimize: no design with a finite LCOE in {o['plant_evaluations']} "
+             "plant evaluations")
 print(f"optimum ({o['cs_m']:.2f}, {o['cd_m']:.2f}) m: LCOE {o['lcoe_per_MWh']:.2f} $/MWh "
       f"(paper: 86.27 $/MWh at (36.0, 20.9) m), AEP {o['aep_MWh']:.0f} MWh, "
       f"capex {o['capex_per_kW']:.1f} $/kW; {o['plant_evaluations']} plant evaluations "

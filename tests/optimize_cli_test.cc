@@ -76,13 +76,15 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   const auto hist = ReadCsv(dir + "/history.csv", &header);
   EXPECT_EQ(header,
             "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
-            "expected_improvement");
+            "expected_improvement,n_infeasible_cases");
   ASSERT_EQ(int(hist.size()), s["plant_evaluations"].get<int>());
   double hist_min = std::numeric_limits<double>::infinity();
   int on_grid = 0;
   for (const auto& r : hist) {
-    ASSERT_EQ(r.size(), 8u);
+    ASSERT_EQ(r.size(), 9u);
     if (r[4] == "1") hist_min = std::min(hist_min, std::stod(r[3]));
+    // No energy (feasible 0) exactly when all 11 cases are infeasible.
+    EXPECT_EQ(r[4] == "0", r[8] == "11") << r[1] << "," << r[2];
     on_grid += swept.count({std::stod(r[1]), std::stod(r[2])});
   }
   EXPECT_EQ(hist_min, lcoe);

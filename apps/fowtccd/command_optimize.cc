@@ -309,7 +309,7 @@ int RunOptimize() {
   // history.csv and summary.json.
   std::ostringstream csv;
   csv << "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
-         "expected_improvement\n";
+         "expected_improvement,n_infeasible_cases\n";
   for (const OptimizerSample& s : r.history) {
     const bool finite = std::isfinite(s.outcome.objective);
     const bool proposed = s.iteration > 0;
@@ -317,7 +317,9 @@ int RunOptimize() {
         << CsvOrEmpty(true, s.outcome.objective) << "," << (finite ? 1 : 0) << ","
         << CsvOrEmpty(proposed && !std::isnan(s.predicted), s.predicted) << ","
         << CsvOrEmpty(proposed && !std::isnan(s.predicted_sd), s.predicted_sd) << ","
-        << CsvOrEmpty(proposed, s.expected_improvement) << "\n";
+        << CsvOrEmpty(proposed, s.expected_improvement) << ","
+        << std::count(s.outcome.case_feasible.begin(), s.outcome.case_feasible.end(), false)
+        << "\n";
   }
   nlohmann::json j = {{"cs_m", nullptr}, {"cd_m", nullptr}, {"lcoe_per_MWh", nullptr},
                       {"aep_MWh", nullptr}, {"capex_per_kW", nullptr}};
