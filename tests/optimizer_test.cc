@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 
+#include "surrogate/sobol.h"
 #include "tests/test_util.h"
 
 namespace fowtccd {
@@ -294,6 +295,60 @@ TEST(Optimizer, ExploresUntilThreeFiniteEvaluations) {
   for (const OptimizerSample& s : r.history) finite += std::isfinite(s.outcome.objective);
   EXPECT_GE(finite, 3) << "stop " << r.stop_reason << " after " << r.history.size();
   EXPECT_LE(r.objective, 1 + 1e-3) << "stop " << r.stop_reason;
+}
+
+// Known features of x as extra inputs of the case powers: the power
+// P = 1 - 0.5 h(x), h = exp(-10 (x0 + x1)), is steep in x near the origin but
+// linear in the feature h, and f = N / P with N = 1 + x0 + x1 has its
+// minimum g* along the line x0 + x1 = s* (found here by golden section).
+// With h as a feature the final model predicts f over the box (away from
+// the origin corner, where h is extrapolated) far better than in x alone,
+// and the optimum is reached within 1e-4.
+TEST(Optimizer, FeaturesMakeASteepPowerSmooth) {
+  const auto h = [](const Eigen::VectorXd& x) { return std::exp(-10 * (x(0) + x(1))); };
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(0, 0);
+  p.upper = Eigen::Vector2d(1, 1);
+  p.numerator = [](const Eigen::VectorXd& x) { return 1 + x(0) + x(1); };
+  p.case_weights = {1.0};
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) {
+      const double power = 1 - 0.5 * h(x);
+      out.push_back({p.numerator(x) / power, {true}, {power}, false});
+    }
+    return out;
+  };
+  const auto g = [](double t) { return (1 + t) / (1 - 0.5 * std::exp(-10 * t)); };
+  double a = 0, b = 1;
+  for (int i = 0; i < 200; ++i) {
+    const double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
+    (g(m1) < g(m2) ? b : a) = g(m1) < g(m2) ? m2 : m1;
+  }
+  const double gstar = g(0.5 * (a + b));
+  OptimizerOptions o;
+  o.initial = GridDesign(p.lower, p.upper, 4, 4);
+  o.budget = 30;
+  const OptimizerResult plain = RunOptimizer(p, o);
+  p.features = [&](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, h(x)); };
+  const OptimizerResult featured = RunOptimizer(p, o);
+  const auto rms = [&](const OptimizerResult& r) {
+    const Eigen::MatrixXd u = SobolPoints(1, 400, 2);
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < u.rows(); ++i) {
+      const Eigen::VectorXd x = u.row(i).transpose();
+      if (x(0) + x(1) < 0.2) continue;
+      sum += std::pow(r.predict(x) - p.numerator(x) / (1 - 0.5 * h(x)), 2);
+      ++n;
+    }
+    return std::sqrt(sum / n);
+  };
+  const double e_plain = rms(plain), e_featured = rms(featured);
+  std::printf("features: error %.2e (x alone %.2e), prediction RMSE %.2e (x alone %.2e)\n",
+              featured.objective / gstar - 1, plain.objective / gstar - 1, e_featured, e_plain);
+  EXPECT_LE(featured.objective, gstar * (1 + 1e-4));
+  EXPECT_LT(e_featured, 0.1 * e_plain);
 }
 
 TEST(Optimizer, RejectsBadInput) {

@@ -20,6 +20,7 @@
 #include "core/economics/lcoe.h"
 #include "core/linear/model_database.h"
 #include "core/model/fowt_model.h"
+#include "core/model/platform.h"
 #include "core/outer/optimizer.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/outer/progress.h"
@@ -229,6 +230,15 @@ int RunOptimize() {
         EvaluatePlantEconomics(costed, capital, lo(0), lo(1), unit_cases(k)).aep_net_MWh);
   }
   problem.admissible = admissible;
+  // The case powers fall steeply towards the static-stability edge, where
+  // the platform's pitch stiffness C_55 goes to zero: their surrogates also
+  // see log(1 / C_55) (milliseconds, no trim).
+  problem.features = [&](const Eigen::VectorXd& x) {
+    const double c55 = ComputePlatform(config, x(0), x(1)).pitch_stiffness_Nmprad;
+    Eigen::VectorXd f(1);
+    f(0) = c55 > 0 ? -std::log(c55) : -std::log(1e-3);
+    return f;
+  };
 
   // A batch through the store: plants stored before are reused, the others
   // evaluated (here, or spread over the processes of an MPI job) and stored

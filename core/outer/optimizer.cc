@@ -77,16 +77,39 @@ double ImprovementOfEnergy(double fstar, double numerator, double m, double s) {
   return std::max(0.0, 0.5 * (b - a) * sum / (s * std::sqrt(2 * M_PI)));
 }
 
+// The inputs of a surrogate: x itself, or x followed by the problem's
+// features of x (the case powers'), with the box they are normalized in.
+struct Inputs {
+  UnitBox box;
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> features;  // null: x alone
+
+  Eigen::VectorXd Of(const Eigen::VectorXd& x) const {
+    if (!features) return x;
+    const Eigen::VectorXd f = features(x);
+    Eigen::VectorXd z(x.size() + f.size());
+    z << x, f;
+    return z;
+  }
+  Eigen::MatrixXd OfRows(const Eigen::MatrixXd& X) const {
+    if (!features) return X;
+    Eigen::MatrixXd Z(X.rows(), box.lower.size());
+    for (int i = 0; i < X.rows(); ++i) Z.row(i) = Of(X.row(i).transpose()).transpose();
+    return Z;
+  }
+};
+
 // A scalar surrogate, or the mean of its values (variance 0) where there
-// are too few sites for one.
+// are too few sites for one. X holds the points (data units), the
+// surrogate sees inputs->Of(x).
 struct Scalar {
   std::unique_ptr<Surrogate> model;
+  std::shared_ptr<const Inputs> inputs;
   double constant = 0;
   Eigen::MatrixXd X;
   Eigen::VectorXd y;
 
   SurrogatePrediction Predict(const Eigen::VectorXd& x) const {
-    if (model) return model->Predict(x);
+    if (model) return model->Predict(inputs->Of(x));
     return {constant, 0.0};
   }
 };
@@ -111,17 +134,18 @@ std::unique_ptr<Surrogate> NewSurrogate(OptimizerSurrogate kind, const UnitBox& 
   return std::make_unique<RbfInterpolator>(o);
 }
 
-Scalar FitScalar(OptimizerSurrogate kind, const UnitBox& box, const Eigen::MatrixXd& X,
-                 const Eigen::VectorXd& y, bool classifier = false) {
+Scalar FitScalar(OptimizerSurrogate kind, std::shared_ptr<const Inputs> inputs,
+                 const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool classifier = false) {
   Scalar s;
+  s.inputs = inputs;
   s.X = X;
   s.y = y;
   if (!y.allFinite()) throw std::logic_error("optimizer: a surrogate's data is not finite");
   s.constant = y.size() ? y.mean() : 0.0;
   if (y.size() >= 3) {
-    auto m = NewSurrogate(kind, box, classifier);
+    auto m = NewSurrogate(kind, inputs->box, classifier);
     try {
-      m->Fit(X, y);
+      m->Fit(inputs->OfRows(X), y);
       s.model = std::move(m);
     } catch (const std::invalid_argument&) {
       // too few distinct or collinear sites for this surrogate: the mean.
@@ -133,12 +157,13 @@ Scalar FitScalar(OptimizerSurrogate kind, const UnitBox& box, const Eigen::Matri
 // The same surrogate on (X, y) plus or minus rows, hyperparameters held.
 Scalar Refit(const Scalar& s, const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
   Scalar r;
+  r.inputs = s.inputs;
   r.X = X;
   r.y = y;
   r.constant = y.size() ? y.mean() : 0.0;
   if (s.model && y.size() >= 3) {
     try {
-      r.model = s.model->RefitWithSameHyperparameters(X, y);
+      r.model = s.model->RefitWithSameHyperparameters(s.inputs->OfRows(X), y);
     } catch (const std::invalid_argument&) {
     }
   }
@@ -201,9 +226,13 @@ struct Prediction {
 // The fitted model of one iteration (kSingle or kCases).
 class Model {
  public:
-  Model(const OptimizerProblem& problem, const OptimizerOptions& options, const UnitBox& box,
+  // plain: the inputs of the classifiers and of kSingle's objective; powers:
+  // those of the case powers.
+  Model(const OptimizerProblem& problem, const OptimizerOptions& options,
+        std::shared_ptr<const Inputs> plain, std::shared_ptr<const Inputs> powers,
         const std::vector<OptimizerSample>& samples)
       : problem_(problem), options_(options) {
+    const UnitBox& box = plain->box;
     const int d = box.lower.size();
     const int n = samples.size();
     Eigen::MatrixXd Xa(n, d);
@@ -222,8 +251,8 @@ class Model {
         X.row(j) = samples[finite[j]].x.transpose();
         y(j) = samples[finite[j]].outcome.objective;
       }
-      objective_ = FitScalar(options.surrogate, box, X, y);
-      if (int(finite.size()) < n) classifier_ = FitScalar(options.surrogate, box, Xa, label, true);
+      objective_ = FitScalar(options.surrogate, plain, X, y);
+      if (int(finite.size()) < n) classifier_ = FitScalar(options.surrogate, plain, Xa, label, true);
       return;
     }
     const int K = problem.case_weights.size();
@@ -246,8 +275,8 @@ class Model {
         y(j) = samples[ok[j]].outcome.case_value[k];
       }
       c.rows = ok;
-      c.power = FitScalar(options.surrogate, box, X, y);
-      if (c.state == Case::kMixed) c.label = FitScalar(options.surrogate, box, Xa, lab, true);
+      c.power = FitScalar(options.surrogate, powers, X, y);
+      if (c.state == Case::kMixed) c.label = FitScalar(options.surrogate, plain, Xa, lab, true);
     }
   }
 
@@ -555,6 +584,34 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
 
   const MultistartOptions ms{options.candidates, options.refine, options.max_local_evaluations};
   const Eigen::MatrixXd candidates = SobolPoints(1, std::max(1, options.candidates), d);
+  // The surrogates' inputs; the features' box spans their values over the
+  // admissible candidates and the evaluated points, widened by 5 %.
+  auto plain = std::make_shared<Inputs>();
+  plain->box = box;
+  std::shared_ptr<const Inputs> powers = plain;
+  if (cases && problem.features) {
+    std::vector<Eigen::VectorXd> fs;
+    for (int i = 0; i < candidates.rows(); ++i) {
+      const Eigen::VectorXd x = box.FromUnit(candidates.row(i).transpose());
+      if (admissible(x)) fs.push_back(problem.features(x));
+    }
+    for (const OptimizerSample& smp : samples) fs.push_back(problem.features(smp.x));
+    const int m = fs.front().size();
+    Eigen::VectorXd lo = fs.front(), hi = fs.front();
+    for (const Eigen::VectorXd& f : fs) {
+      Check(f.size() == m && f.allFinite(), "the features must be finite, of one size");
+      lo = lo.cwiseMin(f);
+      hi = hi.cwiseMax(f);
+    }
+    const Eigen::VectorXd pad = 0.05 * (hi - lo).cwiseMax(1e-12);
+    auto aug = std::make_shared<Inputs>();
+    aug->features = problem.features;
+    aug->box.lower.resize(d + m);
+    aug->box.upper.resize(d + m);
+    aug->box.lower << box.lower, lo - pad;
+    aug->box.upper << box.upper, hi + pad;
+    powers = aug;
+  }
   // The admissible candidate farthest from `taken`, or nullopt.
   const auto explore = [&](const std::vector<Eigen::VectorXd>& taken) -> std::optional<Eigen::VectorXd> {
     std::vector<std::pair<double, int>> by;
@@ -601,7 +658,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
       continue;
     }
 
-    Model model(problem, options, box, samples);
+    Model model(problem, options, plain, powers, samples);
     double fstar = result.objective;
     const double negligible = 1e-3 * options.tolerance * std::abs(result.objective);
 
@@ -775,7 +832,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
 
   if (best >= 0) {
     result.x = samples[best].x;
-    auto model = std::make_shared<const Model>(problem, options, box, samples);
+    auto model = std::make_shared<const Model>(problem, options, plain, powers, samples);
     result.loo_rmse = model->LooRmse(samples);
     const double fstar = result.objective;
     result.predict = [model, fstar](const Eigen::VectorXd& x) {

@@ -46,6 +46,9 @@
 //     every verdict 0: the case contributes nothing (Z_k = 0);
 //     mixed: a surrogate of P_k over the points where Z_k = 1 and a
 //       classifier of Z_k over all points, PF_k(x) = P(Z_k(x) = 1).
+//   The P_k surrogates' inputs are x and, when the problem gives them,
+//   its features phi(x) (normalized in the box spanned by phi over the
+//   admissible Sobol candidates and the initial design, widened by 5 %).
 //   (A surrogate of P_k with fewer than 3 sites is the mean of its values,
 //   variance 0.) Treating the Z_k as independent Bernoulli(PF_k) and P_k as
 //   independent N(mu_k, s_k^2), the expected improvement over the
@@ -146,6 +149,11 @@ struct OptimizerProblem {
   // kCases: N(x) > 0 and w_k > 0 (case_weights.size() cases).
   std::function<double(const Eigen::VectorXd&)> numerator;
   std::vector<double> case_weights;
+  // kCases, optional: cheap known functions of x appended to the inputs of
+  // the case-power surrogates (for fowtccd, the platform's static pitch
+  // compliance), so that powers that vary steeply in x but smoothly in the
+  // features are fitted as such. Null: x alone.
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> features;
   // Evaluates the points of one batch (in order); may throw (the optimizer
   // stops and rethrows).
   std::function<std::vector<Outcome>(const std::vector<Eigen::VectorXd>&)> evaluate;
