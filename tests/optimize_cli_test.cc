@@ -71,6 +71,13 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
                           "elapsed_s", "loo_rmse_per_MWh", "stop_reason"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
+  // The final model's fits: at least the case powers, each factorized with
+  // a positive condition estimate, nugget raised at no more of them.
+  const nlohmann::json& fits = s["final_fits"];
+  EXPECT_GE(fits["surrogates"].get<int>(), 1);
+  EXPECT_LE(fits["nugget_raised"].get<int>(), fits["surrogates"].get<int>());
+  EXPECT_GT(fits["min_rcond"].get<double>(), 0);
+  EXPECT_GE(fits["max_nugget"].get<double>(), 0);
   // history.csv: one row per plant evaluation; the optimum is its least
   // LCOE; plants the sweep stored are exactly the ones counted as reused.
   const auto hist = ReadCsv(dir + "/history.csv", &header);

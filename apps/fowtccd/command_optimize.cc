@@ -351,6 +351,11 @@ int RunOptimize() {
   j["iterations"] = r.iterations;
   j["max_expected_improvement_per_MWh"] = Finite(r.max_ei);
   j["inadmissible_initial"] = r.inadmissible_initial;
+  j["final_fits"] = {{"surrogates", r.fits.surrogates},
+                     {"nugget_raised", r.fits.nugget_raised},
+                     {"max_nugget", r.fits.max_nugget},
+                     {"merged_duplicates", r.fits.merged_duplicates},
+                     {"min_rcond", Finite(r.fits.min_rcond)}};
   j["theta_max_deg"] = theta;
   j["omega_max_radps"] = omega;
   j["cost_factors"] = {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor};

@@ -368,6 +368,27 @@ class Model {
   double ObjectiveMean(const Eigen::VectorXd& x) const { return objective_.Predict(x).mean; }
 
   // The leave-one-out root mean square error (header).
+  OptimizerResult::FitHealth Health() const {
+    OptimizerResult::FitHealth h;
+    h.min_rcond = kNaN;
+    const auto add = [&](const Scalar& sc) {
+      if (!sc.model) return;
+      const SurrogateFitReport& r = sc.model->report();
+      ++h.surrogates;
+      h.nugget_raised += r.nugget_raised ? 1 : 0;
+      h.merged_duplicates += r.merged_duplicates;
+      h.max_nugget = std::max(h.max_nugget, r.nugget);
+      h.min_rcond = std::isnan(h.min_rcond) ? r.rcond : std::min(h.min_rcond, r.rcond);
+    };
+    add(objective_);
+    add(classifier_);
+    for (const Case& c : cases_) {
+      add(c.power);
+      add(c.label);
+    }
+    return h;
+  }
+
   double LooRmse(const std::vector<OptimizerSample>& samples) const {
     double sum = 0;
     int count = 0;
@@ -834,6 +855,7 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
     result.x = samples[best].x;
     auto model = std::make_shared<const Model>(problem, options, plain, powers, samples);
     result.loo_rmse = model->LooRmse(samples);
+    result.fits = model->Health();
     const double fstar = result.objective;
     result.predict = [model, fstar](const Eigen::VectorXd& x) {
       return model->Predict(x, fstar).mean;

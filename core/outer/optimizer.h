@@ -205,6 +205,14 @@ struct OptimizerResult {
   // valid while the problem and options given to RunOptimizer live; null if
   // nothing finite was evaluated.
   std::function<double(const Eigen::VectorXd&)> predict;
+  // The final model's surrogates (those with a fit; each surrogate's
+  // report(), surrogate.h): how many, how many had their nugget raised for
+  // conditioning, the largest nugget, the merged duplicate sites, the least
+  // reciprocal condition estimate (NaN with no fit).
+  struct FitHealth {
+    int surrogates = 0, nugget_raised = 0, merged_duplicates = 0;
+    double max_nugget = 0, min_rcond = 0;
+  } fits;
 };
 
 // The n1 x n2 grid of the box's corners-included lattice (axis values
