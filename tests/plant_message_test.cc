@@ -1,5 +1,5 @@
-// The plant message of the MPI sweep (apps/mpi/plant_message.h): a round
-// trip keeps every field bit for bit, and damaged bytes are refused.
+// The plant message and assignment of the MPI pool (apps/mpi/plant_message.h):
+// a round trip keeps every field bit for bit, and damaged bytes are refused.
 #include "apps/mpi/plant_message.h"
 
 #include <gtest/gtest.h>
@@ -88,6 +88,25 @@ TEST(PlantMessage, DamagedBytesAreRefused) {
   std::string wrong = bytes;
   wrong[0] ^= 1;
   EXPECT_THROW(UnpackPlantMessage(wrong), std::runtime_error);
+}
+
+// The assignment rank 0 sends with a plant: index and key bit for bit;
+// truncated, extended or foreign bytes (a plant message among them) refused.
+TEST(PlantAssignment, RoundTripIsBitExactAndDamageIsRefused) {
+  const PlantAssignment a{(1ull << 41) + 5, {51.750000000000007, 0.1 + 0.2, 4, 0.78539816339744828}};
+  const std::string bytes = PackPlantAssignment(a);
+  const PlantAssignment b = UnpackPlantAssignment(bytes);
+  EXPECT_EQ(b.index, a.index);
+  EXPECT_TRUE(SameBits(b.key.cs_m, a.key.cs_m));
+  EXPECT_TRUE(SameBits(b.key.cd_m, a.key.cd_m));
+  EXPECT_TRUE(SameBits(b.key.theta_max_deg, a.key.theta_max_deg));
+  EXPECT_TRUE(SameBits(b.key.omega_max_radps, a.key.omega_max_radps));
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    EXPECT_THROW(UnpackPlantAssignment(bytes.substr(0, n)), std::runtime_error) << n;
+  }
+  EXPECT_THROW(UnpackPlantAssignment(bytes + "x"), std::runtime_error);
+  EXPECT_THROW(UnpackPlantAssignment(PackPlantMessage(Sample())), std::runtime_error);
+  EXPECT_THROW(UnpackPlantMessage(bytes), std::runtime_error);
 }
 
 }  // namespace
