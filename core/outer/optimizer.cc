@@ -769,7 +769,10 @@ OptimizerResult RunOptimizer(const OptimizerProblem& problem, const OptimizerOpt
     const MultistartResult top = MaximizeOverUnitBox(
         [&](const Eigen::VectorXd& u) { return merit(u, fstar); }, d, ms);
     result.max_ei = std::max(top.merit, 0.0);
-    const bool small = result.max_ei < options.tolerance * std::abs(result.objective) && !edge;
+    // RBF: no variance, so a small degenerate EI says nothing of what is
+    // unexplored; it runs to its budget.
+    const bool small = options.surrogate == OptimizerSurrogate::kKriging &&
+                       result.max_ei < options.tolerance * std::abs(result.objective) && !edge;
     converged = small ? converged + 1 : 0;
     if (converged == kConvergedIterations) {
       result.stop_reason = "tolerance";

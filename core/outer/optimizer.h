@@ -102,13 +102,15 @@
 // d the unit-box distance to the nearest evaluated or already picked point,
 // minimized, w cycling through (0.3, 0.5, 0.8, 0.95) over the picks. Its
 // "expected improvement" is the degenerate max(f* - s(x), 0), maximized
-// over the box for the stopping rule.
+// over the box and reported, but not a stopping rule: without a variance it
+// says nothing of what is unexplored, so the RBF runs to its budget.
 //
-// Stopping. stop_reason "tolerance": at two consecutive searches the
-// maximum of EI over the box (RBF: of the degenerate EI) is below
-// tolerance |f*| and no bracket is unresolved (one search is not enough:
-// where f* creeps along a flat valley, EI hovers about the tolerance from
-// one step to the next while the optimum is still several steps away); "budget": the budget is spent; "no_candidate": no admissible
+// Stopping. stop_reason "tolerance" (kriging only): at two consecutive
+// searches the maximum of EI over the box is below tolerance |f*| and no
+// bracket is unresolved (one search is not enough: where f* creeps along a
+// flat valley, EI hovers about the tolerance from one step to the next
+// while the optimum is still several steps away); "budget": the budget is
+// spent; "no_candidate": no admissible
 // point is farther than 1e-6 (unit box) from the evaluated ones. Until 3
 // evaluations have a finite f (fewer sites fit only a constant, whose EI
 // vanishes: a false "tolerance"), each pick is the admissible candidate
