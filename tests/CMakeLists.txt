@@ -45,6 +45,7 @@ add_dependencies(cli_test fowtccd)
 add_dependencies(sweep_cli_test fowtccd)
 add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
+target_link_libraries(optimize_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)
 

@@ -13,11 +13,14 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/store_count.h"
 #include "tests/test_util.h"
 
 namespace fowtccd {
 namespace {
 namespace fs = std::filesystem;
+
+using testing::StoreCount;
 
 testing::CommandRun Cli(const std::string& args) {
   return testing::RunCommand("nice -n 19 " + std::string(FOWTCCD_CLI_PATH) + " " + args);
@@ -107,6 +110,26 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   EXPECT_EQ(s2["inner_solves"].get<int>(), 0);
   EXPECT_EQ(s2["lcoe_per_MWh"].get<double>(), lcoe);
   EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), first_history);
+
+  // --initial=store: every stable plant stored so far (the sweep's and the
+  // runs') is the initial design, reused without a solve; three infill
+  // plants follow, and the optimum cannot be worse than the best stored.
+  const std::string store = dir + "/results.sqlite";
+  const long long stable =
+      StoreCount(store, "SELECT count(*) FROM plants WHERE design_feasible = 1");
+  const testing::CommandRun seeded = Cli("optimize --initial=store --budget=" +
+                                         std::to_string(stable + 3) + " " + common);
+  ASSERT_EQ(seeded.code, 0) << seeded.out;
+  const nlohmann::json s3 = Summary(dir);
+  const auto hist3 = ReadCsv(dir + "/history.csv", &header);
+  EXPECT_EQ(std::count_if(hist3.begin(), hist3.end(),
+                          [](const std::vector<std::string>& r) { return r[0] == "0"; }),
+            stable);
+  EXPECT_EQ(s3["plant_evaluations"].get<long long>(), stable + 3);
+  EXPECT_GE(s3["reused"].get<long long>(), stable);
+  EXPECT_EQ(s3["inner_solves"].get<long long>(),
+            11 * (stable + 3 - s3["reused"].get<long long>()));
+  EXPECT_LE(s3["lcoe_per_MWh"].get<double>(), lcoe);
 }
 
 // --plot: the plot data (the surrogate on a 61 x 61 lattice, the stored
@@ -143,6 +166,8 @@ TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
       {"--initial=5", "--initial"},
       {"--initial=lhs:1", "--initial"},
       {"--initial=0x4", "--initial"},
+      {"--initial=store", "--initial"},  // no store in the folder
+      {"--initial=8x8", "--budget"},     // more admissible plants than 40
       {"--budget=0", "--budget"},
       {"--batch=0", "--batch"},
       {"--tolerance=0", "--tolerance"},

@@ -38,8 +38,9 @@ DEFINE_string(model, "cases",
               "classifier per case, LCOE = annual cost / AEP) or lcoe (one surrogate of the "
               "LCOE, the naive baseline) (default: cases)");
 DEFINE_string(initial, "4x4",
-              "optimize: initial design, NSxND grid over the plant box or lhs:N (a Latin "
-              "hypercube of N points, fixed seed) (default: 4x4)");
+              "optimize: initial design, NSxND grid over the plant box, lhs:N (a Latin "
+              "hypercube of N points, fixed seed) or store (every plant stored in "
+              "--out's results.sqlite at these limits, e.g. a coarse sweep's) (default: 4x4)");
 DEFINE_int32(budget, 40, "optimize: plant evaluations, the initial design included (default: 40)");
 DEFINE_int32(batch, 1,
              "optimize: plants proposed per iteration, q >= 1 (default: the number of MPI "
@@ -73,8 +74,9 @@ Eigen::MatrixXd InitialFromFlags(const Eigen::VectorXd& lo, const Eigen::VectorX
       a >= 1 && b >= 1) {
     return GridDesign(lo, hi, a, b);
   }
-  throw FlagError("initial", "expected NSxND (counts >= 1, e.g. 4x4) or lhs:N (N >= 2), got '" +
-                                 v + "'");
+  throw FlagError("initial",
+                  "expected NSxND (counts >= 1, e.g. 4x4), lhs:N (N >= 2) or store, got '" + v +
+                      "'");
 }
 
 std::string Fixed(double v, int digits) {
@@ -140,9 +142,36 @@ int RunOptimize() {
     }
     lo = Eigen::Vector2d(acs.min, acd.min);
     hi = Eigen::Vector2d(acs.max, acd.max);
-    initial = InitialFromFlags(lo, hi);
+    // --initial=store: the plants already stored in DIR at these limits
+    // (read below, by rank 0, which alone runs the optimizer).
+    const bool from_store = FLAGS_initial == "store";
+    if (!from_store) initial = InitialFromFlags(lo, hi);
     rotor = LoadRotorPerformance(config);
     if (!root) return;
+    const std::string store_path = (fs::path(dir) / "results.sqlite").string();
+    if (from_store) {
+      if (!fs::exists(store_path)) {
+        throw FlagError("initial", "store: " + store_path +
+                                       " does not exist (sweep into this --out first)");
+      }
+      PrepareOuterLoopFolder(dir);
+      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(config)));
+      std::vector<std::pair<double, double>> sites;
+      for (const PlantRecord& p : store->Plants(store->hash())) {
+        const PlantKey& k = p.key;
+        if (k.theta_max_deg != theta || k.omega_max_radps != omega) continue;
+        if (k.cs_m < lo(0) || k.cs_m > hi(0) || k.cd_m < lo(1) || k.cd_m > hi(1)) continue;
+        sites.emplace_back(k.cs_m, k.cd_m);
+      }
+      std::sort(sites.begin(), sites.end());
+      if (sites.empty()) {
+        throw FlagError("initial", "store: " + store_path + " holds no plant at theta " +
+                                       Num(theta) + " deg, omega " + Num(omega) +
+                                       " rad/s inside the plant box");
+      }
+      initial.resize(sites.size(), 2);
+      for (size_t i = 0; i < sites.size(); ++i) initial.row(i) << sites[i].first, sites[i].second;
+    }
     // The initial design's admissible plants are all evaluated first.
     int usable = 0;
     for (Eigen::Index i = 0; i < initial.rows(); ++i) {
@@ -159,9 +188,10 @@ int RunOptimize() {
     }
     script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
     if (FLAGS_plot && !fs::exists(script)) throw FlagError("plot", script + " not found");
-    PrepareOuterLoopFolder(dir);
-    store.emplace(ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
-                                     OuterLoopSettingsText(config)));
+    if (!from_store) {
+      PrepareOuterLoopFolder(dir);
+      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(config)));
+    }
   };
   if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd optimize", setup)) return *rc;
 

@@ -114,7 +114,7 @@ const Command kCommands[] = {
       "initial", "budget", "batch", "tolerance", "threads", "warm_start", "plot", "out"},
      "fowtccd optimize [--config=F] [--theta-max-deg=6] [--omega-max-radps=Y]\n"
      "    [--cost-factors=FS,FD] [--surrogate=kriging|rbf] [--model=cases|lcoe]\n"
-     "    [--initial=4x4|lhs:N] [--budget=N] [--batch=q] [--tolerance=1e-4] [--threads=N]\n"
+     "    [--initial=4x4|lhs:N|store] [--budget=N] [--batch=q] [--tolerance=1e-4] [--threads=N]\n"
      "    [--warm-start=true|false] [--plot] --out=DIR\n"
      "mpirun -np K fowtccd optimize ... (the same flags; --threads per process)\n"
      "  The LCOE optimum over the config's plant box in a few dozen plant evaluations:\n"
