@@ -154,6 +154,24 @@ TEST(MpiOptimize, SameHistoryAsOneProcess) {
   EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"), b["inner_solves"].get<long long>());
 }
 
+// optimize: an evaluation that throws on either rank (solver.backend ipopt
+// is refused when the evaluator is built) ends the job with one rank's
+// line, not a hang.
+TEST(MpiOptimize, AnExceptionInARankAbortsTheJob) {
+  const std::string base = testing::TempDir("mpi_sweep") + "/optimize_throw";
+  const std::string config =
+      testing::ShortSweepConfig(base, {{"backend: ceres", "backend: ipopt"}});
+  const auto t0 = std::chrono::steady_clock::now();
+  const testing::CommandRun r =
+      testing::RunCommand(kMpirun + FOWTCCD_CLI_PATH + " optimize --config=" + config +
+                          " --initial=2x2 --budget=6 --threads=1 --out=" + base + "/out");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(60));
+  EXPECT_NE(r.out.find("fowtccd optimize: rank "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("solver.backend"), std::string::npos) << r.out;
+  EXPECT_EQ(StoreCount(base + "/out/results.sqlite", "SELECT count(*) FROM plants"), 0);
+}
+
 // An evaluation that throws (the plant evaluator refuses solver.backend
 // ipopt when it is first built, on either rank) aborts the job: non-zero
 // exit, the rank's one-line message, nothing stored.
