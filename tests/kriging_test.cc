@@ -326,17 +326,24 @@ TEST(Kriging, SurvivesDuplicatesAndClusters) {
   }
 }
 
+// Eight sites of Wavy (X, f) and the same plus a copy of site 3 moved by
+// 1e-12 (Y, g), valued Wavy there, or f_3 + 0.1 when `inconsistent`.
+void WithNearCopyOfSite3(bool inconsistent, Eigen::MatrixXd* X, Eigen::VectorXd* f,
+                         Eigen::MatrixXd* Y, Eigen::VectorXd* g) {
+  Sample(8, X, f);
+  Y->resize(9, 2);
+  g->resize(9);
+  *Y << *X, X->row(3) + Eigen::RowVector2d(1e-12, -1e-12);
+  *g << *f, inconsistent ? (*f)(3) + 0.1 : Wavy(Y->row(8).transpose());
+}
+
 // Eight sites of Wavy plus a copy of site 3 moved by 1e-12 (value Wavy
 // there): merged (default tolerance) or kept and handled by the nugget
 // guard (tolerance 0), the predictions equal those without the copy.
 TEST(Kriging, NearDuplicateWithConsistentValuePredictsAsWithoutIt) {
-  Eigen::MatrixXd X;
-  Eigen::VectorXd f;
-  Sample(8, &X, &f);
-  Eigen::MatrixXd Y(9, 2);
-  Eigen::VectorXd g(9);
-  Y << X, X.row(3) + Eigen::RowVector2d(1e-12, -1e-12);
-  g << f, Wavy(Y.row(8).transpose());
+  Eigen::MatrixXd X, Y;
+  Eigen::VectorXd f, g;
+  WithNearCopyOfSite3(false, &X, &f, &Y, &g);
   const double scale = f.cwiseAbs().maxCoeff();
   const Eigen::MatrixXd held = SobolPoints(100, 25, 2);
   for (auto kern : {KrigingKernel::kSquaredExponential, KrigingKernel::kMatern52}) {
@@ -369,13 +376,9 @@ TEST(Kriging, NearDuplicateWithConsistentValuePredictsAsWithoutIt) {
 // The copy of site 3 carries f_3 + 0.1: whether merged or kept with a
 // nugget, the fit stands, and the mean there lies between the two values.
 TEST(Kriging, NearDuplicateWithInconsistentValuesAveragesThem) {
-  Eigen::MatrixXd X;
-  Eigen::VectorXd f;
-  Sample(8, &X, &f);
-  Eigen::MatrixXd Y(9, 2);
-  Eigen::VectorXd g(9);
-  Y << X, X.row(3) + Eigen::RowVector2d(1e-12, -1e-12);
-  g << f, f(3) + 0.1;
+  Eigen::MatrixXd X, Y;
+  Eigen::VectorXd f, g;
+  WithNearCopyOfSite3(true, &X, &f, &Y, &g);
   const Eigen::MatrixXd held = SobolPoints(100, 25, 2);
   for (auto kern : {KrigingKernel::kSquaredExponential, KrigingKernel::kMatern52}) {
     for (double tol : {1e-12, 0.0}) {
