@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -33,17 +34,25 @@ int EvaluationsTo(const OptimizerResult& r, double optimum, double rel) {
   return -1;
 }
 
+// The evaluate of a single-objective problem: f at each point, no cases.
+std::function<std::vector<Outcome>(const std::vector<Eigen::VectorXd>&)> EvaluateEach(
+    std::function<double(const Eigen::VectorXd&)> f) {
+  return [f](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) out.push_back({f(x), {}, {}, false});
+    return out;
+  };
+}
+
 TEST(Optimizer, FindsTheBraninMinimumWithinFortyEvaluations) {
   OptimizerProblem p;
   p.lower = Eigen::Vector2d(-5, 0);
   p.upper = Eigen::Vector2d(10, 15);
   int calls = 0;
-  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
-    std::vector<Outcome> out;
-    for (const auto& x : xs) out.push_back({Branin(x), {}, {}, false});
-    calls += xs.size();
-    return out;
-  };
+  p.evaluate = EvaluateEach([&](const Eigen::VectorXd& x) {
+    ++calls;
+    return Branin(x);
+  });
   OptimizerOptions o;
   o.model = OptimizerModel::kSingle;
   o.initial = LatinHypercube(p.lower, p.upper, 10, 1);
@@ -252,11 +261,7 @@ TEST(Optimizer, StopsByToleranceOnASmoothFunction) {
   const auto f = [](const Eigen::VectorXd& x) {
     return 1 + std::pow(x(0) - 0.3, 2) + 2 * std::pow(x(1) - 0.6, 2);
   };
-  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
-    std::vector<Outcome> out;
-    for (const auto& x : xs) out.push_back({f(x), {}, {}, false});
-    return out;
-  };
+  p.evaluate = EvaluateEach(f);
   OptimizerOptions o;
   o.model = OptimizerModel::kSingle;
   o.initial = GridDesign(p.lower, p.upper, 3, 3);
@@ -277,15 +282,11 @@ TEST(Optimizer, ExploresUntilThreeFiniteEvaluations) {
   OptimizerProblem p;
   p.lower = Eigen::Vector2d(0, 0);
   p.upper = Eigen::Vector2d(1, 1);
-  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
-    std::vector<Outcome> out;
-    for (const auto& x : xs) {
-      const bool energy = x(0) > 0.5 && x(1) > 0.5;
-      const double f = 1 + std::pow(x(0) - 0.7, 2) + std::pow(x(1) - 0.7, 2);
-      out.push_back({energy ? f : std::numeric_limits<double>::infinity(), {}, {}, false});
-    }
-    return out;
-  };
+  p.evaluate = EvaluateEach([](const Eigen::VectorXd& x) {
+    const bool energy = x(0) > 0.5 && x(1) > 0.5;
+    return energy ? 1 + std::pow(x(0) - 0.7, 2) + std::pow(x(1) - 0.7, 2)
+                  : std::numeric_limits<double>::infinity();
+  });
   OptimizerOptions o;
   o.model = OptimizerModel::kSingle;
   o.initial = GridDesign(p.lower, p.upper, 2, 2);

@@ -105,11 +105,14 @@ struct Scalar {
   std::unique_ptr<Surrogate> model;
   std::shared_ptr<const Inputs> inputs;
   double constant = 0;
-  Eigen::MatrixXd X;
+  Eigen::MatrixXd X;  // the points
+  Eigen::MatrixXd Z;  // their inputs, inputs->OfRows(X)
   Eigen::VectorXd y;
 
-  SurrogatePrediction Predict(const Eigen::VectorXd& x) const {
-    if (model) return model->Predict(inputs->Of(x));
+  SurrogatePrediction Predict(const Eigen::VectorXd& x) const { return At(inputs->Of(x)); }
+  // At the inputs z = inputs->Of(x), computed once by the caller.
+  SurrogatePrediction At(const Eigen::VectorXd& z) const {
+    if (model) return model->Predict(z);
     return {constant, 0.0};
   }
 };
@@ -139,13 +142,14 @@ Scalar FitScalar(OptimizerSurrogate kind, std::shared_ptr<const Inputs> inputs,
   Scalar s;
   s.inputs = inputs;
   s.X = X;
+  s.Z = inputs->OfRows(X);
   s.y = y;
   if (!y.allFinite()) throw std::logic_error("optimizer: a surrogate's data is not finite");
   s.constant = y.size() ? y.mean() : 0.0;
   if (y.size() >= 3) {
     auto m = NewSurrogate(kind, inputs->box, classifier);
     try {
-      m->Fit(inputs->OfRows(X), y);
+      m->Fit(s.Z, y);
       s.model = std::move(m);
     } catch (const std::invalid_argument&) {
       // too few distinct or collinear sites for this surrogate: the mean.
@@ -154,16 +158,17 @@ Scalar FitScalar(OptimizerSurrogate kind, std::shared_ptr<const Inputs> inputs,
   return s;
 }
 
-// The same surrogate on (X, y) plus or minus rows, hyperparameters held.
-Scalar Refit(const Scalar& s, const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
+// The same surrogate on (X, Z, y) plus or minus rows, hyperparameters held.
+Scalar Refit(const Scalar& s, Eigen::MatrixXd X, Eigen::MatrixXd Z, Eigen::VectorXd y) {
   Scalar r;
   r.inputs = s.inputs;
-  r.X = X;
-  r.y = y;
-  r.constant = y.size() ? y.mean() : 0.0;
-  if (s.model && y.size() >= 3) {
+  r.X = std::move(X);
+  r.Z = std::move(Z);
+  r.y = std::move(y);
+  r.constant = r.y.size() ? r.y.mean() : 0.0;
+  if (s.model && r.y.size() >= 3) {
     try {
-      r.model = s.model->RefitWithSameHyperparameters(s.inputs->OfRows(X), y);
+      r.model = s.model->RefitWithSameHyperparameters(r.Z, r.y);
     } catch (const std::invalid_argument&) {
     }
   }
@@ -171,24 +176,31 @@ Scalar Refit(const Scalar& s, const Eigen::MatrixXd& X, const Eigen::VectorXd& y
 }
 
 Scalar WithPoint(const Scalar& s, const Eigen::VectorXd& x, double value) {
-  Eigen::MatrixXd X(s.X.rows() + 1, x.size());
-  Eigen::VectorXd y(s.y.size() + 1);
-  if (s.X.rows()) X.topRows(s.X.rows()) = s.X;
-  X.row(s.X.rows()) = x.transpose();
+  const int n = s.X.rows();
+  Eigen::MatrixXd X(n + 1, x.size());
+  Eigen::MatrixXd Z(n + 1, s.inputs->box.lower.size());
+  Eigen::VectorXd y(n + 1);
+  if (n) {
+    X.topRows(n) = s.X;
+    Z.topRows(n) = s.Z;
+  }
+  X.row(n) = x.transpose();
+  Z.row(n) = s.inputs->Of(x).transpose();
   y << s.y, value;
-  return Refit(s, X, y);
+  return Refit(s, std::move(X), std::move(Z), std::move(y));
 }
 
 Scalar WithoutRow(const Scalar& s, int row) {
   const int n = s.X.rows();
-  Eigen::MatrixXd X(n - 1, s.X.cols());
+  Eigen::MatrixXd X(n - 1, s.X.cols()), Z(n - 1, s.Z.cols());
   Eigen::VectorXd y(n - 1);
   for (int i = 0, j = 0; i < n; ++i) {
     if (i == row) continue;
     X.row(j) = s.X.row(i);
+    Z.row(j) = s.Z.row(i);
     y(j++) = s.y(i);
   }
-  return Refit(s, X, y);
+  return Refit(s, std::move(X), std::move(Z), std::move(y));
 }
 
 // The classifier's data: at each point, the unit-box distance to the nearest
@@ -231,7 +243,7 @@ class Model {
   Model(const OptimizerProblem& problem, const OptimizerOptions& options,
         std::shared_ptr<const Inputs> plain, std::shared_ptr<const Inputs> powers,
         const std::vector<OptimizerSample>& samples)
-      : problem_(problem), options_(options) {
+      : problem_(problem), options_(options), powers_(powers) {
     const UnitBox& box = plain->box;
     const int d = box.lower.size();
     const int n = samples.size();
@@ -295,10 +307,11 @@ class Model {
     const int K = cases_.size();
     double m0 = 0, v0 = 0;  // the certain cases
     std::vector<double> pf, mu, var;
+    const Eigen::VectorXd z = powers_->Of(x);  // the power surrogates' inputs
     for (int k = 0; k < K; ++k) {
       const Case& c = cases_[k];
       if (c.state == Case::kNone) continue;
-      const SurrogatePrediction s = c.power.Predict(x);
+      const SurrogatePrediction s = c.power.At(z);
       const double w = problem_.case_weights[k];
       const double f = c.state == Case::kAll ? 1.0 : Feasibility(c.label, x);
       const double vk = std::max(s.variance, 0.0);
@@ -396,7 +409,7 @@ class Model {
       if (objective_.y.size() < 3) return kNaN;
       for (int j = 0; j < objective_.y.size(); ++j) {
         const double r = objective_.y(j) -
-                         WithoutRow(objective_, j).Predict(objective_.X.row(j).transpose()).mean;
+                         WithoutRow(objective_, j).At(objective_.Z.row(j).transpose()).mean;
         sum += r * r;
         ++count;
       }
@@ -412,7 +425,7 @@ class Model {
         const auto at = std::find(c.rows.begin(), c.rows.end(), int(i));
         const int row = at - c.rows.begin();
         const double value =
-            c.rows.size() > 1 ? WithoutRow(c.power, row).Predict(samples[i].x).mean : c.power.y(row);
+            c.rows.size() > 1 ? WithoutRow(c.power, row).At(c.power.Z.row(row).transpose()).mean : c.power.y(row);
         e += problem_.case_weights[k] * value;
       }
       if (!(e > 0)) continue;
@@ -431,6 +444,7 @@ class Model {
   };
   const OptimizerProblem& problem_;
   const OptimizerOptions& options_;
+  std::shared_ptr<const Inputs> powers_;
   Scalar objective_, classifier_;  // kSingle
   std::vector<Case> cases_;        // kCases
 };
