@@ -107,6 +107,7 @@ LinearModelSet ReadWeisMat(const std::string& path, const MatLayout& layout) {
   set.source = path;
   for (const OpenFastChannel& ch : PaperOutputChannels()) {
     const auto it = std::find(names.begin(), names.end(), ch.openfast);
+    if (it == names.end() && ch.optional) continue;
     if (it == names.end()) r.Fail("OutName", std::string("no output '") + ch.openfast + "'");
     double f = 1;
     OpenFastUnitToSi(ch.unit, &f);

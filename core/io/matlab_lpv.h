@@ -6,7 +6,11 @@
 // xop (n), uop (m), yop (p), WindSpeed (scalar); `OutName` is a p x 1 cell
 // array of char output names ("ED GenSpeed", ...). Matrices are doubles,
 // column-major. Output operating points and rows of C, D are in OpenFAST's
-// native units and are converted to SI.
+// native units and are converted to SI. The outputs read are
+// PaperOutputChannels() (core/io/openfast_units.h): each required one must
+// be in OutName, the optional aerodynamic torque `AD RtAeroMxh` is read
+// when it is there. The matrices are the file's as they are (closed loop in
+// the generator torque: core/linear/torque_feedback.h opens it).
 //
 // The file carries no state names. The WEIS layout (state order of
 // SS2py.mat) is: platform pitch, tower FA1, their rates, generator speed,

@@ -673,18 +673,44 @@ LinSelection LinSelection::PaperDefault() {
   for (const OpenFastChannel& ch : PaperOutputChannels()) {
     s.output_prefixes.push_back(ch.openfast);
     s.output_names.push_back(ch.fowtccd);
+    s.output_optional.push_back(ch.optional);
   }
   return s;
 }
 
+LinSelection LinSelection::Resolved(const LinFile& file) const {
+  LinSelection r = *this;
+  r.output_optional.clear();
+  if (output_optional.empty()) return r;
+  if (output_optional.size() != output_prefixes.size()) {
+    Fail(file.path, 0,
+         "the selection has " + std::to_string(output_prefixes.size()) +
+             " output prefixes but " + std::to_string(output_optional.size()) +
+             " optional flags");
+  }
+  r.output_prefixes.clear();
+  r.output_names.clear();
+  for (size_t j = 0; j < output_prefixes.size(); ++j) {
+    const bool present = std::any_of(
+        file.outputs.begin(), file.outputs.end(), [&](const LinEntry& e) {
+          return PrefixMatches(e.description, output_prefixes[j]);
+        });
+    if (!present && output_optional[j]) continue;
+    r.output_prefixes.push_back(output_prefixes[j]);
+    if (j < output_names.size()) r.output_names.push_back(output_names[j]);
+  }
+  return r;
+}
+
 LinearPoint AverageAndReduce(const std::vector<LinFile>& files,
-                             const LinSelection& selection,
+                             const LinSelection& requested,
                              std::vector<std::string>* state_names) {
   if (files.empty()) {
     throw InputError("AverageAndReduce: no .lin files to average");
   }
   const LinFile& f0 = files[0];
-  CheckSelectionSizes(selection, f0.path);
+  CheckSelectionSizes(requested, f0.path);
+  const LinSelection selection = requested.Resolved(f0);
   const int n = static_cast<int>(f0.states.size());
   const int m = static_cast<int>(f0.inputs.size());
   const int p = static_cast<int>(f0.outputs.size());
@@ -882,6 +908,7 @@ LinearModelSet ReadLinFolder(const std::string& folder,
     LinearPoint point;
   };
   std::vector<Group> points;
+  std::optional<LinSelection> resolved;  // on the first file read
   for (const auto& [name, by_index] : groups) {
     int k = 1;
     for (const auto& entry : by_index) {
@@ -901,7 +928,8 @@ LinearModelSet ReadLinFolder(const std::string& folder,
            "no Wind Speed line; cannot order the models (read old-format "
            "files one by one with ReadLinFile)");
     }
-    points.push_back({name, AverageAndReduce(files, selection)});
+    if (!resolved) resolved = selection.Resolved(files[0]);
+    points.push_back({name, AverageAndReduce(files, *resolved)});
   }
   std::stable_sort(points.begin(), points.end(),
                    [](const Group& a, const Group& b) {
@@ -911,7 +939,7 @@ LinearModelSet ReadLinFolder(const std::string& folder,
   set.source = folder;
   set.state_names = selection.state_names;
   set.input_names = selection.input_names;
-  set.output_names = selection.output_names;
+  set.output_names = resolved->output_names;
   for (size_t k = 0; k < points.size(); ++k) {
     if (k > 0 && points[k].point.wind_mps - points[k - 1].point.wind_mps <=
                      kWindTolerance) {

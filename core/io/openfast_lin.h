@@ -90,13 +90,21 @@ struct LinSelection {
   std::vector<std::string> input_names;
   std::vector<std::string> output_prefixes;
   std::vector<std::string> output_names;
+  // Same length as output_prefixes, or empty (all required): an optional
+  // output that matches nothing in a file is left out (Resolved); the
+  // others must match.
+  std::vector<bool> output_optional;
   StateReduction reduction = StateReduction::kTruncate;
+
+  // This selection with the optional outputs `file` lacks removed and
+  // output_optional cleared (every remaining output then required).
+  LinSelection Resolved(const LinFile& file) const;
 
   // The paper's set for the IEA-15MW ROSCO/WEIS decks: states
   // [platform pitch rate, platform pitch, tower FA1 rate, tower FA1,
   // generator speed], inputs [wind, generator torque, collective pitch],
   // outputs mapped to fowtccd's names where OpenFAST has them
-  // (PaperOutputChannels()).
+  // (PaperOutputChannels(); the aerodynamic torque optional).
   static LinSelection PaperDefault();
 };
 
@@ -106,6 +114,8 @@ struct LinSelection {
 // matrices; the generator azimuth state is deleted), reduces the states as
 // selected and returns the set sorted by wind, which comes from the `Wind
 // Speed` lines (a group without them is an error: its wind is unknown).
+// Optional outputs are resolved on the first file read: every file must
+// then have the same outputs.
 // Throws InputError for mixed state orderings across files, gaps in K,
 // missing selections, duplicate winds, or any file error.
 LinearModelSet ReadLinFolder(const std::string& folder,
@@ -120,7 +130,9 @@ LinearModelSet ReadLinFolder(const std::string& folder,
 //    more than one file is averaged.
 // 2. Delete the generator azimuth state ("ED Variable speed generator DOF",
 //    not its derivative): its column of A is ~0 and it has no equilibrium.
-// 3. Select the inputs (columns of B, D) and outputs (rows of C, D).
+// 3. Select the inputs (columns of B, D) and outputs (rows of C, D;
+//    selection.Resolved(files[0]): optional outputs the files lack are
+//    left out).
 // 4. Remove the states that are not selected (d) and keep the selected
 //    ones (k), in selection order:
 //      truncation:      A_kk, B_k, C_k, D;

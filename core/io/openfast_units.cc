@@ -30,7 +30,7 @@ const std::vector<OpenFastChannel>& PaperOutputChannels() {
       {"ED TwrBsFxt", "twr_bs_fxt_N", "kN"},
       {"ED TwrBsMyt", "twr_bs_myt_Nm", "kN-m"},
       {"ED TwrBsMxt", "twr_bs_mxt_Nm", "kN-m"},
-      {"ED RotTorq", "rotor_torque_Nm", "kN-m"},
+      {"AD RtAeroMxh", "rotor_torque_Nm", "N-m", /*optional=*/true},
       {"AD RtTSR", "tip_speed_ratio", "-"},
       {"AD RtVAvgxh", "rotor_wind_mps", "m/s"},
   };
