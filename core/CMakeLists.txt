@@ -20,6 +20,7 @@ target_link_libraries(fowtccd_model PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
 
 fowtccd_add_layer(linear DIR core/linear
   SOURCES linear/linear_model_set.cc linear/linearize.cc linear/model_database.cc
+          linear/torque_feedback.cc
   PUBLIC model
   PRIVATE util)
 target_link_libraries(fowtccd_linear

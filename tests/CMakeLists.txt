@@ -32,6 +32,7 @@ set(FOWTCCD_TESTS
   sweep_cli_test
   optimize_cli_test
   plant_message_test
+  torque_feedback_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -48,6 +49,7 @@ target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(optimize_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)
+target_link_libraries(torque_feedback_test PRIVATE fowtccd_apps_common)
 
 # fowtccd sweep under mpirun, where an MPI launcher is installed (always
 # with --allow-run-as-root --oversubscribe: CI runs as root on 2 cores).

@@ -1,7 +1,9 @@
 // The fowtccd commands as a user runs them: exit codes, files, messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -36,15 +38,16 @@ const std::map<std::string, std::set<std::string>>& CommandFlags() {
   static const std::map<std::string, std::set<std::string>> m = {
       {"trim", {"--config", "--cs", "--cd", "--out"}},
       {"linearize", {"--config", "--threads", "--out"}},
-      {"validate-lpv", {"--source", "--config", "--extrapolation", "--reduction", "--out"}},
+      {"validate-lpv",
+       {"--source", "--config", "--extrapolation", "--reduction", "--torque-feedback", "--out"}},
       {"lpv-eval",
        {"--source", "--config", "--wind", "--cs", "--cd", "--plant-interp", "--extrapolation",
-        "--reduction", "--out"}},
+        "--reduction", "--torque-feedback", "--out"}},
       {"wind", {"--config", "--case", "--out"}},
       {"solve",
        {"--config", "--source", "--case", "--wind-file", "--theta-max-deg", "--omega-max-radps",
         "--cs", "--cd", "--solver", "--nodes", "--output-constraints", "--trace",
-        "--extrapolation", "--plant-interp", "--reduction", "--out"}},
+        "--extrapolation", "--plant-interp", "--reduction", "--torque-feedback", "--out"}},
       {"evaluate",
        {"--config", "--cs", "--cd", "--theta-max-deg", "--omega-max-radps", "--plant-model",
         "--threads", "--out"}},
@@ -63,6 +66,7 @@ const std::map<std::string, std::string>& FlagSamples() {
       {"--source", "--source=rom"},
       {"--extrapolation", "--extrapolation=clamp"},
       {"--reduction", "--reduction=residualize"},
+      {"--torque-feedback", "--torque-feedback=keep"},
       {"--plant-interp", "--plant-interp=cubic"},
       {"--wind", "--wind=13"},
       {"--case", "--case=3"},
@@ -170,6 +174,7 @@ TEST(Cli, BadFlagValuesNameTheFlag) {
       {"solve --case=3 --reduction=residualize", "--reduction: applies to lin:DIR"},
       {"solve --case=3 --source=rom5", "--source: "},
       {"solve --case=3 --extrapolation=spline", "--extrapolation: "},
+      {"solve --case=3 --torque-feedback=open", "--torque-feedback: "},
       {"linearize --threads=-1", "--threads: expected 0"},
       {"linearize --threads=5000", "--threads: expected 0"},
       {"lpv-eval --wind=0", "--wind: expected a positive"},
@@ -478,6 +483,75 @@ TEST(Cli, LpvCommandErrors) {
   for (const char* d : {"a", "b", "c", "d", "e", "f"}) {
     EXPECT_EQ(CountFiles(base + "/" + d), 0) << d;
   }
+}
+
+// lin/mat models are opened (the generator-torque feedback ServoDyn's law
+// left in A removed) by default and reported per wind; --torque-feedback=keep
+// reads them as they are; a model without the aerodynamic torque is refused
+// in one line naming the channel and the flag; for rom the flag is a no-op.
+TEST(Cli, TorqueFeedbackOfOpenFastModels) {
+  FOWTCCD_REQUIRE_SHARED(lin, "openfast-lin/iea15-umainesemi");
+  const std::string base = testing::TempDir("cli-torque");
+  auto eval = [&](const std::string& args, const std::string& dir) {
+    const CliRun r = Cli("lpv-eval " + args + " --out=" + base + "/" + dir);
+    EXPECT_EQ(r.code, 0) << args << " -> " << r.out;
+    return nlohmann::json::parse(testing::ReadFile(base + "/" + dir + "/lpv_model.json"));
+  };
+  // At a training wind (5 m/s) the opened speed row is the drivetrain's
+  // open loop: A[s, s] = c C_Q[s] with c = -B[s, tau] (direct drive).
+  const auto open = eval("--source=lin:" + lin + " --wind=5", "open");
+  const auto outputs = open["outputs"].get<std::vector<std::string>>();
+  const int iq = static_cast<int>(std::find(outputs.begin(), outputs.end(), "rotor_torque_Nm") -
+                                  outputs.begin());
+  ASSERT_LT(iq, static_cast<int>(outputs.size()));
+  const double a_ss = open["A"][4][4], b_s = open["B"][4][1], cq_s = open["C"][iq][4];
+  EXPECT_NEAR(a_ss, -b_s * cq_s, 1e-3 * std::abs(a_ss));
+  EXPECT_EQ(open["torque_feedback"]["mode"], "remove");
+  ASSERT_EQ(open["torque_feedback"]["removed"].size(), 20u);
+  EXPECT_EQ(open["torque_feedback"]["removed"][0]["wind_mps"], 5.0);
+  const double k5 = open["torque_feedback"]["removed"][0]["gain_Nm_s_per_rad"];
+  EXPECT_NEAR(a_ss + b_s * k5, eval("--source=lin:" + lin + " --wind=5 --torque-feedback=keep",
+                                    "keep")["A"][4][4].get<double>(),
+              1e-9 * std::abs(b_s * k5));
+  const auto kept = nlohmann::json::parse(testing::ReadFile(base + "/keep/lpv_model.json"));
+  EXPECT_EQ(kept["torque_feedback"], nlohmann::json({{"mode", "keep"}}));
+
+  const CliRun v = Cli("validate-lpv --source=lin:" + lin + " --out=" + base + "/v");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("torque feedback removed at 20 winds"), std::string::npos) << v.out;
+  const std::string csv = testing::ReadFile(base + "/v/torque_feedback.csv");
+  EXPECT_EQ(csv.rfind("wind_mps,gain_Nm_s_per_rad,drivetrain_mismatch\n5,", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+  const CliRun vk = Cli("validate-lpv --torque-feedback=keep --source=lin:" + lin + " --out=" +
+                        base + "/vk");
+  ASSERT_EQ(vk.code, 0) << vk.out;
+  EXPECT_FALSE(fs::exists(base + "/vk/torque_feedback.csv"));
+
+  // Two files whose aerodynamic torque channel is renamed away.
+  const std::string bare = base + "/bare";
+  fs::create_directories(bare);
+  for (const char* f : {"lin_00.1.lin", "lin_01.1.lin"}) {
+    testing::WriteFile(bare + "/" + f,
+                       testing::Edited(testing::ReadFile(lin + "/" + f),
+                                       {{"AD RtAeroMxh, (N-m)", "AD RtAeroMxX, (N-m)"}}));
+  }
+  const CliRun missing =
+      Cli("lpv-eval --source=lin:" + bare + " --wind=5.5 --out=" + base + "/m");
+  EXPECT_EQ(missing.code, 1) << missing.out;  // InputError (usage errors exit 2)
+  EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
+  EXPECT_NE(missing.out.find(bare + ": no aerodynamic rotor torque output 'AD RtAeroMxh'"),
+            std::string::npos)
+      << missing.out;
+  EXPECT_NE(missing.out.find("--torque-feedback=keep"), std::string::npos) << missing.out;
+  EXPECT_FALSE(fs::exists(base + "/m"));
+  const auto as_is = eval("--source=lin:" + bare + " --wind=5.5 --torque-feedback=keep", "k");
+  const auto as_is_outputs = as_is["outputs"].get<std::vector<std::string>>();
+  EXPECT_EQ(std::count(as_is_outputs.begin(), as_is_outputs.end(), "rotor_torque_Nm"), 0);
+
+  // The ROM is open loop: either value leaves it as it is.
+  const auto rom = eval("--source=rom --wind=8 --torque-feedback=keep", "rom");
+  EXPECT_EQ(rom["torque_feedback"]["mode"], "not applicable (the ROM is open loop)");
+  EXPECT_EQ(rom["A"], eval("--source=rom --wind=8", "rom2")["A"]);
 }
 
 }  // namespace

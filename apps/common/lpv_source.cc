@@ -34,20 +34,52 @@ LpvSource ParseLpvSource(const std::string& spec) {
   throw InputError("LPV source: expected rom, lin:DIR or mat:FILE, got '" + spec + "'");
 }
 
+TorqueFeedbackMode ParseTorqueFeedbackMode(const std::string& text) {
+  if (text == "remove") return TorqueFeedbackMode::kRemove;
+  if (text == "keep") return TorqueFeedbackMode::kKeep;
+  throw InputError("torque feedback: expected remove or keep, got '" + text + "'");
+}
+
+const char* TorqueFeedbackModeName(TorqueFeedbackMode mode) {
+  return mode == TorqueFeedbackMode::kKeep ? "keep" : "remove";
+}
+
+namespace {
+
+// The open-loop model of a lin/mat set, per the options.
+LinearModelSet Opened(LinearModelSet set, const StudyConfig& config,
+                      const SourceOptions& opt, TorqueFeedbackReport* feedback) {
+  if (opt.torque_feedback == TorqueFeedbackMode::kKeep) return set;
+  if (set.OutputIndex(kAeroTorqueOutputName) < 0) {
+    throw InputError(set.source +
+                     ": no aerodynamic rotor torque output 'AD RtAeroMxh' (N-m) to "
+                     "remove the generator-torque feedback from; "
+                     "--torque-feedback=keep reads the model as it is");
+  }
+  TorqueFeedbackOptions to;
+  to.gearbox_ratio = config.drivetrain.gearbox_ratio;
+  TorqueFeedbackReport r = RemoveTorqueFeedback(to, &set);
+  if (feedback) *feedback = std::move(r);
+  return set;
+}
+
+}  // namespace
+
 LinearModelSet LoadModelSet(const LpvSource& src, const StudyConfig& config,
-                            const SourceOptions& opt) {
+                            const SourceOptions& opt, TorqueFeedbackReport* feedback) {
   if (src.kind != LpvSource::Kind::kRom && opt.plant) {
     throw InputError("plant design: interpolation needs a plant grid of "
                      "models; source " + src.Describe() + " holds one design");
   }
+  if (feedback) *feedback = TorqueFeedbackReport();
   switch (src.kind) {
     case LpvSource::Kind::kLin: {
       LinSelection sel = LinSelection::PaperDefault();
       sel.reduction = opt.reduction;
-      return ReadLinFolder(src.path, sel);
+      return Opened(ReadLinFolder(src.path, sel), config, opt, feedback);
     }
     case LpvSource::Kind::kMat:
-      return ReadWeisMat(src.path);
+      return Opened(ReadWeisMat(src.path), config, opt, feedback);
     case LpvSource::Kind::kRom:
       break;
   }

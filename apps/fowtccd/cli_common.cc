@@ -37,6 +37,11 @@ DEFINE_string(extrapolation, "linear",
               "outside the training winds: linear, pchip, clamp or error (default: linear)");
 DEFINE_string(plant_interp, "linear",
               "over the plant grid, with --cs/--cd: linear or cubic (default: linear)");
+DEFINE_string(torque_feedback, "remove",
+              "lin:DIR and mat:FILE: remove the generator-torque feedback ServoDyn's "
+              "law left in A (the open-loop model power is booked on), or keep the "
+              "model as the file holds it (closed loop: wrong for power); the ROM is "
+              "open loop, for it a no-op (default: remove)");
 DEFINE_string(reduction, "truncate",
               "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
               "(default: truncate)");
@@ -195,6 +200,8 @@ SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource&
   }
   o.plant_interpolation =
       ForFlag("plant_interp", [] { return ParsePlantInterpolation(FLAGS_plant_interp); });
+  o.torque_feedback = ForFlag("torque_feedback",
+                              [] { return ParseTorqueFeedbackMode(FLAGS_torque_feedback); });
   if (FlagGiven("reduction") && source.kind != LpvSource::Kind::kLin) {
     throw FlagError("reduction", "applies to lin:DIR sources only, not " + source.Describe());
   }
@@ -347,6 +354,24 @@ void WriteAtomically(const std::string& dir, const std::string& name, const std:
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& options,
+                                  const TorqueFeedbackReport& removed) {
+  if (source.kind == LpvSource::Kind::kRom) {
+    return {{"mode", "not applicable (the ROM is open loop)"}};
+  }
+  nlohmann::json j = {{"mode", TorqueFeedbackModeName(options.torque_feedback)}};
+  if (options.torque_feedback == TorqueFeedbackMode::kRemove) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const TorqueFeedbackPoint& p : removed.points) {
+      rows.push_back({{"wind_mps", p.wind_mps},
+                      {"gain_Nm_s_per_rad", p.gain_Nm_s_per_rad},
+                      {"drivetrain_mismatch", p.drivetrain_mismatch}});
+    }
+    j["removed"] = rows;
+  }
+  return j;
 }
 
 }  // namespace fowtccd::cli

@@ -72,9 +72,14 @@ int CaseFromFlags(const StudyConfig& config);
 // --source.
 LpvSource SourceFromFlags();
 
-// --cs/--cd (optional plant; rom only), --plant-interp (only with a plant)
-// and --reduction (lin:DIR only) for `source`.
+// --cs/--cd (optional plant; rom only), --plant-interp (only with a plant),
+// --reduction (lin:DIR only) and --torque-feedback for `source`.
 SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource& source);
+
+// {"mode": "remove"|"keep"|"not applicable (...)", "removed": [{wind_mps,
+// gain_Nm_s_per_rad, drivetrain_mismatch}, ...] (remove only)}.
+nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& options,
+                                  const TorqueFeedbackReport& removed);
 
 // --theta-max-deg, one platform-pitch bound in (0, 45] deg (solve,
 // evaluate); nullopt when not given.

@@ -41,7 +41,8 @@ int RunLpvEval() {
   }
   const SourceOptions so = SourceOptionsFromFlags(config, src);
   const LpvOptions lo = LpvOptionsFromFlags();
-  const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so), lo);
+  TorqueFeedbackReport removed;
+  const LpvModel lpv = LpvModel::Build(LoadModelSet(src, config, so, &removed), lo);
   Eigen::VectorXd dxop;
   const LinearPoint p = lpv.Evaluate(FLAGS_wind, &dxop);
   const LinearModelSet& t = lpv.training();
@@ -61,7 +62,8 @@ int RunLpvEval() {
       {"xop", Vec(p.xop)},
       {"uop", Vec(p.uop)},
       {"yop", Vec(p.yop)},
-      {"dxop_dw", Vec(dxop)}};
+      {"dxop_dw", Vec(dxop)},
+      {"torque_feedback", TorqueFeedbackJson(src, so, removed)}};
   if (so.plant) {
     j["column_spacing_m"] = so.plant->first;
     j["column_diameter_m"] = so.plant->second;
@@ -79,7 +81,8 @@ int RunValidateLpv() {
   const SourceOptions so = SourceOptionsFromFlags(config, src);  // nominal design
   ValidationOptions vo;
   vo.lpv = LpvOptionsFromFlags();
-  const LinearModelSet set = LoadModelSet(src, config, so);
+  TorqueFeedbackReport removed;
+  const LinearModelSet set = LoadModelSet(src, config, so, &removed);
   std::unique_ptr<FowtModel> rom;
   if (src.kind == LpvSource::Kind::kRom) {
     rom = std::make_unique<FowtModel>(config, LoadRotorPerformance(config),
@@ -103,6 +106,15 @@ int RunValidateLpv() {
       << Csv(r.predicted) << "," << Csv(std::abs(r.predicted - r.truth)) << "\n";
   }
   out.Add("alternate_points.csv", a.str());
+  if (!removed.points.empty()) {
+    std::ostringstream k;
+    k << "wind_mps,gain_Nm_s_per_rad,drivetrain_mismatch\n";
+    for (const TorqueFeedbackPoint& p : removed.points) {
+      k << Csv(p.wind_mps) << "," << Csv(p.gain_Nm_s_per_rad) << ","
+        << Csv(p.drivetrain_mismatch) << "\n";
+    }
+    out.Add("torque_feedback.csv", k.str());
+  }
 
   nlohmann::json by_channel = nlohmann::json::object();
   for (const HinfRow& r : rep.hinf) {
@@ -130,7 +142,8 @@ int RunValidateLpv() {
       {"worst_wind_mps", rep.worst_wind_mps},
       {"worst_channel", rep.worst_channel},
       {"hinf_by_channel", by_channel},
-      {"extrapolation", FLAGS_extrapolation}};
+      {"extrapolation", FLAGS_extrapolation},
+      {"torque_feedback", TorqueFeedbackJson(src, so, removed)}};
   if (rom) {
     const LpvModel lpv = LpvModel::Build(set, vo.lpv);
     const TimeDomainResult td = TimeDomainCheck(*rom, lpv);
@@ -175,6 +188,7 @@ int RunValidateLpv() {
   std::cerr << "fowtccd validate-lpv: " << rep.n_models << " models; max H-inf "
             << "error " << rep.max_hinf_err_db << " dB at " << rep.worst_wind_mps
             << " m/s (" << rep.worst_channel << ")\n";
+  if (!removed.points.empty()) std::cerr << "fowtccd validate-lpv: " << removed.BriefReport() << "\n";
   return 0;
 }
 

@@ -40,26 +40,30 @@ const Command kCommands[] = {
      "  (docs/database-format.md) and summary.json (n_models, n_unstable,\n"
      "  the unstable designs by name, elapsed_s).\n"},
     {"validate-lpv", fowtccd::cli::RunValidateLpv,
-     {"source", "config", "extrapolation", "reduction", "out"},
+     {"source", "config", "extrapolation", "reduction", "torque_feedback", "out"},
      "fowtccd validate-lpv [--source=rom|lin:DIR|mat:FILE] [--config=F]\n"
      "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
-     "    --out=DIR\n"
+     "    [--torque-feedback=remove|keep] --out=DIR\n"
      "  The paper's LPV checks P1-P6 on one design's linear models: structure,\n"
      "  sparsity, stationarity, alternate-point prediction, H-infinity error of\n"
      "  (gen speed, platform pitch) x (torque, blade pitch) at left-out winds,\n"
      "  and for rom the time-domain comparison (nonlinear vs LPV vs LTI) and\n"
-     "  the plant-direction check at 12 m/s. Writes hinf.csv,\n"
+     "  the plant-direction check at 12 m/s. lin/mat models are opened first:\n"
+     "  the generator-torque feedback ServoDyn's law left in A is removed\n"
+     "  (--torque-feedback=keep: read as they are). Writes hinf.csv,\n"
      "  alternate_points.csv, time_domain.csv and plant_hinf.csv (rom),\n"
-     "  summary.json.\n"},
+     "  torque_feedback.csv (lin/mat, the gain removed per wind), summary.json.\n"},
     {"lpv-eval", fowtccd::cli::RunLpvEval,
-     {"source", "config", "wind", "cs", "cd", "plant_interp", "extrapolation", "reduction", "out"},
+     {"source", "config", "wind", "cs", "cd", "plant_interp", "extrapolation", "reduction",
+      "torque_feedback", "out"},
      "fowtccd lpv-eval [--source=rom|lin:DIR|mat:FILE] [--config=F] --wind=W\n"
      "    [--cs=M --cd=M [--plant-interp=linear|cubic]]\n"
      "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
-     "    --out=DIR\n"
+     "    [--torque-feedback=remove|keep] --out=DIR\n"
      "  The interpolated A, B, C, D, operating points and d xop/dw at wind W\n"
      "  (and, for rom, at a plant design interpolated over the plant grid),\n"
-     "  as lpv_model.json.\n"},
+     "  as lpv_model.json, with the torque-feedback gain removed per training\n"
+     "  wind (lin/mat).\n"},
     {"wind", fowtccd::cli::RunWind,
      {"config", "case", "out"},
      "fowtccd wind [--config=F] --case=N --out=DIR\n"
@@ -70,11 +74,12 @@ const Command kCommands[] = {
     {"solve", fowtccd::cli::RunSolve,
      {"config", "source", "case", "wind_file", "theta_max_deg", "omega_max_radps", "cs", "cd",
       "solver", "nodes", "output_constraints", "trace", "extrapolation", "plant_interp",
-      "reduction", "out"},
+      "reduction", "torque_feedback", "out"},
      "fowtccd solve [--config=F] [--source=rom|lin:DIR|mat:FILE] (--case=N | --wind-file=F)\n"
      "    [--theta-max-deg=X] [--omega-max-radps=Y] [--cs=M --cd=M [--plant-interp=...]]\n"
      "    [--solver=ceres|ipopt [--trace]] [--nodes=N] [--extrapolation=...]\n"
-     "    [--reduction=...] [--output-constraints=twr_bs_fxt_N,twr_bs_mxt_Nm] --out=DIR\n"
+     "    [--reduction=...] [--torque-feedback=remove|keep]\n"
+     "    [--output-constraints=twr_bs_fxt_N,twr_bs_mxt_Nm] --out=DIR\n"
      "  Problem (OC) of the paper for one design and wind case: maximum power\n"
      "  under bounds on generator speed, platform pitch, torque, blade pitch\n"
      "  and tower-base loads, by direct transcription (trapezoidal, equidistant\n"
