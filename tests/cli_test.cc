@@ -174,7 +174,10 @@ TEST(Cli, BadFlagValuesNameTheFlag) {
       {"solve --case=3 --reduction=residualize", "--reduction: applies to lin:DIR"},
       {"solve --case=3 --source=rom5", "--source: "},
       {"solve --case=3 --extrapolation=spline", "--extrapolation: "},
-      {"solve --case=3 --torque-feedback=open", "--torque-feedback: "},
+      {"solve --case=3 --source=mat:/x.mat --torque-feedback=open", "--torque-feedback: "},
+      {"solve --case=3 --torque-feedback=keep", "--torque-feedback: applies to lin:DIR and mat"},
+      {"lpv-eval --wind=5 --torque-feedback=remove", "the ROM is open loop"},
+      {"validate-lpv --torque-feedback=keep", "--torque-feedback: applies to lin:DIR"},
       {"linearize --threads=-1", "--threads: expected 0"},
       {"linearize --threads=5000", "--threads: expected 0"},
       {"lpv-eval --wind=0", "--wind: expected a positive"},
@@ -488,7 +491,7 @@ TEST(Cli, LpvCommandErrors) {
 // lin/mat models are opened (the generator-torque feedback ServoDyn's law
 // left in A removed) by default and reported per wind; --torque-feedback=keep
 // reads them as they are; a model without the aerodynamic torque is refused
-// in one line naming the channel and the flag; for rom the flag is a no-op.
+// in one line naming the channel and the flag.
 TEST(Cli, TorqueFeedbackOfOpenFastModels) {
   FOWTCCD_REQUIRE_SHARED(lin, "openfast-lin/iea15-umainesemi");
   const std::string base = testing::TempDir("cli-torque");
@@ -548,10 +551,10 @@ TEST(Cli, TorqueFeedbackOfOpenFastModels) {
   const auto as_is_outputs = as_is["outputs"].get<std::vector<std::string>>();
   EXPECT_EQ(std::count(as_is_outputs.begin(), as_is_outputs.end(), "rotor_torque_Nm"), 0);
 
-  // The ROM is open loop: either value leaves it as it is.
-  const auto rom = eval("--source=rom --wind=8 --torque-feedback=keep", "rom");
-  EXPECT_EQ(rom["torque_feedback"]["mode"], "not applicable (the ROM is open loop)");
-  EXPECT_EQ(rom["A"], eval("--source=rom --wind=8", "rom2")["A"]);
+  // The ROM is open loop: the report says so, and the flag, which would
+  // have no effect, is refused (BadFlagValuesNameTheFlag).
+  EXPECT_EQ(eval("--source=rom --wind=8", "rom")["torque_feedback"]["mode"],
+            "not applicable (the ROM is open loop)");
 }
 
 }  // namespace

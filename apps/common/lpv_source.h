@@ -6,8 +6,9 @@
 // OpenFAST and WEIS linearize with ServoDyn's torque law closed; lin and mat
 // models are opened by default (core/linear/torque_feedback.h), so that the
 // torque input is the generator torque the objective books power with.
-// The ROM is open loop already: the choice does not apply to it (a no-op,
-// not an error, so one command line works for every source).
+// The ROM is open loop already: the choice does not apply to it (the CLI
+// refuses --torque-feedback with rom, as every flag given where it has no
+// effect).
 #ifndef FOWTCCD_APPS_COMMON_LPV_SOURCE_H_
 #define FOWTCCD_APPS_COMMON_LPV_SOURCE_H_
 

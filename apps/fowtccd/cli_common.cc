@@ -40,8 +40,8 @@ DEFINE_string(plant_interp, "linear",
 DEFINE_string(torque_feedback, "remove",
               "lin:DIR and mat:FILE: remove the generator-torque feedback ServoDyn's "
               "law left in A (the open-loop model power is booked on), or keep the "
-              "model as the file holds it (closed loop: wrong for power); the ROM is "
-              "open loop, for it a no-op (default: remove)");
+              "model as the file holds it (closed loop: wrong for power); not for rom, "
+              "which is open loop (default: remove)");
 DEFINE_string(reduction, "truncate",
               "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
               "(default: truncate)");
@@ -200,6 +200,12 @@ SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource&
   }
   o.plant_interpolation =
       ForFlag("plant_interp", [] { return ParsePlantInterpolation(FLAGS_plant_interp); });
+  if (FlagGiven("torque_feedback") && source.kind == LpvSource::Kind::kRom) {
+    // A flag given where it has no effect is an error (as --reduction).
+    throw FlagError("torque_feedback",
+                    "applies to lin:DIR and mat:FILE sources (OpenFAST linearizations); "
+                    "the ROM is open loop");
+  }
   o.torque_feedback = ForFlag("torque_feedback",
                               [] { return ParseTorqueFeedbackMode(FLAGS_torque_feedback); });
   if (FlagGiven("reduction") && source.kind != LpvSource::Kind::kLin) {
