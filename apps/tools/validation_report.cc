@@ -1,6 +1,7 @@
 // Writes docs/validation.md: fowtccd's reduced-order model against the
 // OpenFAST-derived linear models (SS2py.mat and the ROSCO .lin set), wind by
-// wind, and the paper's LPV checks on all three sources.
+// wind, the paper's LPV checks on all three sources, and the generator-torque
+// feedback removed from the OpenFAST models with the power optima it moves.
 //
 //   validation_report --shared=../shared/data --out=docs/validation.md
 //
@@ -18,7 +19,11 @@
 #include "core/io/matlab_lpv.h"
 #include "core/io/openfast_lin.h"
 #include "core/linear/linearize.h"
+#include "core/linear/torque_feedback.h"
 #include "core/lpv/validation.h"
+#include "core/ocp/ceres_solver.h"
+#include "core/ocp/ocp_problem.h"
+#include "core/wind/turbulence.h"
 #include "core/util/error.h"
 #include "core/util/paths.h"
 
@@ -82,6 +87,135 @@ std::string WorstWinds(const ValidationReport& r) {
   return o.str();
 }
 
+// Problem (OC) on a wind case's mesh: nominal plant, 6 deg, no output
+// bounds, the config's mesh and Ceres, as `fowtccd solve --case=N
+// --theta-max-deg=6 --output-constraints=` runs it. Average power (W), NaN
+// unless optimal.
+double CasePower(const LinearModelSet& set, const StudyConfig& config, const WindOnMesh& mesh) {
+  OcpOptions o = OcpOptionsFromConfig(config, 6.0, std::nullopt);
+  o.output_bounds.clear();
+  const OcpResult r = SolveWithCeres(OcpProblem(LpvModel::Build(set), mesh, o));
+  return r.summary.status == OcpStatus::kOptimal ? r.summary.avg_power_W : NAN;
+}
+
+WindOnMesh CaseMesh(const StudyConfig& config, int index) {
+  const WindSeries wind = GenerateRotorEffectiveWind(WindCaseOptions(config, index));
+  const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
+  return ResampleWind(wind, config.solver.nodes, horizon, wind.t_s.front());
+}
+
+// eta 1/2 rho A Cp_max <w^3> over the mesh (trapezoid), W: the most power
+// the rotor takes from the wind in steady operation.
+double RotorCeiling(const StudyConfig& config, const RotorPerformance& rotor,
+                    const WindOnMesh& mesh) {
+  double w3 = 0;
+  for (int k = 0; k + 1 < mesh.w_mps.size(); ++k) {
+    w3 += 0.5 * (std::pow(mesh.w_mps(k), 3) + std::pow(mesh.w_mps(k + 1), 3)) *
+          (mesh.t_s(k + 1) - mesh.t_s(k));
+  }
+  w3 /= mesh.t_s(mesh.t_s.size() - 1) - mesh.t_s(0);
+  const double r = config.rotor.tip_radius_m;
+  return config.drivetrain.generator_efficiency * 0.5 * config.environment.air_density_kgpm3 *
+         M_PI * r * r * rotor.cp_table().maxCoeff() * w3;
+}
+
+// A model set as the file holds it, opened, and the gains removed.
+struct OpenFastModels {
+  LinearModelSet shipped, opened;
+  TorqueFeedbackReport removed;
+};
+
+OpenFastModels ReadOpenFast(const std::string& spec, const StudyConfig& config,
+                            LinearModelSet shipped) {
+  OpenFastModels m;
+  m.shipped = std::move(shipped);
+  m.opened = LoadModelSet(ParseLpvSource(spec), config, {}, &m.removed);
+  return m;
+}
+
+std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& rotor,
+                            const LinearModelSet& rom, const OpenFastModels& mat,
+                            const OpenFastModels& lin) {
+  const TorqueFeedbackReport &km = mat.removed, &kl = lin.removed;
+  std::ostringstream o;
+  o << "## Open-loop models from OpenFAST/WEIS\n\n"
+       "OpenFAST linearizes with ServoDyn's torque law closed (WEIS: the simple "
+       "variable-speed law below rated; the ROSCO decks: ROSCO's torque law), so the "
+       "A of both OpenFAST sources holds a feedback delta_tau = delta_tau_in + k "
+       "delta_omega. fowtccd books power as eta tau_in omega, the torque *input* "
+       "times speed, so on the models as shipped the optimizer drives the torque "
+       "input to its bound while the hidden law cancels most of it. `lin:` and "
+       "`mat:` sources are therefore opened by default "
+       "(`core/linear/torque_feedback.h`): k per wind from the speed row and the "
+       "file's own aerodynamic-torque output `AD RtAeroMxh` (N m), "
+       "k = A[w,w] / B[w,tau] + C_Q[w] / N (N = 1, direct drive), then "
+       "A <- A - B_tau k e_w^T, C <- C - D_tau k e_w^T. `--torque-feedback=keep` "
+       "reads them as shipped. The LPV checks above are on the opened models "
+       "(what `fowtccd validate-lpv` checks by default); the operating points and "
+       "modes above are the files' own (the feedback does not change the "
+       "operating points).\n\n"
+       "### The feedback removed\n\n"
+       "k and its ratio to ServoDyn's simple law 2 tau_o / omega_o (`fowtccd "
+       "validate-lpv --source=mat:FILE|lin:DIR` writes k per wind to "
+       "`torque_feedback.csv`):\n\n"
+       "| wind m/s | SS2py k MN m s | SS2py k / (2 tau_o/omega_o) | .lin k MN m s | .lin k / (2 tau_o/omega_o) |\n"
+       "|---|---|---|---|---|\n";
+  auto cells = [&](const LinearModelSet& s, const TorqueFeedbackReport& k, double w) {
+    for (size_t i = 0; i < s.points.size(); ++i) {
+      const LinearPoint& p = s.points[i];
+      if (std::abs(p.wind_mps - w) > 1e-6) continue;
+      const double law = 2 * p.uop(s.InputIndex(kTorqueInputName)) /
+                         p.xop(s.StateIndex(kSpeedStateName));
+      const double g = k.points[i].gain_Nm_s_per_rad;
+      return F(g / 1e6, 2) + " | " + F(g / law, 4);
+    }
+    return std::string("- | -");
+  };
+  for (double w : {3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 11.3, 11.4, 11.5, 12.0, 14.0,
+                   18.0, 24.0, 25.0}) {
+    o << "| " << F(w, 1) << " | " << cells(mat.shipped, km, w) << " | "
+      << cells(lin.shipped, kl, w) << " |\n";
+  }
+  double mismatch = 0;
+  for (const auto* k : {&km, &kl}) {
+    for (const auto& p : k->points) mismatch = std::max(mismatch, p.drivetrain_mismatch);
+  }
+  o << "\nSS2py holds ServoDyn's simple law to 4 digits below rated (11.4 m/s is "
+       "the transition to rated torque), none above; the ROSCO set the same law at "
+       "5-6 m/s and ROSCO's steeper one at 7-10 m/s. The drivetrain check "
+       "(B[w, wind/pitch] / D_Q = -B[w, tau] / N) holds within "
+    << F(mismatch, 4)
+    << " on both.\n\n"
+       "### Power optima\n\n"
+       "Problem (OC), nominal plant, Theta_max = 6 deg, no output bounds, the "
+       "generated wind of each case; average generator power, MW. The ceiling "
+       "is eta 1/2 rho A Cp_max <w^3> over the case's wind (Cp_max of the rotor "
+       "table); the rotor's kinetic energy at the speed bound adds at most "
+       "~0.16 MW over 600 s.\n\n"
+       "| case (mean wind) | ROM | SS2py opened | SS2py as shipped | .lin opened | .lin as shipped | rotor ceiling |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (int c = 1; c <= 4; ++c) {
+    const WindOnMesh mesh = CaseMesh(config, c);
+    o << "| " << c << " (" << F(config.wind_cases.mean_speeds_mps[c - 1], 0) << " m/s) | ";
+    for (const LinearModelSet* s : {&rom, &mat.opened, &mat.shipped, &lin.opened, &lin.shipped}) {
+      o << F(CasePower(*s, config, mesh) / 1e6, 3) << " | ";
+    }
+    o << F(RotorCeiling(config, rotor, mesh) / 1e6, 3) << " |\n";
+  }
+  o << "\nCommands (with `--torque-feedback=keep` for \"as shipped\"):\n\n"
+       "```\n"
+       "fowtccd solve --source=rom|mat:../shared/data/weis-lpv/SS2py.mat|"
+       "lin:../shared/data/openfast-lin/iea15-umainesemi \\\n"
+       "    --case=N --theta-max-deg=6 --output-constraints= [--torque-feedback=keep] --out=DIR\n"
+       "```\n\n"
+       "As shipped, both OpenFAST models book more power than the wind holds at "
+       "8 m/s (above the ceiling). Opened, they stay below it; SS2py is within "
+       "~3 % of the ROM at 4-8 m/s and 6 % below it at 10 m/s (near rated, where "
+       "ROSCO shaves the thrust peak); the ROSCO set is within 2.5 % of SS2py at "
+       "4-8 m/s.\n";
+  return o.str();
+}
+
 int DoMain() {
   const std::string shared = FLAGS_shared.empty() ? SharedDataDir() : FLAGS_shared;
   const StudyConfig config = LoadStudyConfig(DefaultConfigPath());
@@ -89,9 +223,15 @@ int DoMain() {
   const FowtModel rom(config, rotor, config.platform.nominal_column_spacing_m,
                       config.platform.nominal_column_diameter_m);
   const LinearModelSet rom_set = LoadModelSet(LpvSource{}, config, SourceOptions{});
-  const LinearModelSet mat = ReadWeisMat(shared + "/weis-lpv/SS2py.mat");
-  const LinearModelSet lin = ReadLinFolder(shared + "/openfast-lin/iea15-umainesemi",
-                                           LinSelection::PaperDefault());
+  // As the files hold them (closed loop in the generator torque) and as
+  // fowtccd reads them by default (opened).
+  const std::string mat_path = shared + "/weis-lpv/SS2py.mat";
+  const std::string lin_path = shared + "/openfast-lin/iea15-umainesemi";
+  const OpenFastModels mat_models = ReadOpenFast("mat:" + mat_path, config, ReadWeisMat(mat_path));
+  const OpenFastModels lin_models =
+      ReadOpenFast("lin:" + lin_path, config, ReadLinFolder(lin_path, LinSelection::PaperDefault()));
+  const LinearModelSet& mat = mat_models.shipped;
+  const LinearModelSet& lin = lin_models.shipped;
   std::ostringstream o;
   o << "# Validation: fowtccd's reduced-order model vs OpenFAST\n\n"
        "Generated by `scripts/make-validation-report.sh` "
@@ -173,10 +313,12 @@ int DoMain() {
 
   o << "## LPV checks (P1-P6)\n\n"
        "`fowtccd validate-lpv` on each source: alternate-point PCHIP (train on every "
-       "other wind, predict the rest), H-infinity error of the predicted models.\n\n";
+       "other wind, predict the rest), H-infinity error of the predicted models. "
+       "The OpenFAST models are opened (the torque feedback removed, see "
+       "\"Open-loop models from OpenFAST/WEIS\").\n\n";
   const ValidationReport rr = ValidateLpv(rom_set, &rom);
-  const ValidationReport rm = ValidateLpv(mat, nullptr);
-  const ValidationReport rl = ValidateLpv(lin, nullptr);
+  const ValidationReport rm = ValidateLpv(mat_models.opened, nullptr);
+  const ValidationReport rl = ValidateLpv(lin_models.opened, nullptr);
   for (const auto* r : {&rr, &rm, &rl}) {
     const char* name = r == &rr ? "ROM" : r == &rm ? "SS2py.mat" : "ROSCO .lin set";
     o << "### " << name << "\n\n"
@@ -216,7 +358,8 @@ int DoMain() {
     << F(plant.empty() ? 0 : sum_rel / plant.size(), 4) << ", max " << F(max_rel, 4)
     << " over the four channels. The paper reports ~1e-5 dB for its OpenFAST "
        "grid; the ROM's pitch mode moves more with c_d across a 3 m cell, so its "
-       "bilinear error is larger; `--plant-interp=cubic` is the smooth option.\n";
+       "bilinear error is larger; `--plant-interp=cubic` is the smooth option.\n\n";
+  o << OpenLoopSection(config, *rotor, rom_set, mat_models, lin_models);
   std::ofstream out(FLAGS_out);
   out << o.str();
   if (!out) throw InputError(FLAGS_out + ": cannot write");
