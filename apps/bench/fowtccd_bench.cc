@@ -229,6 +229,7 @@ void BenchSs2py(const fowtccd::StudyConfig& config) {
               << std::endl;
     return;
   }
+  // Opened, as fowtccd reads it by default (--torque-feedback=remove).
   const LpvModel lpv = LpvModel::Build(LoadModelSet(ParseLpvSource("mat:" + mat), config, {}));
   const WindSeries wind = ReadWindFile(wind_file);
   const double horizon = std::min(config.wind_cases.horizon_s, wind.Duration());
@@ -243,7 +244,9 @@ void BenchSs2py(const fowtccd::StudyConfig& config) {
                         {"nodes", p.nodes()},
                         {"states", p.num_states()},
                         {"horizon_s", horizon},
+                        {"torque_feedback", "remove"},
                         {"ceres_status", OcpStatusName(a.summary.status)},
+                        {"ceres_avg_power_W", a.summary.avg_power_W},
                         {"ceres_s", a.summary.solve_time_s},
                         {"ceres_iterations", a.summary.iterations},
                         {"ceres_outer", a.summary.outer_iterations},
