@@ -119,6 +119,10 @@ TEST(TorqueFeedback, WrongGearboxRatioOrTorqueUnitIsNamed) {
   o.gearbox_ratio = 0;
   EXPECT_THROW((void)EstimateTorqueFeedback(closed, o), std::invalid_argument);
   EXPECT_THROW(AddTorqueFeedback({1.0}, &closed), std::invalid_argument);
+  LinearModelSet no_speed = closed;
+  no_speed.state_names[2] = "rotor_speed";
+  EXPECT_TRUE(testing::ThrowsWith([&] { AddTorqueFeedback({1.0, 1.0}, &no_speed); },
+                                  "manufactured: torque feedback needs state 'gen_speed_radps'"));
 }
 
 TEST(TorqueFeedback, MissingAeroTorqueOutputIsNamed) {
@@ -266,6 +270,26 @@ TEST(TorqueFeedback, OpenedSs2pyOptimumStaysBelowTheRotorCeiling) {
   EXPECT_TRUE(removed.points.empty());
   EXPECT_NEAR(kept.avg_power_W, 8.027e6, 0.005 * 8.027e6);
   EXPECT_GT(kept.avg_power_W, kept.ceiling_W);
+}
+
+TEST(TorqueFeedback, OpenedLinSetOptimaAgreeWithSs2py) {
+  // The ROSCO linearizations, opened, at 6 and 8 m/s: within 5 % of SS2py's
+  // opened optima (2.770, 6.387 MW; docs/validation.md) and below the
+  // rotor's ceiling; as shipped, far above it.
+  FOWTCCD_REQUIRE_SHARED(dir, "openfast-lin/iea15-umainesemi");
+  const StudyConfig& config = testing::DefaultConfig();
+  const LpvSource src = ParseLpvSource("lin:" + dir);
+  SourceOptions keep;
+  keep.torque_feedback = TorqueFeedbackMode::kKeep;
+  const LinearModelSet opened = LoadModelSet(src, config, {});
+  const LinearModelSet shipped = LoadModelSet(src, config, keep);
+  const std::pair<int, double> cases[] = {{2, 2.770e6}, {3, 6.387e6}};
+  for (const auto& [index, ss2py_W] : cases) {
+    const CaseSolve open = SolveCase(opened, index);
+    EXPECT_NEAR(open.avg_power_W, ss2py_W, 0.05 * ss2py_W) << "case " << index;
+    EXPECT_LT(open.avg_power_W, open.ceiling_W) << "case " << index;
+    EXPECT_GT(SolveCase(shipped, index).avg_power_W, open.ceiling_W) << "case " << index;
+  }
 }
 
 }  // namespace

@@ -53,8 +53,8 @@ Indices Find(const LinearModelSet& set, bool need_aero) {
   Indices ix{set.StateIndex(kSpeedStateName), set.InputIndex(kTorqueInputName),
              set.OutputIndex(kAeroTorqueOutputName)};
   if (ix.speed < 0 || ix.torque < 0) {
-    throw std::invalid_argument(set.source + ": torque feedback needs state '" +
-                                kSpeedStateName + "' and input '" + kTorqueInputName + "'");
+    throw InputError(set.source + ": torque feedback needs state '" + kSpeedStateName +
+                     "' and input '" + kTorqueInputName + "'");
   }
   if (need_aero && ix.aero < 0) {
     throw InputError(set.source + ": no aerodynamic rotor torque output '" +

@@ -88,8 +88,9 @@ struct TorqueFeedbackReport {
 
 // Closes a torque loop with gain gains[i] at point i:
 //   A += b k e_s^T,  C += d k e_s^T.
-// A negative gain opens one; gains.size() must equal the number of points
-// (std::invalid_argument otherwise, and when the state or input is absent).
+// A negative gain opens one. Throws std::invalid_argument unless
+// gains.size() equals the number of points, InputError naming set->source
+// when the speed state or the torque input is absent.
 void AddTorqueFeedback(const std::vector<double>& gains_Nm_s_per_rad,
                        LinearModelSet* set);
 
