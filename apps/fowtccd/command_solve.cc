@@ -126,9 +126,7 @@ int RunSolve() {
       {"active_constraints", s.active_constraints},
       {"disabled_constraints", disabled},
       {"source", src.Describe()},
-      {"torque_feedback", src.kind == LpvSource::Kind::kRom
-                              ? "not applicable (the ROM is open loop)"
-                              : TorqueFeedbackModeName(so.torque_feedback)},
+      {"torque_feedback", TorqueFeedbackJson(src, so, TorqueFeedbackReport())["mode"]},
       {"nodes", nodes},
       {"horizon_s", horizon},
       {"theta_max_deg", oo.theta_max_rad * 180 / M_PI},
