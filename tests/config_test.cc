@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
 #include "tests/test_util.h"
@@ -129,6 +132,55 @@ TEST(StudyConfig, SyntaxAndFileErrors) {
   testing::WriteFile(path, "- a list\n");
   EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); },
                          "bad.yaml:1: expected a mapping at the top level"));
+}
+
+// What a study file has no use for is refused at its line before any value
+// is read (yaml_section.h).
+TEST(StudyConfig, AliasesAnchorsTagsAndSecondDocumentsRefused) {
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("  nodes: 2500", "  nodes: &n 2500\n  nodes_copy: *n"); },
+      "YAML anchors (&name) are not accepted"));
+  const std::string path = testing::TempDir("config") + "/structure.yaml";
+  testing::WriteFile(path, "a: 1\nb: *x\n");
+  // An alias without its anchor is a yaml-cpp syntax error; either way refused.
+  EXPECT_THROW(LoadStudyConfig(path), InputError);
+  const std::string text = DefaultText();
+  testing::WriteFile(path, text + "---\nname: second\n");
+  const int second = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); },
+                         "structure.yaml:" + std::to_string(second) +
+                             ": a second YAML document"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  nodes: 2500", "  nodes: !!int 2500"); },
+                         "YAML tags (tag:yaml.org,2002:int) are not accepted"));
+}
+
+// 10 levels of 10 aliases (9 KB) would expand to 10^10 nodes: refused at the
+// first anchor without walking them (the duplicate-key walk used to hang).
+TEST(StudyConfig, AliasBombRefusedQuickly) {
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    const std::string prev = "*l" + std::to_string(i - 1);
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const std::string path = testing::TempDir("config") + "/bomb.yaml";
+  testing::WriteFile(path, text);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); }, "bomb.yaml:1: YAML anchors"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+            1.0);
+}
+
+// Integers are decimal: YAML 1.1's octal (0241 = 161) and hex are not read.
+TEST(StudyConfig, IntegersAreDecimal) {
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: 0241").solver.nodes, 241);
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: +2500").solver.nodes, 2500);
+  for (const char* bad : {"0x9c4", "0o4704", "2_500", "+", "25e2", "99999999999999999999"}) {
+    EXPECT_TRUE(ThrowsWith([&] { LoadEdited("  nodes: 2500", std::string("  nodes: ") + bad); },
+                           "solver.nodes: expected an integer"))
+        << bad;
+  }
 }
 
 TEST(StudyConfig, CrossFieldChecks) {

@@ -1,9 +1,13 @@
 #include "core/config/yaml_section.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "core/util/error.h"
@@ -27,6 +31,87 @@ bool Range::Contains(double v) const {
 
 namespace {
 int LineOf(const YAML::Node& n) { return n.Mark().line + 1; }
+
+// The event stream of one document, refusing what a study file has no use
+// for (yaml_section.h). yaml-cpp reports an anchor through OnAnchor and the
+// anchor_t of the node events; an alias through OnAlias.
+class StructureCheck : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(const std::string& file) : file_(file) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      Fail(mark, "a second YAML document (after '---') is not accepted: a "
+                 "study file is one document");
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    Node(mark, anchor, "");
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    Fail(mark, "YAML aliases (*name) are not accepted in a study file; "
+               "write the value out");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag,
+                YAML::anchor_t anchor, const std::string&) override {
+    Node(mark, anchor, tag);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag,
+                       YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    Node(mark, anchor, tag);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag,
+                  YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    Node(mark, anchor, tag);
+  }
+  void OnMapEnd() override {}
+  void OnAnchor(const YAML::Mark& mark, const std::string&) override {
+    Fail(mark, "YAML anchors (&name) are not accepted in a study file");
+  }
+
+ private:
+  // Plain nodes carry the tag "?" (plain scalars), "!" (quoted scalars) or
+  // "" (collections); anything else was written as an explicit tag.
+  void Node(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& tag) {
+    if (anchor != YAML::NullAnchor) {
+      Fail(mark, "YAML anchors (&name) are not accepted in a study file");
+    }
+    if (!tag.empty() && tag != "?" && tag != "!") {
+      Fail(mark, "YAML tags (" + tag + ") are not accepted in a study file");
+    }
+  }
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& what) const {
+    throw InputError(Located(file_, mark.line + 1, what));
+  }
+  std::string file_;
+  int documents_ = 0;
+};
+
+// Checks the structure of `text` (one document, no anchor, alias or tag).
+void CheckStructure(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  StructureCheck check(file);
+  // A second call starts the next document, which the check refuses at its
+  // first event, before anything of it is built.
+  while (parser.HandleNextDocument(check)) {
+  }
+}
+
+// The decimal integer `s` (optional sign, digits only), or false.
+bool ParseDecimalInt(const std::string& s, long long* value) {
+  size_t i = (s.size() > 0 && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (i == s.size()) return false;
+  long long v = 0;
+  for (size_t k = i; k < s.size(); ++k) {
+    if (s[k] < '0' || s[k] > '9') return false;
+    if (v > (std::numeric_limits<long long>::max() - (s[k] - '0')) / 10) return false;
+    v = 10 * v + (s[k] - '0');
+  }
+  *value = s[0] == '-' ? -v : v;
+  return true;
+}
 
 // Throws for a key given twice in one mapping anywhere below `node` (yaml-cpp
 // keeps both entries; a lookup would silently take one). `depth` bounds the
@@ -65,11 +150,16 @@ YamlSection::YamlSection(YamlSection&&) noexcept = default;
 YamlSection::~YamlSection() = default;
 
 YamlSection YamlSection::LoadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the study file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read the study file");
+  const std::string text = buffer.str();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open the study file");
+    CheckStructure(text, path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(Located(path, e.mark.line + 1,
                              "YAML syntax error: " + e.msg));
@@ -138,15 +228,8 @@ double YamlSection::Number(const std::string& key, const Range& range) const {
 
 int YamlSection::Integer(const std::string& key, int min, int max) const {
   const YAML::Node v = Get(key);
-  int x = 0;
-  bool ok = v.IsScalar();
-  if (ok) {
-    try {
-      x = v.as<int>();
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-  }
+  long long wide = 0;
+  const bool ok = v.IsScalar() && ParseDecimalInt(v.Scalar(), &wide);
   if (!ok) {
     throw InputError(Where(key, "expected an integer in [" +
                                     std::to_string(min) + ", " +
@@ -154,12 +237,12 @@ int YamlSection::Integer(const std::string& key, int min, int max) const {
                                     (v.IsScalar() ? v.Scalar() : "non-scalar") +
                                     "'"));
   }
-  if (x < min || x > max) {
+  if (wide < min || wide > max) {
     throw InputError(Where(key, "value " + v.Scalar() + " is out of range [" +
                                     std::to_string(min) + ", " +
                                     std::to_string(max) + "]"));
   }
-  return x;
+  return static_cast<int>(wide);
 }
 
 std::string YamlSection::String(const std::string& key) const {

@@ -7,6 +7,14 @@
 // error instead of a silently ignored setting; LoadFile() rejects a key given
 // twice in one mapping (naming the second occurrence), so one of two values
 // never wins silently.
+//
+// What a study file has no use for is refused by LoadFile() before any value
+// is read, each naming its line: an anchor or alias (`&name`, `*name`: 9 KB
+// of nested aliases expand to 10^10 nodes for any walk that follows them,
+// and a study file is short enough to repeat a value), a second document
+// (`---` after the first: its keys would be ignored), a tag (`!!int`).
+// Integers are decimal (YAML 1.2's core schema): `0241` is 241, never the
+// octal 161 of YAML 1.1; `0x10`, `0o7`, `1_000` and `+` alone are errors.
 #ifndef FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 #define FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 
@@ -37,7 +45,8 @@ struct Range {
 class YamlSection {
  public:
   // Loads a file; throws InputError if it cannot be read or parsed, if its
-  // top level is not a mapping, or if any mapping in it repeats a key.
+  // top level is not a mapping, if any mapping in it repeats a key, or for
+  // an anchor, alias, tag or second document (above).
   static YamlSection LoadFile(const std::string& path);
 
   YamlSection(const YamlSection&) = delete;
