@@ -656,6 +656,21 @@ TEST(Solvers, InvalidCeresOptionsAreRejectedByName) {
   EXPECT_THROW((void)SolveWithCeres(p, o), std::invalid_argument);
 }
 
+// A speed bound loose enough not to act behaves as no bound, however loose:
+// the same optimum at 100, 1e5 and 1e6 rad/s (1e6 was declared infeasible
+// when the power residual's shift was sized for the bound; issue 20).
+TEST(Solvers, LooseSpeedBoundsGiveTheSameOptimum) {
+  const WindOnMesh w = ShortCase(5, 60, 241);  // 12 m/s
+  double reference = 0;
+  for (double omega_max : {100.0, 1e5, 1e6, 1e12}) {
+    const OcpProblem p(RomLpv(), w, Options(6, omega_max));
+    const OcpResult r = SolveWithCeres(p);
+    ASSERT_EQ(r.summary.status, OcpStatus::kOptimal) << omega_max;
+    if (omega_max == 100.0) reference = r.summary.objective;
+    EXPECT_NEAR(r.summary.objective, reference, 1e-8 * std::abs(reference)) << omega_max;
+  }
+}
+
 TEST(Trends, TighterPitchBoundLowersPower) {
   // Case 5 (12 m/s), the full 600 s: 14.65, 14.65, 14.64, 14.42, 13.37 MW.
   double prev = 1e300, first = 0;

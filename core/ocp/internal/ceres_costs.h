@@ -89,13 +89,28 @@ class NodeCost : public ceres::CostFunction {
     mutable_parameter_block_sizes()->assign({t.nz});
   }
 
+  // A speed bound above this multiple of the largest scheduled speed is
+  // too loose to act (twice the rated rotor speed is far past any
+  // trajectory of a turbine with its power and pitch limits), so the shift
+  // is sized for that speed instead of the bound: sized for the bound, a
+  // loose one (1e6 rad/s) made C ~ 1e12 times the objective, r0 lost the
+  // power term to rounding and a feasible case was declared infeasible.
+  static constexpr double kLooseSpeedBoundFactor = 2.0;
+
   // The shift C of p: it keeps r0's argument positive with a margin of 3x
-  // its largest value within the bounds (omega up to max(omega_max, 1),
-  // r_tau up to the largest scheduled torque).
+  // its largest value at speeds up to om_ref = max(1, min(omega_max,
+  // kLooseSpeedBoundFactor x the largest scheduled speed)) (r_tau up to the
+  // largest scheduled torque); r0's argument stays positive up to about
+  // sqrt(3) om_ref.
   static double Shift(const OcpProblem& p) {
     const OcpOptions& o = p.options();
     const double ke = o.power_weight * o.gen_efficiency;
-    const double om_ref = std::max(o.omega_max_radps, 1.0);
+    double om_sched = 0;
+    for (int k = 0; k < p.nodes(); ++k) {
+      om_sched = std::max(om_sched, std::abs(p.xo(k)(p.omega_index())));
+    }
+    const double om_ref =
+        std::max(std::min(o.omega_max_radps, kLooseSpeedBoundFactor * om_sched), 1.0);
     if (o.torque_penalty == 0) return 3 * ke * o.torque_max_Nm * om_ref;
     double r_ref = 0;
     if (o.control_penalty.value() == ControlPenalty::kDeviation) {
