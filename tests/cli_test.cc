@@ -153,8 +153,8 @@ TEST(Cli, BadFlagValuesNameTheFlag) {
   struct Case {
     std::string args, needle;
   } cases[] = {
-      {"solve --case=3 --nodes=-5", "--nodes: expected 3..1000000"},
-      {"solve --case=3 --nodes=0", "--nodes: expected 3..1000000"},
+      {"solve --case=3 --nodes=-5", "--nodes: expected 3..100000 mesh points"},
+      {"solve --case=3 --nodes=0", "--nodes: expected 3..100000 mesh points"},
       {"solve --case=3 --theta-max-deg=0", "--theta-max-deg: expected a bound in (0, 45]"},
       {"solve --case=3 --theta-max-deg=90", "--theta-max-deg: expected a bound in (0, 45]"},
       {"solve --case=3 --omega-max-radps=0", "--omega-max-radps: expected a positive"},

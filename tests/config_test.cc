@@ -190,6 +190,23 @@ TEST(StudyConfig, CrossFieldChecks) {
                    "min_gen_speed_radps: 0.9");
       },
       "min_gen_speed_radps: must be below rated_gen_speed_radps"));
+  // Bounds that would start after the horizon are never enforced.
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("bounds_start_s: 10.0", "bounds_start_s: 600"); },
+                         "constraints.bounds_start_s: must be below wind_cases.horizon_s (600 s)"));
+}
+
+// Sizes are bounded before any work (issue 20): the limit is in the message.
+TEST(StudyConfig, SizesBoundedBeforeWork) {
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  nodes: 2500", "  nodes: 1000000"); },
+                         "solver.nodes: value 1000000 is out of range [3, 100000]"));
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: 100000").solver.nodes, kMaxSolverNodes);
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("horizon_s: 600.0", "horizon_s: 100000"); },
+                         "wind_cases.time_step_s: horizon_s / time_step_s = 2e+06 samples, "
+                         "more than the 1e+06"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("spacing_cost_factor: 1.0", "spacing_cost_factor: 1e308"); },
+                         "cost.spacing_cost_factor: value 1e308 is out of range (0, 100]"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 // Keys that nothing reads are not accepted: a config still holding one gets

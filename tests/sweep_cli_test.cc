@@ -194,6 +194,9 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
       {"sweep --config=" + config + " --grid=2x2 --theta-max-deg=6,-1",
        "--theta-max-deg: expected"},
       {args + "--cost-factors=0,1", "--cost-factors: expected FS,FD"},
+      {args + "--cost-factors=1e308,1", "--cost-factors: expected FS,FD in (0, 100]"},
+      {"sweep --config=" + config + " --grid=10000x10000 --theta-max-deg=6",
+       "--grid: a sweep holds at most 1e+06 plant evaluations"},
       {args + "--omega-max-radps=0", "--omega-max-radps: expected a positive"},
       {"sweep --config=" + other + " --grid=2x2 --theta-max-deg=6", "results.sqlite"},
   };

@@ -307,6 +307,12 @@ StudyConfig CostedFromFlags(const StudyConfig& config) {
   if (FlagGiven("cost_factors")) {
     std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
         PositivePair("cost_factors", "FS,FD, both > 0");
+    for (double f : {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor}) {
+      if (!(f <= kMaxCostFactor)) {
+        throw FlagError("cost_factors", "expected FS,FD in (0, " + Num(kMaxCostFactor) +
+                                            "], got '" + FLAGS_cost_factors + "'");
+      }
+    }
   }
   return costed;
 }

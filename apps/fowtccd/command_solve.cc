@@ -14,7 +14,7 @@
 // A flag whose default comes from the config is read only when given
 // (FlagGiven); its gflags default is never used.
 DEFINE_string(solver, "", "ceres or ipopt (default: the config's solver.backend)");
-DEFINE_int32(nodes, 0, "mesh points, 3..1000000 (default: the config's solver.nodes)");
+DEFINE_int32(nodes, 0, "mesh points, 3..100000 (default: the config's solver.nodes)");
 DEFINE_string(wind_file, "", "an OpenFAST .wnd or WEIS .mat wind series instead of --case");
 DEFINE_bool(trace, false, "ceres only: print every augmented-Lagrangian iteration to stderr");
 DEFINE_string(output_constraints, "twr_bs_fxt_N,twr_bs_mxt_Nm",
@@ -77,8 +77,10 @@ int RunSolve() {
   if (FlagGiven("trace") && backend != "ceres") {
     throw FlagError("trace", "traces the Ceres backend only, not " + backend);
   }
-  if (FlagGiven("nodes") && !(FLAGS_nodes >= 3 && FLAGS_nodes <= 1000000)) {
-    throw FlagError("nodes", "expected 3..1000000 mesh points, got " + std::to_string(FLAGS_nodes));
+  if (FlagGiven("nodes") && !(FLAGS_nodes >= 3 && FLAGS_nodes <= kMaxSolverNodes)) {
+    throw FlagError("nodes", "expected 3.." + std::to_string(kMaxSolverNodes) +
+                                 " mesh points (kMaxSolverNodes, core/config/study_config.h), got " +
+                                 std::to_string(FLAGS_nodes));
   }
   const int nodes = FlagGiven("nodes") ? FLAGS_nodes : config.solver.nodes;
   std::vector<std::string> disabled;

@@ -216,6 +216,12 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     }
     w.horizon_s = s.Number("horizon_s", Range::Closed(1, 1e5));
     w.time_step_s = s.Number("time_step_s", Range::Closed(1e-3, 10));
+    if (w.horizon_s / w.time_step_s > kMaxWindSamples) {
+      throw InputError(s.Where("time_step_s", "horizon_s / time_step_s = " +
+                                                  Num(w.horizon_s / w.time_step_s) +
+                                                  " samples, more than the " +
+                                                  Num(kMaxWindSamples) + " a wind series may hold"));
+    }
     w.turbulence_reference_intensity =
         s.Number("turbulence_reference_intensity", Range::Closed(0, 1));
     w.turbulence_scale_parameter_m =
@@ -231,6 +237,12 @@ StudyConfig LoadStudyConfig(const std::string& path) {
                      s.Number("tower_base_shear_max_N", kPos),
                      s.Number("tower_base_ss_moment_max_Nm", kPos),
                      s.Number("bounds_start_s", Range::Closed(0, 1e5))};
+    if (!(c.constraints.bounds_start_s < c.wind_cases.horizon_s)) {
+      throw InputError(s.Where("bounds_start_s",
+                               "must be below wind_cases.horizon_s (" +
+                                   Num(c.wind_cases.horizon_s) +
+                                   " s): no state or output bound would ever be enforced"));
+    }
     s.Finish();
   }
   {
@@ -260,8 +272,8 @@ StudyConfig LoadStudyConfig(const std::string& path) {
           "must be greater than capital_at_min_plant_per_kw (" +
               Num(k.capital_at_min_plant_per_kw) + ")"));
     }
-    k.spacing_cost_factor = s.Number("spacing_cost_factor", kPos);
-    k.diameter_cost_factor = s.Number("diameter_cost_factor", kPos);
+    k.spacing_cost_factor = s.Number("spacing_cost_factor", Range::Positive(kMaxCostFactor));
+    k.diameter_cost_factor = s.Number("diameter_cost_factor", Range::Positive(kMaxCostFactor));
     k.weibull_shape = s.Number("weibull_shape", kPos);
     k.weibull_scale_mps = s.Number("weibull_scale_mps", kPos);
     const std::string w = s.Choice(
@@ -275,7 +287,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   }
   {
     const YamlSection s = root.Section("solver");
-    c.solver = {s.Integer("nodes", 3, 1000000),
+    c.solver = {s.Integer("nodes", 3, kMaxSolverNodes),
                 s.Choice("backend", {"ceres", "ipopt"})};
     s.Finish();
   }

@@ -185,8 +185,23 @@ struct CostConfig {
 // Problem (OC)'s mesh and backend. Each backend keeps its own stopping
 // rules (CeresOcpOptions, IpoptOptions): one tolerance would not mean the
 // same for both.
+// Sizes bounded before any work, from what one 2-core, 24 GB machine holds
+// (issue 20: 1,000,000 nodes ended in bad_alloc after a minute).
+// A solve takes ~10 KB per mesh node (measured: 46 MB at 2,500 nodes,
+// 218 MB at 20,000), and evaluate runs one solve per thread: 100,000 nodes
+// is ~1 GB a solve and a 6 ms step on the 600 s horizon, 8x finer than the
+// 0.05 s wind series, so more would add memory and no information.
+inline constexpr int kMaxSolverNodes = 100000;
+// Samples of one generated wind series (horizon_s / time_step_s): 10^6 is
+// 14 h at 0.05 s (the study uses 12,000).
+inline constexpr double kMaxWindSamples = 1e6;
+// Capital-cost factors F_s, F_d: the paper studies 0.8-1.2; beyond 100 the
+// plant part of the cost dwarfs every other term and 1e308 overflowed the
+// LCOE only after every plant was solved.
+inline constexpr double kMaxCostFactor = 100;
+
 struct SolverConfig {
-  int nodes;
+  int nodes;  // 3..kMaxSolverNodes
   std::string backend;  // "ceres" or "ipopt"
 };
 

@@ -71,6 +71,11 @@ OcpProblem::OcpProblem(const LpvModel& lpv, const WindOnMesh& wind,
   if (N_ < 3) throw InputError("the mesh needs at least 3 nodes");
   n_ = s.num_states();
   h_ = (wind.t_s(N_ - 1) - wind.t_s(0)) / (N_ - 1);
+  if (options.bounds_start_s > (N_ - 1) * h_) {
+    throw InputError("bounds_start_s (" + Num(options.bounds_start_s) +
+                     " s) is beyond the horizon (" + Num((N_ - 1) * h_) +
+                     " s): no state or output bound would ever be enforced");
+  }
   iw_ = s.StateIndex("gen_speed_radps");
   it_ = s.StateIndex("platform_pitch_rad");
   const int itau = s.InputIndex("gen_torque_Nm"), ibeta = s.InputIndex("blade_pitch_rad");

@@ -79,9 +79,15 @@ std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
   const std::vector<double> cd = AxisValues(grid.cd, "c_d");
   CheckLimits(theta_max_degs, "pitch limit theta_max");
   CheckLimits(omega_max_radps, "speed limit omega_max");
+  const double plants = static_cast<double>(cs.size()) * static_cast<double>(cd.size()) *
+                        static_cast<double>(theta_max_degs.size()) *
+                        static_cast<double>(omega_max_radps.size());
+  if (plants > kMaxSweepPlants) {
+    throw InputError("a sweep holds at most " + Num(kMaxSweepPlants) +
+                     " plant evaluations (grid x limits), asked for " + Num(plants));
+  }
   std::vector<PlantKey> order;
-  order.reserve(cs.size() * cd.size() * theta_max_degs.size() *
-                omega_max_radps.size());
+  order.reserve(static_cast<size_t>(plants));
   for (double theta : theta_max_degs) {
     for (double omega : omega_max_radps) {
       for (size_t i = 0; i < cs.size(); ++i) {

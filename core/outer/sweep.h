@@ -57,9 +57,15 @@ struct PlantGrid {
 // (count > 1 needs min < max).
 std::vector<double> AxisValues(const AxisSpec& axis, const std::string& name);
 
+// Plant evaluations one sweep may hold (grid x pitch limits x speed
+// limits): the bookkeeping holds ~70 bytes a plant before any is evaluated
+// (66 MB measured at 10^6), and 10^6 plants are ~220 core-hours at 0.8 s
+// each. A 10^4 x 10^4 grid took 2.7 GB in 25 s before this bound.
+inline constexpr double kMaxSweepPlants = 1e6;
+
 // Every plant of the grid at every (theta, omega) pair, in sweep order.
 // Throws InputError for an empty, non-finite, non-positive or repeated
-// limit, or a bad axis.
+// limit, a bad axis, or more than kMaxSweepPlants plants.
 std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
                                  const std::vector<double>& theta_max_degs,
                                  const std::vector<double>& omega_max_radps);
