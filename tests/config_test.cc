@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
 #include "tests/test_util.h"
@@ -131,6 +134,55 @@ TEST(StudyConfig, SyntaxAndFileErrors) {
                          "bad.yaml:1: expected a mapping at the top level"));
 }
 
+// What a study file has no use for is refused at its line before any value
+// is read (yaml_section.h).
+TEST(StudyConfig, AliasesAnchorsTagsAndSecondDocumentsRefused) {
+  EXPECT_TRUE(ThrowsWith(
+      [] { LoadEdited("  nodes: 2500", "  nodes: &n 2500\n  nodes_copy: *n"); },
+      "YAML anchors (&name) are not accepted"));
+  const std::string path = testing::TempDir("config") + "/structure.yaml";
+  testing::WriteFile(path, "a: 1\nb: *x\n");
+  // An alias without its anchor is a yaml-cpp syntax error; either way refused.
+  EXPECT_THROW(LoadStudyConfig(path), InputError);
+  const std::string text = DefaultText();
+  testing::WriteFile(path, text + "---\nname: second\n");
+  const int second = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); },
+                         "structure.yaml:" + std::to_string(second) +
+                             ": a second YAML document"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  nodes: 2500", "  nodes: !!int 2500"); },
+                         "YAML tags (tag:yaml.org,2002:int) are not accepted"));
+}
+
+// 10 levels of 10 aliases (9 KB) would expand to 10^10 nodes: refused at the
+// first anchor without walking them (the duplicate-key walk used to hang).
+TEST(StudyConfig, AliasBombRefusedQuickly) {
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    const std::string prev = "*l" + std::to_string(i - 1);
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const std::string path = testing::TempDir("config") + "/bomb.yaml";
+  testing::WriteFile(path, text);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(path); }, "bomb.yaml:1: YAML anchors"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+            1.0);
+}
+
+// Integers are decimal: YAML 1.1's octal (0241 = 161) and hex are not read.
+TEST(StudyConfig, IntegersAreDecimal) {
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: 0241").solver.nodes, 241);
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: +2500").solver.nodes, 2500);
+  for (const char* bad : {"0x9c4", "0o4704", "2_500", "+", "25e2", "99999999999999999999"}) {
+    EXPECT_TRUE(ThrowsWith([&] { LoadEdited("  nodes: 2500", std::string("  nodes: ") + bad); },
+                           "solver.nodes: expected an integer"))
+        << bad;
+  }
+}
+
 TEST(StudyConfig, CrossFieldChecks) {
   EXPECT_TRUE(ThrowsWith(
       [] {
@@ -138,6 +190,23 @@ TEST(StudyConfig, CrossFieldChecks) {
                    "min_gen_speed_radps: 0.9");
       },
       "min_gen_speed_radps: must be below rated_gen_speed_radps"));
+  // Bounds that would start after the horizon are never enforced.
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("bounds_start_s: 10.0", "bounds_start_s: 600"); },
+                         "constraints.bounds_start_s: must be below wind_cases.horizon_s (600 s)"));
+}
+
+// Sizes are bounded before any work (issue 20): the limit is in the message.
+TEST(StudyConfig, SizesBoundedBeforeWork) {
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  nodes: 2500", "  nodes: 1000000"); },
+                         "solver.nodes: value 1000000 is out of range [3, 100000]"));
+  EXPECT_EQ(LoadEdited("  nodes: 2500", "  nodes: 100000").solver.nodes, kMaxSolverNodes);
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("horizon_s: 600.0", "horizon_s: 100000"); },
+                         "wind_cases.time_step_s: horizon_s / time_step_s = 2e+06 samples, "
+                         "more than the 1e+06"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("spacing_cost_factor: 1.0", "spacing_cost_factor: 1e308"); },
+                         "cost.spacing_cost_factor: value 1e308 is out of range (0, 100]"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 // Keys that nothing reads are not accepted: a config still holding one gets
