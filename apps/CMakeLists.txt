@@ -35,3 +35,6 @@ target_link_libraries(resample_rotor_table PRIVATE fowtccd_core gflags)
 
 add_executable(validation_report tools/validation_report.cc)
 target_link_libraries(validation_report PRIVATE fowtccd_apps_common fowtccd_core gflags)
+
+add_executable(make_peak_shaving_table tools/make_peak_shaving_table.cc)
+target_link_libraries(make_peak_shaving_table PRIVATE fowtccd_core gflags)

@@ -40,6 +40,11 @@ turbine:
     max_pitch_rad: 0.5236          # 30 deg: last column of the Cp table
     cut_in_wind_mps: 3.0           # FACTS
     cut_out_wind_mps: 25.0         # FACTS
+    # Minimum blade pitch and maximum generator speed versus wind (peak
+    # shaving, region 2.5): ROSCO's PS_BldPitchMin (DISCON) and OpenFAST's
+    # below-rated operating points (SS2py.mat), derived by
+    # tools/make_peak_shaving_table (scripts/make-peak-shaving-table.sh).
+    peak_shaving_table: iea15_peak_shaving.txt
   rna:
     mass_kg: 991000.0              # RAFT turbine.mRNA
     cg_height_m: 149.0             # FACTS (RNA CG ~149 m above SWL)

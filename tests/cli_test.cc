@@ -266,6 +266,8 @@ TEST(Cli, LinearizeSmallGrid) {
           "column_diameter_m: {min: 6.0, max: 24.0, count: 3}");
   replace("performance_table: iea15_rotor_performance.txt",
           "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
+  replace("peak_shaving_table: iea15_peak_shaving.txt",
+          "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   testing::WriteFile(base + "/small.yaml", text);
   const CliRun r = Cli("linearize --config=" + base + "/small.yaml --out=" + base + "/db");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -387,7 +389,9 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   for (auto [a, b] : {std::pair<std::string, std::string>{"horizon_s: 600.0", "horizon_s: 60.0"},
                       {"nodes: 2500", "nodes: 241"},
                       {"performance_table: iea15_rotor_performance.txt",
-                       "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"}}) {
+                       "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"},
+                      {"peak_shaving_table: iea15_peak_shaving.txt",
+                       "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt"}}) {
     const size_t at = text.find(a);
     ASSERT_NE(at, std::string::npos) << a;
     text.replace(at, a.size(), b);

@@ -29,6 +29,12 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to,
   if (t != std::string::npos) {
     text.replace(t, key.size(), "performance_table: " + table);
   }
+  const std::string ps_key = "peak_shaving_table: iea15_peak_shaving.txt";
+  const size_t ps = text.find(ps_key);
+  if (ps != std::string::npos) {
+    text.replace(ps, ps_key.size(),
+                 "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
+  }
   const std::string path = testing::TempDir("config") + "/study.yaml";
   testing::WriteFile(path, text);
   if (path_out) *path_out = path;
@@ -138,6 +144,71 @@ TEST(StudyConfig, CrossFieldChecks) {
                    "min_gen_speed_radps: 0.9");
       },
       "min_gen_speed_radps: must be below rated_gen_speed_radps"));
+}
+
+// The peak-shaving table: the shipped one loads with its source's values
+// (ROSCO's DISCON PS_BldPitchMin and rated_rotor_speed at 25 m/s, OpenFAST's
+// SS2py.mat point at 10 m/s); interpolation is linear and held outside;
+// every malformed line is named by file and line.
+TEST(PeakShavingTable, ShippedTableAndInterpolation) {
+  const PeakShavingTable& t = testing::DefaultConfig().schedule.peak_shaving;
+  ASSERT_GE(t.wind_mps.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.wind_mps.front(), 3.0);   // PS_WindSpeeds(1)
+  EXPECT_DOUBLE_EQ(t.wind_mps.back(), 25.0);   // PS_WindSpeeds(60)
+  EXPECT_DOUBLE_EQ(t.MinBladePitch(25.0), 0.3013);    // PS_BldPitchMin(60)
+  EXPECT_DOUBLE_EQ(t.MaxGenSpeed(25.0), 0.7916813478);  // ROSCO yaml rated
+  EXPECT_NEAR(t.MinBladePitch(10.0), 0.04281, 1e-6);  // SS2py uop(3), 10 m/s
+  EXPECT_NEAR(t.MaxGenSpeed(10.0), 0.6985, 1e-6);     // SS2py xop(5), 10 m/s
+  EXPECT_DOUBLE_EQ(t.MinBladePitch(1.0), t.MinBladePitch(3.0));  // held
+  EXPECT_DOUBLE_EQ(t.MaxGenSpeed(40.0), t.MaxGenSpeed(25.0));
+
+  const std::string path = testing::TempDir("config") + "/ps.txt";
+  testing::WriteFile(path, "# c\n\n4 0.1 0.5\n6 0.3 0.7  # end\n");
+  const PeakShavingTable small = ReadPeakShavingTable(path);
+  EXPECT_DOUBLE_EQ(small.MinBladePitch(4.5), 0.15);
+  EXPECT_DOUBLE_EQ(small.MaxGenSpeed(5.0), 0.6);
+  EXPECT_DOUBLE_EQ(small.MinBladePitch(7.0), 0.3);
+  EXPECT_EQ(PeakShavingTable{}.MinBladePitch(5.0), -INFINITY);  // no table
+  EXPECT_EQ(PeakShavingTable{}.MaxGenSpeed(5.0), INFINITY);
+
+  struct Bad {
+    std::string text, message;
+  } bad[] = {
+      {"4 0.1 0.5\n6 0.3\n", "ps.txt:2: expected three numbers"},
+      {"4 0.1 0.5\n6 0.3 0.7 1\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n6 x 0.7\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n6 nan 0.7\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n4 0.3 0.7\n", "ps.txt:2: wind_mps must increase strictly"},
+      {"0 0.1 0.5\n4 0.3 0.7\n", "ps.txt:1: wind_mps must be > 0"},
+      {"4 2.0 0.5\n6 0.3 0.7\n", "ps.txt:1: min_blade_pitch_rad must be in"},
+      {"4 0.1 0.5\n6 0.3 0\n", "ps.txt:2: max_gen_speed_radps must be > 0"},
+      {"# only\n4 0.1 0.5\n", "needs at least two rows"},
+  };
+  for (const Bad& b : bad) {
+    testing::WriteFile(path, b.text);
+    EXPECT_TRUE(ThrowsWith([&] { ReadPeakShavingTable(path); }, b.message))
+        << b.text;
+  }
+  EXPECT_TRUE(ThrowsWith([] { ReadPeakShavingTable("/nonexistent/ps.txt"); },
+                         "/nonexistent/ps.txt: cannot read the peak-shaving table"));
+  // The config names the key when the table is missing.
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("peak_shaving_table: iea15_peak_shaving.txt",
+                   "peak_shaving_table: missing_table.txt");
+      },
+      "turbine.schedule.peak_shaving_table: "));
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("peak_shaving_table: iea15_peak_shaving.txt",
+                   "peak_shaving_table: missing_table.txt");
+      },
+      "missing_table.txt: cannot read the peak-shaving table"));
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("    peak_shaving_table: iea15_peak_shaving.txt\n", "");
+      },
+      "peak_shaving_table'"));
 }
 
 // Keys that nothing reads are not accepted: a config still holding one gets

@@ -405,6 +405,12 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to) {
         t, key.size(),
         "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
   }
+  const std::string ps_key = "peak_shaving_table: iea15_peak_shaving.txt";
+  const size_t ps = text.find(ps_key);
+  if (ps != std::string::npos) {
+    text.replace(ps, ps_key.size(),
+                 "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
+  }
   const std::string path = testing::TempDir("economics") + "/study.yaml";
   testing::WriteFile(path, text);
   return LoadStudyConfig(path);

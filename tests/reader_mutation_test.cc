@@ -218,9 +218,19 @@ bool AllDoublesFinite(const T& block) {
 
 bool ConfigFinite(const StudyConfig& c) {
   bool ok = AllDoublesFinite(c.environment) && AllDoublesFinite(c.drivetrain) &&
-            AllDoublesFinite(c.schedule) && AllDoublesFinite(c.rna) &&
+            AllDoublesFinite(c.rna) &&
             AllDoublesFinite(c.tower) && AllDoublesFinite(c.platform) &&
             AllDoublesFinite(c.mooring) && AllDoublesFinite(c.constraints);
+  const ScheduleConfig& d = c.schedule;  // holds the peak-shaving table too
+  for (double x : {d.rated_power_W, d.rated_gen_speed_radps, d.min_gen_speed_radps,
+                   d.optimal_tsr, d.fine_pitch_rad, d.max_pitch_rad, d.cut_in_wind_mps,
+                   d.cut_out_wind_mps}) {
+    ok = ok && std::isfinite(x);
+  }
+  for (const auto* column : {&d.peak_shaving.wind_mps, &d.peak_shaving.min_blade_pitch_rad,
+                             &d.peak_shaving.max_gen_speed_radps}) {
+    for (double x : *column) ok = ok && std::isfinite(x);
+  }
   const ObjectiveConfig& j = c.objective;  // may hold enums besides its doubles
   for (double x : {j.power_weight, j.torque_penalty, j.pitch_penalty, j.platform_pitch_penalty}) {
     ok = ok && std::isfinite(x);
@@ -264,6 +274,13 @@ std::string ShippedYaml() {
   if (t != std::string::npos) {
     text.replace(t, key.size(),
                  "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
+  }
+  const std::string ps_key = "peak_shaving_table: iea15_peak_shaving.txt";
+  const size_t ps = text.find(ps_key);
+  EXPECT_NE(ps, std::string::npos) << "test bug: peak-shaving table line not found";
+  if (ps != std::string::npos) {
+    text.replace(ps, ps_key.size(),
+                 "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
   return text;
 }
@@ -327,6 +344,30 @@ TEST(ReaderMutation, StudyYamlGivesFiniteResultsOrInputError) {
   RunMutations(ShippedYaml(), dir + "/study.yaml", 160, 2000,
                [](const std::string& p) { return ConfigFinite(LoadStudyConfig(p)); },
                YamlMustReject);
+}
+
+// A data row of the peak-shaving table (not blank, not a comment) that lost
+// a column or got a non-number must be rejected.
+bool PeakShavingMustReject(const Mutation& m) {
+  const std::string_view t = TrimBlanks(m.line);
+  return (m.kind == Kind::kDropColumn || m.kind == Kind::kBadValue) && !t.empty() &&
+         t[0] != '#';
+}
+
+TEST(ReaderMutation, PeakShavingTableGivesFiniteResultsOrInputError) {
+  const std::string dir = testing::TempDir("mutps");
+  RunMutations(testing::ReadFile(DataDir() + "/iea15_peak_shaving.txt"),
+               dir + "/iea15_peak_shaving.txt", 120, 4000,
+               [](const std::string& p) {
+                 const PeakShavingTable t = ReadPeakShavingTable(p);
+                 bool ok = true;
+                 for (const auto* c : {&t.wind_mps, &t.min_blade_pitch_rad,
+                                       &t.max_gen_speed_radps}) {
+                   for (double x : *c) ok = ok && std::isfinite(x);
+                 }
+                 return ok;
+               },
+               PeakShavingMustReject);
 }
 
 TEST(ReaderMutation, WndFilesGiveFiniteResultsOrInputError) {

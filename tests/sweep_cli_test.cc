@@ -104,6 +104,8 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
   };
   const std::string table = testing::ReadFile(DataDir() + "/iea15_rotor_performance.txt");
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);
+  const std::string schedule = testing::ReadFile(DataDir() + "/iea15_peak_shaving.txt");
+  testing::WriteFile(dir + "/iea15_peak_shaving.txt", schedule);
   const std::string ref = text_of("ref", base);
   EXPECT_EQ(text_of("layout", "# another comment\n" +
                                   Edited(base, {{"{min: 36.0, max: 78.0, count: 7}",
@@ -115,6 +117,10 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
   EXPECT_NE(text_of("value", Edited(base, {{"horizon_s: 600.0", "horizon_s: 60.0"}})), ref);
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table + "\n");
   EXPECT_NE(text_of("table", base), ref);
+  testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);
+  EXPECT_EQ(text_of("table_back", base), ref);
+  testing::WriteFile(dir + "/iea15_peak_shaving.txt", schedule + "\n");
+  EXPECT_NE(text_of("schedule", base), ref);
   EXPECT_THROW(CanonicalSettingsText(dir + "/missing.yaml"), InputError);
 }
 

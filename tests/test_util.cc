@@ -71,7 +71,10 @@ std::string ShortSweepConfig(const std::string& dir,
                             {{"horizon_s: 600.0", "horizon_s: 60.0"},
                              {"nodes: 2500", "nodes: 241"},
                              {table, "performance_table: " + DataDir() +
-                                         "/iea15_rotor_performance.txt"}});
+                                         "/iea15_rotor_performance.txt"},
+                             {"peak_shaving_table: iea15_peak_shaving.txt",
+                              "peak_shaving_table: " + DataDir() +
+                                  "/iea15_peak_shaving.txt"}});
   text = Edited(text, more);
   const std::string path = dir + "/short.yaml";
   WriteFile(path, text);

@@ -61,11 +61,125 @@ TEST_F(NominalTrim, RatedPowerAndSpeedLimits) {
 }
 
 TEST_F(NominalTrim, RegionsInScheduleOrder) {
+  const StudyConfig& c = model_->config();
   EXPECT_EQ(At(4).region, Region::kMinSpeed);
-  EXPECT_EQ(At(9).region, Region::kBelowRated);
-  EXPECT_NEAR(At(9).y[kOutTsr], 9.0, 1e-9);
-  EXPECT_DOUBLE_EQ(At(9).u[kBladePitch], 0.0);
+  // TSR tracking between the minimum speed and the table's speed limit.
+  EXPECT_EQ(At(7.6).region, Region::kBelowRated);
+  EXPECT_NEAR(At(7.6).y[kOutTsr], 9.0, 1e-9);
+  EXPECT_DOUBLE_EQ(At(7.6).u[kBladePitch], ScheduleMinBladePitch(c, 7.6));
+  // Peak shaving: speed at the limit, pitch at the minimum, below rated.
+  for (double w : {9.0, 10.0}) {
+    const OperatingPoint op = At(w);
+    EXPECT_EQ(op.region, Region::kTransition) << w;
+    EXPECT_NEAR(op.x[kGenSpeed], ScheduleSpeedLimit(c, w), 1e-12) << w;
+    EXPECT_NEAR(op.u[kBladePitch], ScheduleMinBladePitch(c, w), 1e-12) << w;
+    EXPECT_LT(op.u[kGenTorque], RatedGenTorque(c)) << w;
+  }
   EXPECT_EQ(At(15).region, Region::kAboveRated);
+}
+
+// Without a peak-shaving table (no limits) the schedule is the standard one:
+// TSR tracking at fine pitch up to rated speed.
+TEST(Trim, EmptyTableIsTheStandardSchedule) {
+  StudyConfig c = testing::DefaultConfig();
+  c.schedule.peak_shaving = PeakShavingTable{};
+  const FowtModel m(c, LoadRotorPerformance(c), 51.75, 12.5);
+  const TrimResult t = Trim(m, 9.0);
+  ASSERT_TRUE(t.ok) << t.message;
+  EXPECT_EQ(t.point.region, Region::kBelowRated);
+  EXPECT_NEAR(t.point.y[kOutTsr], 9.0, 1e-9);
+  EXPECT_DOUBLE_EQ(t.point.u[kBladePitch], 0.0);
+  // Rated wind of the standard schedule (fowtccd trim before the table:
+  // 10.8964 m/s); just above it rated speed and power.
+  const double rated_wind = RatedWindSpeed(m);
+  EXPECT_NEAR(rated_wind, 10.8964, 1e-4);
+  const TrimResult r = Trim(m, rated_wind + 1e-6);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.point.region, Region::kAboveRated);
+  EXPECT_NEAR(r.point.x[kGenSpeed], c.schedule.rated_gen_speed_radps, 1e-12);
+  EXPECT_NEAR(r.point.y[kOutGenPower], c.schedule.rated_power_W, 1e-3);
+}
+
+// The schedule's limits hold at every wind: pitch never below beta_min(w)
+// (so never below ROSCO's PS_BldPitchMin, which the table's minimum pitch
+// bounds from above), speed within [omega_min, omega_lim(w)], torque at most
+// rated; the trim stays stationary.
+TEST_F(NominalTrim, ScheduleLimitsHoldAtEveryWind) {
+  const StudyConfig& c = model_->config();
+  for (double w = 3; w <= 25 + 1e-9; w += 0.05) {
+    const OperatingPoint op = At(w);
+    EXPECT_GE(op.u[kBladePitch], ScheduleMinBladePitch(c, w) - 1e-12) << w;
+    EXPECT_GE(op.u[kBladePitch], c.schedule.peak_shaving.MinBladePitch(w) - 1e-12)
+        << w;
+    EXPECT_LE(op.x[kGenSpeed], ScheduleSpeedLimit(c, w) + 1e-12) << w;
+    EXPECT_GE(op.x[kGenSpeed], c.schedule.min_gen_speed_radps - 1e-12) << w;
+    EXPECT_LE(op.u[kGenTorque], RatedGenTorque(c) * (1 + 1e-12)) << w;
+    EXPECT_LE(op.residual, 1e-9) << w;
+  }
+}
+
+// Continuity across every region boundary: the boundary is located by
+// bisection, and the operating points just below and above it agree.
+TEST_F(NominalTrim, ContinuousAcrossRegionBoundaries) {
+  int boundaries = 0;
+  double prev_w = 3;
+  Region prev = At(prev_w).region;
+  for (double w = 3.05; w <= 25 + 1e-9; w += 0.05) {
+    const Region r = At(w).region;
+    if (r != prev) {
+      double lo = prev_w, hi = w;
+      for (int k = 0; k < 40; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (At(mid).region == prev ? lo : hi) = mid;
+      }
+      const OperatingPoint a = At(lo), b = At(hi);
+      EXPECT_NEAR(a.x[kGenSpeed], b.x[kGenSpeed], 1e-6) << lo;
+      EXPECT_NEAR(a.x[kPitch], b.x[kPitch], 1e-6) << lo;
+      EXPECT_NEAR(a.u[kBladePitch], b.u[kBladePitch], 1e-6) << lo;
+      EXPECT_NEAR(a.u[kGenTorque] / RatedGenTorque(model_->config()),
+                  b.u[kGenTorque] / RatedGenTorque(model_->config()), 1e-6)
+          << lo;
+      ++boundaries;
+    }
+    prev = r;
+    prev_w = w;
+  }
+  EXPECT_GE(boundaries, 3);  // min speed, tracking, transition, above rated
+}
+
+// Where the table does not bind (above rated from 12 m/s, where the
+// above-rated pitch exceeds ROSCO's minimum), the operating points are the
+// standard schedule's: rated speed and power unchanged.
+TEST_F(NominalTrim, AboveRatedUnchangedWhereTheTableDoesNotBind) {
+  StudyConfig c = model_->config();
+  c.schedule.peak_shaving = PeakShavingTable{};
+  const FowtModel standard(c, LoadRotorPerformance(c), 51.75, 12.5);
+  for (double w = 12; w <= 25; w += 0.5) {
+    const TrimResult t = Trim(standard, w);
+    ASSERT_TRUE(t.ok) << t.message;
+    const OperatingPoint op = At(w);
+    ASSERT_GT(t.point.u[kBladePitch], ScheduleMinBladePitch(model_->config(), w));
+    EXPECT_EQ(op.region, Region::kAboveRated) << w;
+    for (int i = 0; i < kNumStates; ++i) {
+      EXPECT_NEAR(op.x[i], t.point.x[i], 1e-9 * (1 + std::abs(t.point.x[i])));
+    }
+    EXPECT_NEAR(op.u[kBladePitch], t.point.u[kBladePitch], 1e-9) << w;
+    EXPECT_NEAR(op.y[kOutGenPower], 15e6, 1e-6 * 15e6) << w;
+  }
+}
+
+// Issue #18, item 4: at 10 m/s the nominal plant's trim is within 5 % of
+// OpenFAST's aerodynamic thrust, 3 % of its power and 0.3 deg of its
+// platform pitch. Reference: SS2py.mat (WISDEM/WEIS
+// weis/dtqpy/examples/Linear-Quadratic/fowt, commit 2ef6259f), the point at
+// 10 m/s: yop 'AD RtAeroFxh' 1,682 kN; electrical power
+// 0.9655 x uop(2) 16.46 MN m x xop(5) 0.6985 rad/s = 11.10 MW; xop(1)
+// 0.07213 rad = 4.13 deg (FACTS.md, "What the OpenFAST-derived models say").
+TEST_F(NominalTrim, PeakShavingAtTenMetersPerSecondMatchesOpenFast) {
+  const OperatingPoint op = At(10.0);
+  EXPECT_NEAR(op.y[kOutRotorThrust], 1682e3, 0.05 * 1682e3);
+  EXPECT_NEAR(op.y[kOutGenPower], 11.10e6, 0.03 * 11.10e6);
+  EXPECT_NEAR(op.x[kPitch], 4.13 * kDeg, 0.3 * kDeg);
 }
 
 // OpenFAST-derived reference values, read from SS2py.mat (WISDEM/WEIS,

@@ -73,6 +73,20 @@ std::string CanonicalSettingsText(const std::string& config_path) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text += "rotor_table_fnv1a=" + Fnv1a64Hex(bytes) + "\n";
   text += "rotor_table_bytes=" + std::to_string(bytes.size()) + "\n";
+  const YAML::Node ps = root["turbine"]["schedule"]["peak_shaving_table"];
+  if (!ps || !ps.IsScalar()) {
+    throw InputError(
+        config_path +
+        ": turbine.schedule.peak_shaving_table: expected a file name");
+  }
+  const std::string ps_path = ResolveRelative(ps.Scalar(), config_path);
+  std::ifstream ps_in(ps_path, std::ios::binary);
+  if (!ps_in)
+    throw InputError(ps_path + ": cannot read the peak-shaving table");
+  const std::string ps_bytes((std::istreambuf_iterator<char>(ps_in)),
+                             std::istreambuf_iterator<char>());
+  text += "peak_shaving_table_fnv1a=" + Fnv1a64Hex(ps_bytes) + "\n";
+  text += "peak_shaving_table_bytes=" + std::to_string(ps_bytes.size()) + "\n";
   return text;
 }
 

@@ -10,6 +10,8 @@
 // (turbine.rotor.performance_table, resolved relative to the config file):
 //   rotor_table_fnv1a=<16 hex digits>   FNV-1a 64 of the file's bytes
 //   rotor_table_bytes=<size>
+// and two more, peak_shaving_table_fnv1a= and peak_shaving_table_bytes=, for
+// the schedule's peak-shaving table (turbine.schedule.peak_shaving_table),
 // so a changed table changes the key although its path does not.
 #ifndef FOWTCCD_CORE_CONFIG_CANONICAL_SETTINGS_H_
 #define FOWTCCD_CORE_CONFIG_CANONICAL_SETTINGS_H_
@@ -19,7 +21,7 @@
 namespace fowtccd {
 
 // Throws InputError naming the file for an unreadable or malformed YAML or
-// an unreadable rotor table.
+// an unreadable rotor or peak-shaving table.
 std::string CanonicalSettingsText(const std::string& config_path);
 
 }  // namespace fowtccd

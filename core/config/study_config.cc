@@ -93,6 +93,12 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     d.max_pitch_rad = s.Number("max_pitch_rad", Range::Closed(0, 1.6));
     d.cut_in_wind_mps = s.Number("cut_in_wind_mps", kPos);
     d.cut_out_wind_mps = s.Number("cut_out_wind_mps", kPos);
+    try {
+      d.peak_shaving = ReadPeakShavingTable(
+          ResolveRelative(s.String("peak_shaving_table"), path));
+    } catch (const InputError& e) {
+      throw InputError(s.Where("peak_shaving_table", e.what()));
+    }
     if (!(d.min_gen_speed_radps < d.rated_gen_speed_radps)) {
       throw InputError(s.Where("min_gen_speed_radps",
                                "must be below rated_gen_speed_radps (" +

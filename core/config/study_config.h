@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/config/peak_shaving_table.h"
+
 namespace fowtccd {
 
 struct EnvironmentConfig {
@@ -43,6 +45,7 @@ struct ScheduleConfig {
   double max_pitch_rad;           // trim fails above this
   double cut_in_wind_mps;
   double cut_out_wind_mps;
+  PeakShavingTable peak_shaving;  // key peak_shaving_table: the file
 };
 
 struct RnaConfig {

@@ -30,6 +30,17 @@ double RatedGenTorque(const StudyConfig& c) {
          (c.drivetrain.generator_efficiency * c.schedule.rated_gen_speed_radps);
 }
 
+double ScheduleMinBladePitch(const StudyConfig& c, double wind_mps) {
+  return std::max(c.schedule.fine_pitch_rad,
+                  c.schedule.peak_shaving.MinBladePitch(wind_mps));
+}
+
+double ScheduleSpeedLimit(const StudyConfig& c, double wind_mps) {
+  return std::max(c.schedule.min_gen_speed_radps,
+                  std::min(c.schedule.rated_gen_speed_radps,
+                           c.schedule.peak_shaving.MaxGenSpeed(wind_mps)));
+}
+
 namespace {
 
 // Unknowns z = [pitch, tower_defl, gen_speed, torque / rated torque, beta].
@@ -41,6 +52,8 @@ struct Problem {
   double wind;
   Region region;
   double rated_torque;  // also the scale of the torque unknown
+  double min_pitch;     // beta_min(w), rad
+  double speed_limit;   // omega_lim(w), rad/s
 
   template <class T>
   void Residual(const T* z, T* r) const {
@@ -60,20 +73,20 @@ struct Problem {
         r[3] = (z[2] - c.schedule.min_gen_speed_radps) / w_rated;
         // Cp-maximizing pitch, never below fine pitch.
         const T best = model->rotor().CpMaxPitch(y[kOutTsr]);
-        const T fine(c.schedule.fine_pitch_rad);
-        r[4] = z[4] - (best > fine ? best : fine);
+        const T floor(min_pitch);
+        r[4] = z[4] - (best > floor ? best : floor);
         break;
       }
       case Region::kBelowRated:
         r[3] = (y[kOutTsr] - c.schedule.optimal_tsr) / c.schedule.optimal_tsr;
-        r[4] = z[4] - c.schedule.fine_pitch_rad;
+        r[4] = z[4] - min_pitch;
         break;
       case Region::kTransition:
-        r[3] = (z[2] - w_rated) / w_rated;
-        r[4] = z[4] - c.schedule.fine_pitch_rad;
+        r[3] = (z[2] - speed_limit) / w_rated;
+        r[4] = z[4] - min_pitch;
         break;
       case Region::kAboveRated:
-        r[3] = (z[2] - w_rated) / w_rated;
+        r[3] = (z[2] - speed_limit) / w_rated;
         r[4] = z[3] - 1.0;  // tau_g = rated torque
         break;
     }
@@ -167,7 +180,10 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
   const StudyConfig& c = model.config();
   const FowtParameters& p = model.params();
   const double rated_torque = RatedGenTorque(c);
-  Problem prob{&model, wind, Region::kBelowRated, rated_torque};
+  const double min_pitch = ScheduleMinBladePitch(c, wind);
+  const double speed_limit = ScheduleSpeedLimit(c, wind);
+  Problem prob{&model,       wind,      Region::kBelowRated,
+               rated_torque, min_pitch, speed_limit};
 
   // Initial guess: level platform, TSR tracking speed, power-balance torque.
   const double omega_opt =
@@ -191,8 +207,7 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
   };
 
   const double w_min = c.schedule.min_gen_speed_radps;
-  const double w_rated = c.schedule.rated_gen_speed_radps;
-  const double beta0 = c.schedule.fine_pitch_rad;
+  const double beta0 = min_pitch;
   // Initial guess for a region, from a level-platform estimate.
   auto start = [&](Region region, double* z) {
     switch (region) {
@@ -203,21 +218,22 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
         guess(omega_opt, beta0, aero_torque_guess(omega_opt, beta0), z);
         break;
       case Region::kTransition:
-        guess(w_rated, beta0,
-              std::min(aero_torque_guess(w_rated, beta0), rated_torque), z);
+        guess(speed_limit, beta0,
+              std::min(aero_torque_guess(speed_limit, beta0), rated_torque), z);
         break;
       case Region::kAboveRated:
-        guess(w_rated, GuessAbovePitch(model, wind, rated_torque), rated_torque,
-              z);
+        guess(speed_limit,
+              std::max(beta0, GuessAbovePitch(model, wind, rated_torque)),
+              rated_torque, z);
         break;
     }
     z[0] = std::max(-0.2, std::min(0.2, z[0]));  // the guess, not a limit
   };
   // First region from the estimate, then move to a neighbour while the
   // solution contradicts its region (at most three moves).
-  Region region = omega_opt < w_min ? Region::kMinSpeed
-                  : omega_opt > w_rated ? Region::kTransition
-                                        : Region::kBelowRated;
+  Region region = omega_opt < w_min         ? Region::kMinSpeed
+                  : omega_opt > speed_limit ? Region::kTransition
+                                            : Region::kBelowRated;
   double z[kNz];
   double res = 0;
   bool ok = false;
@@ -237,14 +253,14 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
         break;
       case Region::kBelowRated:
         if (z[2] < w_min) next = Region::kMinSpeed;
-        if (z[2] > w_rated) next = Region::kTransition;
+        if (z[2] > speed_limit) next = Region::kTransition;
         break;
       case Region::kTransition:
         if (z[3] > 1.0) next = Region::kAboveRated;
         if (y[kOutTsr] > c.schedule.optimal_tsr) next = Region::kBelowRated;
         break;
-      case Region::kAboveRated:  // pitch would go below fine
-        if (z[4] < beta0) next = Region::kTransition;
+      case Region::kAboveRated:  // pitch would go below its minimum
+        if (z[4] < min_pitch) next = Region::kTransition;
         break;
     }
     if (next == region) break;
@@ -281,9 +297,10 @@ TrimResult Trim(const FowtModel& model, double wind, const TrimOptions& opt) {
     return result;
   }
   if (op.u[kBladePitch] > c.schedule.max_pitch_rad + 1e-12 ||
-      op.u[kBladePitch] < c.schedule.fine_pitch_rad - 1e-12) {
+      op.u[kBladePitch] < min_pitch - 1e-12) {
     result.message = at + ": blade pitch " + Num(op.u[kBladePitch]) +
-                     " rad outside [fine, max_pitch_rad]";
+                     " rad outside [" + Num(min_pitch) +
+                     " (schedule minimum), max_pitch_rad]";
     return result;
   }
   result.ok = true;
