@@ -112,8 +112,10 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), first_history);
 
   // --initial=store: every stable plant stored so far (the sweep's and the
-  // runs') is the initial design, reused without a solve; three infill
-  // plants follow, and the optimum cannot be worse than the best stored.
+  // runs') is the initial design, reused without a solve; up to three infill
+  // plants follow (fewer only when the search stops on its tolerance or
+  // finds no candidate, not on the budget), and the optimum cannot be worse
+  // than the best stored.
   const std::string store = dir + "/results.sqlite";
   const long long stable =
       StoreCount(store, "SELECT count(*) FROM plants WHERE design_feasible = 1");
@@ -125,10 +127,15 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   EXPECT_EQ(std::count_if(hist3.begin(), hist3.end(),
                           [](const std::vector<std::string>& r) { return r[0] == "0"; }),
             stable);
-  EXPECT_EQ(s3["plant_evaluations"].get<long long>(), stable + 3);
+  const long long infill = s3["plant_evaluations"].get<long long>() - stable;
+  RecordProperty("seeded_infill", std::to_string(infill));
+  RecordProperty("seeded_stop_reason", s3["stop_reason"].get<std::string>());
+  EXPECT_GE(infill, 1) << seeded.out;
+  EXPECT_LE(infill, 3) << seeded.out;
+  if (infill < 3) EXPECT_NE(s3["stop_reason"].get<std::string>(), "budget") << seeded.out;
   EXPECT_GE(s3["reused"].get<long long>(), stable);
   EXPECT_EQ(s3["inner_solves"].get<long long>(),
-            11 * (stable + 3 - s3["reused"].get<long long>()));
+            11 * (stable + infill - s3["reused"].get<long long>()));
   EXPECT_LE(s3["lcoe_per_MWh"].get<double>(), lcoe);
 }
 
