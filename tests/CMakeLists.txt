@@ -42,6 +42,10 @@ foreach(t ${FOWTCCD_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
 endforeach()
 add_dependencies(cli_test fowtccd)
+# config_test regenerates the shipped peak-shaving table with its tool.
+add_dependencies(config_test make_peak_shaving_table)
+target_compile_definitions(config_test PRIVATE
+  FOWTCCD_PEAK_SHAVING_TOOL_PATH="$<TARGET_FILE:make_peak_shaving_table>")
 add_dependencies(sweep_cli_test fowtccd)
 add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
 #include "tests/test_util.h"
@@ -209,6 +211,36 @@ TEST(PeakShavingTable, ShippedTableAndInterpolation) {
         LoadEdited("    peak_shaving_table: iea15_peak_shaving.txt\n", "");
       },
       "peak_shaving_table'"));
+}
+
+// data/iea15_peak_shaving.txt is what scripts/make-peak-shaving-table.sh
+// derives from the sources in ../shared/data (byte for byte); the tool's bad
+// input is a one-line error naming the file, with exit status 2.
+TEST(PeakShavingTable, ShippedTableIsTheToolsDerivation) {
+  const std::string deck = "openfast-model/IEA-15-240-RWT-UMaineSemi/";
+  FOWTCCD_REQUIRE_SHARED(discon, deck + "IEA-15-240-RWT-UMaineSemi_DISCON.IN");
+  FOWTCCD_REQUIRE_SHARED(yaml, deck + "IEA-15-240-RWT-UMaineSemi_ROSCO.yaml");
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const std::string tool = FOWTCCD_PEAK_SHAVING_TOOL_PATH;
+  const std::string out = testing::TempDir("config") + "/derived.txt";
+  const testing::CommandRun r = testing::RunCommand(
+      tool + " --discon=" + discon + " --rosco-yaml=" + yaml + " --weis-mat=" + mat +
+      " --out=" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(testing::ReadFile(out),
+            testing::ReadFile(DataDir() + "/iea15_peak_shaving.txt"));
+
+  const std::string bad = testing::TempDir("config") + "/bad_DISCON.IN";
+  testing::WriteFile(bad, "60   ! PS_BldPitchMin_N\n0.1 0.2  ! PS_WindSpeeds - x\n");
+  const testing::CommandRun e = testing::RunCommand(
+      tool + " --discon=" + bad + " --rosco-yaml=" + yaml + " --out=" + out + ".bad");
+  EXPECT_EQ(e.code, 2) << e.out;
+  EXPECT_NE(e.out.find(bad + ": no entry PS_BldPitchMin"), std::string::npos) << e.out;
+  EXPECT_FALSE(std::filesystem::exists(out + ".bad"));
+  const testing::CommandRun m = testing::RunCommand(tool + " --out=" + out);
+  EXPECT_EQ(m.code, 2) << m.out;
+  EXPECT_NE(m.out.find("--discon, --rosco-yaml and --out are required"), std::string::npos)
+      << m.out;
 }
 
 // Keys that nothing reads are not accepted: a config still holding one gets

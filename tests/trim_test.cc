@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
+#include "core/io/matlab_lpv.h"
 #include "core/linear/linearize.h"
 #include "tests/test_util.h"
 
@@ -226,6 +229,63 @@ TEST_F(NominalTrim, PlatformPitchAndTowerModes) {
   const double median = periods[periods.size() / 2];
   EXPECT_GE(median, 25.0);
   EXPECT_LE(median, 32.0);
+}
+
+// The constants above are SS2py.mat's: checked against the file when
+// ../shared/data is present.
+TEST(Trim, TenMetersPerSecondReferenceIsSs2pys) {
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const LinearModelSet set = ReadWeisMat(mat);
+  const LinearPoint* p = nullptr;
+  for (const LinearPoint& q : set.points) {
+    if (std::abs(q.wind_mps - 10.0) < 1e-9) p = &q;
+  }
+  ASSERT_NE(p, nullptr) << "no 10 m/s point in " << mat;
+  EXPECT_NEAR(p->yop(set.OutputIndex("rotor_thrust_N")), 1682e3, 0.5e3);
+  const double power = 0.9655 * p->uop(set.InputIndex("gen_torque_Nm")) *
+                       p->xop(set.StateIndex("gen_speed_radps"));
+  EXPECT_NEAR(power, 11.10e6, 0.005e6);
+  EXPECT_NEAR(p->xop(set.StateIndex("platform_pitch_rad")), 4.13 * kDeg,
+              0.005 * kDeg);
+}
+
+// The numbers of DISCON entry `key` (the values before its '!').
+std::vector<double> DisconValues(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t bang = line.find('!');
+    if (bang == std::string::npos) continue;
+    std::istringstream desc(line.substr(bang + 1));
+    std::string name;
+    desc >> name;
+    if (name != key) continue;
+    std::istringstream values(line.substr(0, bang));
+    std::vector<double> out;
+    for (double v; values >> v;) out.push_back(v);
+    return out;
+  }
+  return {};
+}
+
+// The requirement against its source: at every wind the trimmed
+// pitch is at least ROSCO's PS_BldPitchMin of the deck's DISCON
+// (linear in PS_WindSpeeds, as ROSCO interpolates it).
+TEST_F(NominalTrim, PitchNeverBelowTheDisconMinimum) {
+  FOWTCCD_REQUIRE_SHARED(
+      discon,
+      "openfast-model/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_DISCON.IN");
+  const std::vector<double> w = DisconValues(discon, "PS_WindSpeeds");
+  const std::vector<double> b = DisconValues(discon, "PS_BldPitchMin");
+  ASSERT_EQ(w.size(), 60u);
+  ASSERT_EQ(b.size(), 60u);
+  PeakShavingTable rosco;
+  rosco.wind_mps = w;
+  rosco.min_blade_pitch_rad = b;
+  rosco.max_gen_speed_radps = b;  // unused
+  for (double v = 3; v <= 25 + 1e-9; v += 0.05) {
+    EXPECT_GE(At(v).u[kBladePitch], rosco.MinBladePitch(v) - 1e-12) << v;
+  }
 }
 
 TEST(Trim, StaticallyUnstableDesignIsRefusedNotTrimmed) {

@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -211,12 +212,25 @@ int DoMain() {
     text << std::setprecision(4) << w << "  " << std::setprecision(6) << beta
          << "  " << std::setprecision(10) << omega << "\n";
   }
-  std::ofstream out(FLAGS_out);
-  out << text.str();
-  if (!out) throw InputError(FLAGS_out + ": cannot write");
-  // Read back: what the trim will read must parse.
-  const fowtccd::PeakShavingTable check =
-      fowtccd::ReadPeakShavingTable(FLAGS_out);
+  // Written beside the target, read back (what the trim will read must
+  // parse), then renamed: no partial table.
+  const std::string tmp = FLAGS_out + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text.str();
+    if (!out.flush()) throw InputError(tmp + ": cannot write");
+  }
+  fowtccd::PeakShavingTable check;
+  try {
+    check = fowtccd::ReadPeakShavingTable(tmp);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), FLAGS_out.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(FLAGS_out + ": cannot write");
+  }
   std::cout << check.wind_mps.size() << " rows, " << of_wind.size()
             << " from OpenFAST's operating points\n";
   return 0;
