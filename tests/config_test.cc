@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
 #include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
@@ -31,6 +32,12 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to,
   const size_t t = text.find(key);
   if (t != std::string::npos) {
     text.replace(t, key.size(), "performance_table: " + table);
+  }
+  const std::string ps_key = "peak_shaving_table: iea15_peak_shaving.txt";
+  const size_t ps = text.find(ps_key);
+  if (ps != std::string::npos) {
+    text.replace(ps, ps_key.size(),
+                 "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
   const std::string path = testing::TempDir("config") + "/study.yaml";
   testing::WriteFile(path, text);
@@ -207,6 +214,101 @@ TEST(StudyConfig, SizesBoundedBeforeWork) {
   EXPECT_TRUE(ThrowsWith([] { LoadEdited("spacing_cost_factor: 1.0", "spacing_cost_factor: 1e308"); },
                          "cost.spacing_cost_factor: value 1e308 is out of range (0, 100]"));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+// The peak-shaving table: the shipped one loads with its source's values
+// (ROSCO's DISCON PS_BldPitchMin and rated_rotor_speed at 25 m/s, OpenFAST's
+// SS2py.mat point at 10 m/s); interpolation is linear and held outside;
+// every malformed line is named by file and line.
+TEST(PeakShavingTable, ShippedTableAndInterpolation) {
+  const PeakShavingTable& t = testing::DefaultConfig().schedule.peak_shaving;
+  ASSERT_GE(t.wind_mps.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.wind_mps.front(), 3.0);   // PS_WindSpeeds(1)
+  EXPECT_DOUBLE_EQ(t.wind_mps.back(), 25.0);   // PS_WindSpeeds(60)
+  EXPECT_DOUBLE_EQ(t.MinBladePitch(25.0), 0.3013);    // PS_BldPitchMin(60)
+  EXPECT_DOUBLE_EQ(t.MaxGenSpeed(25.0), 0.7916813478);  // ROSCO yaml rated
+  EXPECT_NEAR(t.MinBladePitch(10.0), 0.04281, 1e-6);  // SS2py uop(3), 10 m/s
+  EXPECT_NEAR(t.MaxGenSpeed(10.0), 0.6985, 1e-6);     // SS2py xop(5), 10 m/s
+  EXPECT_DOUBLE_EQ(t.MinBladePitch(1.0), t.MinBladePitch(3.0));  // held
+  EXPECT_DOUBLE_EQ(t.MaxGenSpeed(40.0), t.MaxGenSpeed(25.0));
+
+  const std::string path = testing::TempDir("config") + "/ps.txt";
+  testing::WriteFile(path, "# c\n\n4 0.1 0.5\n6 0.3 0.7  # end\n");
+  const PeakShavingTable small = ReadPeakShavingTable(path);
+  EXPECT_DOUBLE_EQ(small.MinBladePitch(4.5), 0.15);
+  EXPECT_DOUBLE_EQ(small.MaxGenSpeed(5.0), 0.6);
+  EXPECT_DOUBLE_EQ(small.MinBladePitch(7.0), 0.3);
+  EXPECT_EQ(PeakShavingTable{}.MinBladePitch(5.0), -INFINITY);  // no table
+  EXPECT_EQ(PeakShavingTable{}.MaxGenSpeed(5.0), INFINITY);
+
+  struct Bad {
+    std::string text, message;
+  } bad[] = {
+      {"4 0.1 0.5\n6 0.3\n", "ps.txt:2: expected three numbers"},
+      {"4 0.1 0.5\n6 0.3 0.7 1\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n6 x 0.7\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n6 nan 0.7\n", "ps.txt:2: expected three finite numbers"},
+      {"4 0.1 0.5\n4 0.3 0.7\n", "ps.txt:2: wind_mps must increase strictly"},
+      {"0 0.1 0.5\n4 0.3 0.7\n", "ps.txt:1: wind_mps must be > 0"},
+      {"4 2.0 0.5\n6 0.3 0.7\n", "ps.txt:1: min_blade_pitch_rad must be in"},
+      {"4 0.1 0.5\n6 0.3 0\n", "ps.txt:2: max_gen_speed_radps must be > 0"},
+      {"# only\n4 0.1 0.5\n", "needs at least two rows"},
+  };
+  for (const Bad& b : bad) {
+    testing::WriteFile(path, b.text);
+    EXPECT_TRUE(ThrowsWith([&] { ReadPeakShavingTable(path); }, b.message))
+        << b.text;
+  }
+  EXPECT_TRUE(ThrowsWith([] { ReadPeakShavingTable("/nonexistent/ps.txt"); },
+                         "/nonexistent/ps.txt: cannot read the peak-shaving table"));
+  // The config names the key when the table is missing.
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("peak_shaving_table: iea15_peak_shaving.txt",
+                   "peak_shaving_table: missing_table.txt");
+      },
+      "turbine.schedule.peak_shaving_table: "));
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("peak_shaving_table: iea15_peak_shaving.txt",
+                   "peak_shaving_table: missing_table.txt");
+      },
+      "missing_table.txt: cannot read the peak-shaving table"));
+  EXPECT_TRUE(ThrowsWith(
+      [] {
+        LoadEdited("    peak_shaving_table: iea15_peak_shaving.txt\n", "");
+      },
+      "peak_shaving_table'"));
+}
+
+// data/iea15_peak_shaving.txt is what scripts/make-peak-shaving-table.sh
+// derives from the sources in ../shared/data (byte for byte); the tool's bad
+// input is a one-line error naming the file, with exit status 2.
+TEST(PeakShavingTable, ShippedTableIsTheToolsDerivation) {
+  const std::string deck = "openfast-model/IEA-15-240-RWT-UMaineSemi/";
+  FOWTCCD_REQUIRE_SHARED(discon, deck + "IEA-15-240-RWT-UMaineSemi_DISCON.IN");
+  FOWTCCD_REQUIRE_SHARED(yaml, deck + "IEA-15-240-RWT-UMaineSemi_ROSCO.yaml");
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const std::string tool = FOWTCCD_PEAK_SHAVING_TOOL_PATH;
+  const std::string out = testing::TempDir("config") + "/derived.txt";
+  const testing::CommandRun r = testing::RunCommand(
+      tool + " --discon=" + discon + " --rosco-yaml=" + yaml + " --weis-mat=" + mat +
+      " --out=" + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(testing::ReadFile(out),
+            testing::ReadFile(DataDir() + "/iea15_peak_shaving.txt"));
+
+  const std::string bad = testing::TempDir("config") + "/bad_DISCON.IN";
+  testing::WriteFile(bad, "60   ! PS_BldPitchMin_N\n0.1 0.2  ! PS_WindSpeeds - x\n");
+  const testing::CommandRun e = testing::RunCommand(
+      tool + " --discon=" + bad + " --rosco-yaml=" + yaml + " --out=" + out + ".bad");
+  EXPECT_EQ(e.code, 2) << e.out;
+  EXPECT_NE(e.out.find(bad + ": no entry PS_BldPitchMin"), std::string::npos) << e.out;
+  EXPECT_FALSE(std::filesystem::exists(out + ".bad"));
+  const testing::CommandRun m = testing::RunCommand(tool + " --out=" + out);
+  EXPECT_EQ(m.code, 2) << m.out;
+  EXPECT_NE(m.out.find("--discon, --rosco-yaml and --out are required"), std::string::npos)
+      << m.out;
 }
 
 // Keys that nothing reads are not accepted: a config still holding one gets
