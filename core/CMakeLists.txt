@@ -56,6 +56,12 @@ target_link_libraries(fowtccd_ocp
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres LAPACK::LAPACK PkgConfig::IPOPT)
 
+fowtccd_add_layer(replay DIR core/replay
+  SOURCES replay/replay.cc
+  PUBLIC model ocp wind
+  PRIVATE util)
+target_link_libraries(fowtccd_replay PUBLIC Eigen3::Eigen)
+
 fowtccd_add_layer(economics DIR core/economics
   SOURCES economics/weibull.cc economics/aep.cc economics/capital_cost.cc
           economics/lcoe.cc
@@ -66,11 +72,11 @@ fowtccd_add_layer(outer DIR core/outer
   SOURCES outer/plant_evaluation.cc outer/results_store.cc
           outer/sweep.cc outer/warm_starts.cc outer/progress.cc outer/optimizer.cc
   PUBLIC config economics ocp wind
-  PRIVATE linear lpv model util surrogate)
+  PRIVATE linear lpv model replay util surrogate)
 target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)
 
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)
 target_link_libraries(fowtccd_core INTERFACE
   fowtccd_util fowtccd_config fowtccd_model fowtccd_linear fowtccd_io
-  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_economics fowtccd_outer)
+  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_replay fowtccd_economics fowtccd_outer)

@@ -21,6 +21,7 @@ set(FOWTCCD_TESTS
   validation_test
   wind_test
   ocp_test
+  replay_test
   banded_lu_test
   economics_test
   infeasibility_certificate_test

@@ -327,6 +327,24 @@ TEST(Cli, WindCaseSeries) {
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
 }
 
+TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
+  // The WEIS export's linear models book more power in case 3 than the rotor
+  // can give (docs/ocp.md): the optimum is above the ceiling, its replay on
+  // the nominal ROM is not consistent, and stderr says so in one line.
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const std::string dir = testing::TempDir("cli") + "/ss2py";
+  const CliRun r = Cli("solve --source=mat:" + mat +
+                       " --case=3 --theta-max-deg=6 --output-constraints= --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  ASSERT_EQ(s["status"].get<std::string>(), "optimal");
+  EXPECT_TRUE(s["above_ceiling"].get<bool>());
+  EXPECT_GT(s["avg_power_W"].get<double>(), s["power_ceiling_W"].get<double>());
+  EXPECT_NE(s["replay"]["verdict"].get<std::string>(), "consistent");
+  EXPECT_EQ(s["replay"]["model"].get<std::string>(), "the nominal plant's ROM");
+  EXPECT_NE(r.out.find("warning: the optimum's mean power"), std::string::npos) << r.out;
+}
+
 TEST(Cli, SolveWritesTrajectoryAndSummary) {
   const std::string base = testing::TempDir("cli");
   std::string wnd = "! 60 s of 14 m/s with a ramp\n";
@@ -361,6 +379,21 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
                           "iterations", "solve_time_s", "active_constraints"}) {
       EXPECT_TRUE(s.contains(k)) << k;
     }
+    // The nonlinear replay of the ROM's own optimum agrees with it, below the
+    // rotor's power ceiling.
+    const auto& rp = s["replay"];
+    EXPECT_EQ(rp["verdict"].get<std::string>(), "consistent") << rp.dump();
+    EXPECT_NEAR(rp["avg_power_W"].get<double>(), s["avg_power_W"].get<double>(),
+                0.02 * s["avg_power_W"].get<double>());
+    for (const char* k : {"max_platform_pitch_deg", "max_gen_speed_radps", "time_above_speed_s",
+                          "time_above_pitch_s", "max_twr_bs_fxt_N", "max_twr_bs_myt_Nm"}) {
+      EXPECT_TRUE(rp[k].is_number()) << k;
+    }
+    EXPECT_FALSE(s["above_ceiling"].get<bool>());
+    EXPECT_GT(s["power_ceiling_W"].get<double>(), s["avg_power_W"].get<double>());
+    const std::string replay = testing::ReadFile(dir + "/replay.csv");
+    EXPECT_EQ(replay.rfind("t_s,wind_mps,optimum_gen_speed_radps,", 0), 0u);
+    EXPECT_EQ(std::count(replay.begin(), replay.end(), '\n'), 122);
   }
   struct Case {
     std::string args, needle;

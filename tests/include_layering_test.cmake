@@ -7,7 +7,7 @@
 #
 # 1. The table allows no upward include: each core layer may include only
 #    itself and layers earlier in util, config, model, linear, io, lpv, wind,
-#    ocp, economics, outer; surrogate only itself; no core layer apps/, and
+#    ocp, replay, economics, outer; surrogate only itself; no core layer apps/, and
 #    none but outer (the optimizer's driver) surrogate/.
 # 2. The real tree passes the check, layer by layer.
 # 3. In a scratch tree, a file of layer L that includes a header of any
@@ -41,7 +41,7 @@ function(run_check root layer)
 endfunction()
 
 # 1. The table follows the data flow.
-set(order util config model linear io lpv wind ocp economics outer)
+set(order util config model linear io lpv wind ocp replay economics outer)
 foreach(layer IN LISTS order)
   if(NOT DEFINED FOWTCCD_LAYER_${layer}_DIR)
     fail("layer ${layer} is not in the table")

@@ -7,6 +7,7 @@
 #include "apps/fowtccd/commands.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
+#include "core/replay/replay.h"
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 #include "core/wind/turbulence.h"
@@ -112,6 +113,33 @@ int RunSolve() {
     r = SolveWithCeres(problem, co);
   }
   const OcpSummary& s = r.summary;
+
+  // The nonlinear replay on the ROM of the plant solved (rom) or of the
+  // nominal plant (lin:/mat: sources hold one design, not a ROM), and the
+  // rotor's power ceiling in this wind.
+  double cs = 0, cd = 0;
+  PlantFromFlags(config, &cs, &cd);
+  const FowtModel rom(config, LoadRotorPerformance(config), cs, cd);
+  const bool plant_is_source = src.kind == LpvSource::Kind::kRom;
+  const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
+  const double cp_max = CpMax(rom.rotor()).cp;
+  const PowerCeiling ceiling =
+      ComputePowerCeiling(rom.params(), cp_max, mesh.w_mps, problem.h(), rp.input.x0[kGenSpeed]);
+  const bool above_ceiling = s.avg_power_W > ceiling.total_W();
+  const nlohmann::json replay = {
+      {"verdict", ReplayVerdictName(rp.verdict)},
+      {"reason", rp.reason},
+      {"model", plant_is_source ? "the solved plant's ROM" : "the nominal plant's ROM"},
+      {"avg_power_W", Finite(rp.avg_power_W)},
+      {"power_error", Finite(rp.power_error)},
+      {"max_platform_pitch_deg", Finite(rp.max_platform_pitch_deg)},
+      {"max_gen_speed_radps", Finite(rp.max_gen_speed_radps)},
+      {"min_gen_speed_radps", Finite(rp.min_gen_speed_radps)},
+      {"time_above_speed_s", Finite(rp.time_above_speed_s)},
+      {"time_above_pitch_s", Finite(rp.time_above_pitch_s)},
+      {"max_twr_bs_fxt_N", Finite(rp.max_twr_bs_fxt_N)},
+      {"max_twr_bs_myt_Nm", Finite(rp.max_twr_bs_myt_Nm)},
+      {"replay_time_s", rp.replay_time_s}};
   nlohmann::json j = {
       {"status", OcpStatusName(s.status)},
       {"message", s.message},
@@ -131,12 +159,24 @@ int RunSolve() {
       {"theta_max_deg", oo.theta_max_rad * 180 / M_PI},
       {"omega_max_radps", oo.omega_max_radps},
       {"wind", FLAGS_wind_file.empty() ? "case " + std::to_string(FLAGS_case) : FLAGS_wind_file},
-      {"wind_mean_mps", mesh.w_mps.mean()}};
+      {"wind_mean_mps", mesh.w_mps.mean()},
+      {"replay", replay},
+      {"power_ceiling_W", ceiling.total_W()},
+      {"power_ceiling_aero_W", ceiling.aero_W},
+      {"power_ceiling_kinetic_W", ceiling.kinetic_W},
+      {"above_ceiling", above_ceiling}};
   out.Add("trajectory.csv", TrajectoryCsv(problem, lpv.training().state_names, r.z));
+  out.Add("replay.csv", ReplayCsv(rp));
   out.Add("summary.json", j.dump(2) + "\n");
   out.Commit();
-  std::cerr << "fowtccd solve: " << s.BriefReport() << ", mean power "
-            << s.avg_power_W / 1e6 << " MW, " << s.solve_time_s << " s\n";
+  std::cerr << "fowtccd solve: " << s.BriefReport() << ", mean power " << s.avg_power_W / 1e6
+            << " MW, " << s.solve_time_s << " s\n"
+            << "fowtccd solve: " << rp.BriefReport() << "\n";
+  if (above_ceiling) {
+    std::cerr << "fowtccd solve: warning: the optimum's mean power " << s.avg_power_W / 1e6
+              << " MW is above the rotor's power ceiling " << ceiling.total_W() / 1e6
+              << " MW in this wind: the linear model gives power the rotor cannot\n";
+  }
   return 0;
 }
 
