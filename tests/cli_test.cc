@@ -433,16 +433,43 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string csv = testing::ReadFile(dir + "/cases.csv");
   EXPECT_EQ(csv.rfind("case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,"
-                      "solve_time_s\n1,4,", 0),
+                      "solve_time_s,replay_verdict,replay_avg_power_W,power_ceiling_W,"
+                      "above_ceiling\n1,4,",
+                      0),
             0u)
       << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);
+  // Each optimal case carries its replay's verdict and is below its ceiling;
+  // the others are not replayed.
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  while (std::getline(rows, row)) {
+    std::vector<std::string> f;
+    std::stringstream fields(row);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (row.back() == ',') f.push_back("");
+    ASSERT_EQ(f.size(), 11u) << row;
+    if (f[3] == "optimal") {
+      EXPECT_TRUE(f[7] == "consistent" || f[7] == "drifted" || f[7] == "stalled" ||
+                  f[7] == "diverged")
+          << row;
+      EXPECT_FALSE(f[8].empty()) << row;
+      EXPECT_EQ(f[10], "false") << row;
+    } else {
+      EXPECT_EQ(f[7], "none") << row;
+      EXPECT_TRUE(f[8].empty() && f[10].empty()) << row;
+    }
+    EXPECT_GT(std::stod(f[9]), 0.0) << row;
+  }
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   std::set<std::string> keys;
   for (auto it = s.begin(); it != s.end(); ++it) keys.insert(it.key());
   EXPECT_EQ(keys, (std::set<std::string>{"cs_m", "cd_m", "feasible", "reason", "aep_MWh",
                                          "capex_per_kW", "opex_per_kW_yr", "lcoe_per_MWh",
-                                         "n_infeasible_cases", "elapsed_s"}));
+                                         "n_infeasible_cases", "n_replays_not_consistent",
+                                         "n_cases_above_ceiling", "elapsed_s"}));
+  EXPECT_EQ(s["n_cases_above_ceiling"].get<int>(), 0);
   EXPECT_TRUE(s["feasible"].get<bool>());
   // LCOE = (fcr capex + opex) P_rated / AEP, P_rated in kW.
   const StudyConfig& c = testing::DefaultConfig();
@@ -461,7 +488,8 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   EXPECT_NE(us["reason"].get<std::string>().find("statically_unstable"), std::string::npos);
   EXPECT_TRUE(us["lcoe_per_MWh"].is_null());
   EXPECT_EQ(testing::ReadFile(base + "/unstable/cases.csv"),
-            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n");
+            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s,"
+            "replay_verdict,replay_avg_power_W,power_ceiling_W,above_ceiling\n");
 
   struct Case {
     std::string args, needle;

@@ -78,6 +78,27 @@ TEST(PlantEvaluation, UnstableOrUntrimmableDesignIsInfeasibleWithoutSolves) {
   EXPECT_EQ(calls, 11);
 }
 
+TEST(PlantEvaluation, EveryOptimumIsReplayedAndUnderItsCeiling) {
+  // The nominal plant's optima replayed on its own ROM: a verdict for every
+  // optimal case ("none" for the others), the replayed power of the near-
+  // and above-rated cases within the consistent tolerance, and every
+  // optimum below the rotor's power ceiling.
+  for (const SolveRecord& r : Nominal().record.solves) {
+    EXPECT_GT(r.power_ceiling_W, 0.0) << r.wind_case;
+    if (!Optimal(r)) {
+      EXPECT_EQ(r.replay_verdict, "none") << r.wind_case;
+      EXPECT_TRUE(std::isnan(r.replay_avg_power_W)) << r.wind_case;
+      continue;
+    }
+    EXPECT_NE(r.replay_verdict, "none") << r.wind_case;
+    EXPECT_LT(r.avg_power_W, r.power_ceiling_W) << r.wind_case;
+    if (r.wind_mean_mps >= 10) {
+      EXPECT_EQ(r.replay_verdict, "consistent") << r.wind_case;
+      EXPECT_NEAR(r.replay_avg_power_W, r.avg_power_W, 0.02 * r.avg_power_W) << r.wind_case;
+    }
+  }
+}
+
 TEST(PlantEvaluation, RecordsDoNotDependOnTheThreadCount) {
   const PlantEvaluator one(ShortConfig(), Options(1));
   const PlantEvaluation a = one.Evaluate(51.75, 12.5);
@@ -94,6 +115,11 @@ TEST(PlantEvaluation, RecordsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(x.avg_power_W, y.avg_power_W) << k;
     EXPECT_EQ(x.objective, y.objective) << k;
     EXPECT_EQ(x.iterations, y.iterations) << k;
+    EXPECT_EQ(x.replay_verdict, y.replay_verdict) << k;
+    EXPECT_TRUE(x.replay_avg_power_W == y.replay_avg_power_W ||
+                (std::isnan(x.replay_avg_power_W) && std::isnan(y.replay_avg_power_W)))
+        << k;
+    EXPECT_EQ(x.power_ceiling_W, y.power_ceiling_W) << k;
     statuses.insert(x.status);
   }
   // Both verdicts occur, so the comparison covers both.

@@ -29,6 +29,9 @@ PlantMessage Sample() {
     s.objective = -s.avg_power_W;
     s.iterations = 17 * c;
     s.solve_time_s = 1e-300 * c;
+    s.replay_verdict = c == 2 ? "none" : c == 1 ? "consistent" : "drifted";
+    s.replay_avg_power_W = c == 2 ? std::nan("") : s.avg_power_W * (1 + 1e-3 * c) + 1e-9;
+    s.power_ceiling_W = 1.0 / 7.0 * 1e8 * c;
     m.record.solves.push_back(s);
   }
   m.record.elapsed_s = 2.5;
@@ -56,6 +59,9 @@ TEST(PlantMessage, RoundTripIsBitExact) {
     EXPECT_TRUE(SameBits(y.avg_power_W, x.avg_power_W)) << k;  // NaN too
     EXPECT_TRUE(SameBits(y.objective, x.objective));
     EXPECT_TRUE(SameBits(y.solve_time_s, x.solve_time_s));
+    EXPECT_EQ(y.replay_verdict, x.replay_verdict);
+    EXPECT_TRUE(SameBits(y.replay_avg_power_W, x.replay_avg_power_W)) << k;  // NaN too
+    EXPECT_TRUE(SameBits(y.power_ceiling_W, x.power_ceiling_W));
   }
   EXPECT_TRUE(SameBits(b.record.elapsed_s, a.record.elapsed_s));
   EXPECT_TRUE(SameBits(b.summary.aep_net_MWh, a.summary.aep_net_MWh));

@@ -69,6 +69,9 @@ bool SameBits(double a, double b) {
     if (!SameBits(x.objective, y.objective)) return fail(at + "objective");
     if (x.iterations != y.iterations) return fail(at + "iterations");
     if (!SameBits(x.solve_time_s, y.solve_time_s)) return fail(at + "time");
+    if (x.replay_verdict != y.replay_verdict) return fail(at + "replay verdict");
+    if (!SameBits(x.replay_avg_power_W, y.replay_avg_power_W)) return fail(at + "replay power");
+    if (!SameBits(x.power_ceiling_W, y.power_ceiling_W)) return fail(at + "ceiling");
   }
   return ::testing::AssertionSuccess();
 }
@@ -255,6 +258,11 @@ TEST(ResultsStore, PutPlantIsAtomic) {
 
   PlantRecord bad_status = StoreTestPlant(2, 11);
   bad_status.solves[6].status = "maybe";  // violates the CHECK of solves
+  PlantRecord bad_verdict = StoreTestPlant(3, 11);
+  bad_verdict.solves[4].replay_verdict = "plausible";  // violates the CHECK of solves
+  EXPECT_TRUE(testing::ThrowsWith(
+      [&] { store.PutPlant(store.hash(), bad_verdict, StoreTestSummary(3)); }, "rejected"));
+  EXPECT_FALSE(store.HasPlant(store.hash(), bad_verdict.key));
   EXPECT_TRUE(ThrowsWith(
       [&] { store.PutPlant(store.hash(), bad_status, StoreTestSummary(2)); },
       path));

@@ -4,6 +4,7 @@
 #ifndef FOWTCCD_TESTS_STORE_TEST_RECORDS_H_
 #define FOWTCCD_TESTS_STORE_TEST_RECORDS_H_
 
+#include <cmath>
 #include <string>
 
 #include "core/outer/plant_record.h"
@@ -38,6 +39,11 @@ inline PlantRecord StoreTestPlant(int i, int solves) {
     v.objective = -v.avg_power_W / 3.0 + 1e-9 * i;
     v.iterations = 10 + (i * 7 + c) % 40;
     v.solve_time_s = 0.01 * c + 1e-5 * i;
+    const char* verdicts[] = {"consistent", "drifted", "stalled", "diverged"};
+    const bool optimal = v.status == "optimal";
+    v.replay_verdict = optimal ? verdicts[(i + c) % 4] : "none";
+    v.replay_avg_power_W = optimal ? v.avg_power_W * (1 + 1e-3 / c) : std::nan("");
+    v.power_ceiling_W = 2e7 / 3.0 * c + 1e-7 * i;
     r.solves.push_back(v);
   }
   r.elapsed_s = 0.123 * (i + 1);

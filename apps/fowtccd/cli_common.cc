@@ -247,7 +247,7 @@ std::vector<std::string> SplitComma(const std::string& s) {
 
 // Bump when a code change alters stored results (solves or records): the
 // store then keeps the old plants invisible instead of reusing them.
-constexpr int kResultsVersion = 1;
+constexpr int kResultsVersion = 2;  // 2: solves keep their replay and power ceiling
 
 bool OuterLoopOwnFile(const std::string& name) {
   const auto ends = [&](const std::string& s) {

@@ -50,7 +50,10 @@ int RunEvaluate() {
   o.on_case_done = [](int, const SolveRecord& r) {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
               << " m/s): " << r.status;
-    if (r.status == "optimal") std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW";
+    if (r.status == "optimal") {
+      std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW, replay " << r.replay_verdict
+                << " " << Fixed(r.replay_avg_power_W / 1e6, 4) << " MW";
+    }
     std::cerr << ", " << r.iterations << " iterations, " << Fixed(r.solve_time_s, 3) << " s\n";
   };
 
@@ -59,12 +62,25 @@ int RunEvaluate() {
   const PlantRecord& rec = e.record;
 
   std::ostringstream csv;
-  csv << "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n";
+  csv << "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s,"
+         "replay_verdict,replay_avg_power_W,power_ceiling_W,above_ceiling\n";
+  int not_consistent = 0, above_ceiling = 0;
   for (size_t k = 0; k < rec.solves.size(); ++k) {
     const SolveRecord& r = rec.solves[k];
+    const bool optimal = r.status == "optimal";
+    const bool above = optimal && r.avg_power_W > r.power_ceiling_W;
+    not_consistent += optimal && r.replay_verdict != "consistent";
+    above_ceiling += above;
     csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
-        << "," << r.status << "," << (r.status == "optimal" ? Csv(r.avg_power_W) : "") << ","
-        << r.iterations << "," << Csv(r.solve_time_s) << "\n";
+        << "," << r.status << "," << (optimal ? Csv(r.avg_power_W) : "") << "," << r.iterations
+        << "," << Csv(r.solve_time_s) << "," << r.replay_verdict << ","
+        << (optimal ? Csv(r.replay_avg_power_W) : "") << "," << Csv(r.power_ceiling_W) << ","
+        << (optimal ? (above ? "true" : "false") : "") << "\n";
+    if (above) {
+      std::cerr << "fowtccd evaluate: warning: case " << r.wind_case << "'s mean power "
+                << Fixed(r.avg_power_W / 1e6, 4) << " MW is above the rotor's power ceiling "
+                << Fixed(r.power_ceiling_W / 1e6, 4) << " MW\n";
+    }
   }
   const double capex =
       evaluator.capital().ScaledPerKw(cs, cd, ConfiguredCostFactors(config.cost));
@@ -77,11 +93,15 @@ int RunEvaluate() {
                       {"opex_per_kW_yr", config.cost.opex_per_kw_yr},
                       {"lcoe_per_MWh", nullptr},
                       {"n_infeasible_cases", nullptr},
+                      {"n_replays_not_consistent", nullptr},
+                      {"n_cases_above_ceiling", nullptr},
                       {"elapsed_s", rec.elapsed_s}};
   if (e.economics) {
     j["aep_MWh"] = e.economics->aep_net_MWh;
     j["lcoe_per_MWh"] = Finite(e.economics->lcoe_per_MWh);
     j["n_infeasible_cases"] = e.economics->infeasible_cases;
+    j["n_replays_not_consistent"] = not_consistent;
+    j["n_cases_above_ceiling"] = above_ceiling;
   }
   out.Add("cases.csv", csv.str());
   out.Add("summary.json", j.dump(2) + "\n");

@@ -123,8 +123,7 @@ int RunSolve() {
   const bool plant_is_source = src.kind == LpvSource::Kind::kRom;
   const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
   const double cp_max = CpMax(rom.rotor()).cp;
-  const PowerCeiling ceiling =
-      ComputePowerCeiling(rom.params(), cp_max, mesh.w_mps, problem.h(), rp.input.x0[kGenSpeed]);
+  const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, problem);
   const bool above_ceiling = s.avg_power_W > ceiling.total_W();
   const nlohmann::json replay = {
       {"verdict", ReplayVerdictName(rp.verdict)},

@@ -8,7 +8,7 @@ namespace fowtccd {
 
 namespace {
 
-constexpr std::uint32_t kMagic = 0x314D5046;            // "FPM1" little-endian
+constexpr std::uint32_t kMagic = 0x324D5046;            // "FPM2" little-endian
 constexpr std::uint32_t kAssignmentMagic = 0x31415046;  // "FPA1"
 
 class Writer {
@@ -86,6 +86,9 @@ std::string PackPlantMessage(const PlantMessage& m) {
     w.Put(s.objective);
     w.Put(static_cast<std::int32_t>(s.iterations));
     w.Put(s.solve_time_s);
+    w.Str(s.replay_verdict);
+    w.Put(s.replay_avg_power_W);
+    w.Put(s.power_ceiling_W);
   }
   w.Put(r.elapsed_s);
   w.Put(m.summary.aep_net_MWh);
@@ -123,6 +126,9 @@ PlantMessage UnpackPlantMessage(const std::string& bytes) {
     s.objective = rd.Get<double>();
     s.iterations = rd.Get<std::int32_t>();
     s.solve_time_s = rd.Get<double>();
+    s.replay_verdict = rd.Str();
+    s.replay_avg_power_W = rd.Get<double>();
+    s.power_ceiling_W = rd.Get<double>();
   }
   r.elapsed_s = rd.Get<double>();
   m.summary.aep_net_MWh = rd.Get<double>();

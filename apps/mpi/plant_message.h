@@ -4,10 +4,11 @@
 //
 // Layout (native byte order and IEEE doubles: every rank runs the same
 // build on one kind of host, so a double crosses bit for bit):
-//   u32 magic "FPM1" | u64 index into the sweep order | PlantKey (4 f64)
+//   u32 magic "FPM2" | u64 index into the sweep order | PlantKey (4 f64)
 //   | u8 design_feasible | str reason | u32 n, n x SolveRecord
 //     (i32 wind_case, f64 wind_mean_mps, str status, f64 avg_power_W,
-//      f64 objective, i32 iterations, f64 solve_time_s)
+//      f64 objective, i32 iterations, f64 solve_time_s, str replay_verdict,
+//      f64 replay_avg_power_W, f64 power_ceiling_W)
 //   | f64 record.elapsed_s | PlantSummary (f64 aep_net_MWh,
 //     f64 capital_per_kw, f64 lcoe_per_MWh, i32 infeasible_cases)
 //   | f64 evaluate_s (wall clock of the evaluate call)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -13,6 +14,7 @@
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ocp_problem.h"
 #include "core/ocp/infeasibility_certificate.h"
+#include "core/replay/replay.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 
@@ -143,6 +145,7 @@ PlantEvaluator::PlantEvaluator(const StudyConfig& config, PlantEvaluatorOptions 
   theta_max_deg_ = oo.theta_max_rad * 180 / M_PI;
   omega_max_radps_ = oo.omega_max_radps;
   rotor_ = LoadRotorPerformance(config_);
+  cp_max_ = CpMax(*rotor_).cp;
   const int n = static_cast<int>(config_.wind_cases.mean_speeds_mps.size());
   for (int c = 1; c <= n; ++c) {
     const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config_, c));
@@ -192,6 +195,8 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
     }
   }
   const LpvModel lpv = LpvModel::Build(std::move(*set));
+  // The plant's nonlinear ROM, for the replays.
+  const FowtModel rom(config_, rotor_, cs, cd);
   const OcpOptions oo =
       OcpOptionsFromConfig(config_, options_.theta_max_deg, options_.omega_max_radps);
   const int n = static_cast<int>(winds_.size());
@@ -230,6 +235,15 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
         r.objective = s.result.summary.objective / problem.horizon();
         r.iterations = s.iterations;
         r.solve_time_s = s.time_s;
+        r.power_ceiling_W = ComputeCaseCeiling(rom, cp_max_, problem).total_W();
+        if (s.result.summary.status == OcpStatus::kOptimal) {
+          const ReplayResult rp = ReplaySolution(rom, problem, s.result.z, true);
+          r.replay_verdict = ReplayVerdictName(rp.verdict);
+          r.replay_avg_power_W = rp.avg_power_W;
+        } else {
+          r.replay_verdict = "none";
+          r.replay_avg_power_W = std::numeric_limits<double>::quiet_NaN();
+        }
         ev.results[k] = std::move(s.result);
         ev.starts[k] = s.start;
         if (options_.on_case_done) {

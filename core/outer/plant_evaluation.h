@@ -17,6 +17,11 @@
 //      single-threaded Ceres), results in case order. Each solve depends
 //      only on its own inputs (and the neighbour's result for the same
 //      case), so the records do not depend on the thread count.
+//   3b. Every optimal case replayed on the plant's nonlinear ROM
+//      (core/replay: verdict and replayed power in the SolveRecord, ~1 ms
+//      a case) and every case's power ceiling. The economics use the
+//      optimum's power, whatever the verdict: the verdict is reported, not
+//      applied.
 //   4. Economics (core/economics): capital cost C_F(c_s, c_d) of a
 //      capital-cost model calibrated once per evaluator, AEP with every case
 //      that is not optimal counted as zero energy, LCOE.
@@ -137,6 +142,7 @@ class PlantEvaluator {
   double theta_max_deg_ = 0;
   double omega_max_radps_ = 0;
   std::shared_ptr<const RotorPerformance> rotor_;
+  double cp_max_ = 0;  // the rotor table's largest Cp (the power ceilings)
   std::vector<WindOnMesh> winds_;
   CapitalCostModel capital_;
   std::unique_ptr<const PlantGridModels> grid_;  // kGrid only

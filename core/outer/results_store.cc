@@ -16,7 +16,7 @@ namespace {
 // PRAGMA application_id of a fowtccd store ("FOWT") and the schema version
 // in PRAGMA user_version this code reads and writes.
 constexpr int kApplicationId = 0x464F5754;
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 constexpr int kBusyTimeoutMs = 5000;
 
 // docs/store-format.md quotes this schema; keep the two in step.
@@ -52,12 +52,17 @@ CREATE TABLE solves (
   objective REAL,
   iterations INTEGER NOT NULL CHECK (iterations >= 0),
   solve_time_s REAL,
+  replay_verdict TEXT NOT NULL CHECK (replay_verdict IN
+      ('none', 'consistent', 'drifted', 'stalled', 'diverged')),
+  replay_avg_power_W REAL,
+  power_ceiling_W REAL,
   PRIMARY KEY (plant_id, wind_case)
 ) STRICT, WITHOUT ROWID;
 CREATE VIEW solve_rows AS
   SELECT p.settings_hash, p.cs_m, p.cd_m, p.theta_max_deg, p.omega_max_radps,
          s.wind_case, s.wind_mean_mps, s.status, s.avg_power_W, s.objective,
-         s.iterations, s.solve_time_s
+         s.iterations, s.solve_time_s, s.replay_verdict, s.replay_avg_power_W,
+         s.power_ceiling_W
   FROM solves AS s JOIN plants AS p ON p.id = s.plant_id;
 )sql";
 
@@ -382,7 +387,8 @@ PlantRecord ReadPlant(sqlite3* db, const std::string& path,
   r.elapsed_s = row.ColumnReal(7);
   Statement s(db,
               "SELECT wind_case, wind_mean_mps, status, avg_power_W, "
-              "objective, iterations, solve_time_s FROM solves "
+              "objective, iterations, solve_time_s, replay_verdict, "
+              "replay_avg_power_W, power_ceiling_W FROM solves "
               "WHERE plant_id = ?1 ORDER BY wind_case",
               path);
   s.Int(1, row.ColumnInt(0));
@@ -395,6 +401,9 @@ PlantRecord ReadPlant(sqlite3* db, const std::string& path,
     v.objective = s.ColumnReal(4);
     v.iterations = static_cast<int>(s.ColumnInt(5));
     v.solve_time_s = s.ColumnReal(6);
+    v.replay_verdict = s.ColumnText(7);
+    v.replay_avg_power_W = s.ColumnReal(8);
+    v.power_ceiling_W = s.ColumnReal(9);
     r.solves.push_back(std::move(v));
   }
   return r;
@@ -459,8 +468,9 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
     const long long id = sqlite3_last_insert_rowid(db_);
     Statement s(db_,
                 "INSERT INTO solves (plant_id, wind_case, wind_mean_mps, "
-                "status, avg_power_W, objective, iterations, solve_time_s) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                "status, avg_power_W, objective, iterations, solve_time_s, "
+                "replay_verdict, replay_avg_power_W, power_ceiling_W) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
                 path_);
     for (const SolveRecord& v : record.solves) {
       s.Reset();
@@ -471,7 +481,10 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
           .Real(5, v.avg_power_W)
           .Real(6, v.objective)
           .Int(7, v.iterations)
-          .Real(8, v.solve_time_s);
+          .Real(8, v.solve_time_s)
+          .Text(9, v.replay_verdict)
+          .Real(10, v.replay_avg_power_W)
+          .Real(11, v.power_ceiling_W);
       s.Run(what + ", wind case " + std::to_string(v.wind_case));
     }
     Exec(db_, path_, "COMMIT", what);

@@ -374,4 +374,16 @@ PowerCeiling ComputePowerCeiling(const FowtParameters& p, double cp_max,
   return c;
 }
 
+PowerCeiling ComputeCaseCeiling(const FowtModel& model, double cp_max, const OcpProblem& problem) {
+  const double w0 = problem.wind(0);
+  const TrimResult trim = Trim(model, w0);
+  if (!trim.ok) {
+    throw InputError("power ceiling: no trim at the initial wind " + Num(w0) +
+                     " m/s: " + trim.message);
+  }
+  Eigen::VectorXd w(problem.nodes());
+  for (int k = 0; k < problem.nodes(); ++k) w(k) = problem.wind(k);
+  return ComputePowerCeiling(model.params(), cp_max, w, problem.h(), trim.point.x[kGenSpeed]);
+}
+
 }  // namespace fowtccd

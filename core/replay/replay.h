@@ -196,6 +196,11 @@ PowerCeiling ComputePowerCeiling(const FowtParameters& p, double cp_max,
                                  const Eigen::VectorXd& wind_mps, double h_s,
                                  double initial_gen_speed_radps, double min_gen_speed_radps = 0);
 
+// The ceiling of `problem`'s wind case on `model`: its mesh wind, omega_g,0
+// the trimmed speed at w(0) (the replay's initial state), omega_g,lo = 0.
+// Throws InputError when the trim at w(0) fails.
+PowerCeiling ComputeCaseCeiling(const FowtModel& model, double cp_max, const OcpProblem& problem);
+
 }  // namespace fowtccd
 
 #endif  // FOWTCCD_CORE_REPLAY_REPLAY_H_
