@@ -21,6 +21,7 @@
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
 #include "core/outer/plant_evaluation.h"
+#include "core/replay/replay.h"
 #include "core/wind/turbulence.h"
 
 #include <algorithm>
@@ -35,7 +36,7 @@
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
 DEFINE_int32(repeats, 3, "repetitions; the best time is reported");
-DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe, ss2py, plant or all (all: database, lpv, ocp, warm)");
+DEFINE_string(suite, "all", "database, lpv, ocp, warm, probe, ss2py, plant, replay or all (all: database, lpv, ocp, warm)");
 DEFINE_bool(trace, false, "probe and warm suites: print the Ceres iterations to stderr");
 DEFINE_int32(case, 5, "warm and probe suites: wind case");
 DEFINE_int32(cases, 11, "ocp suite: how many of the 11 wind cases");
@@ -147,6 +148,64 @@ void BenchOcp(const fowtccd::StudyConfig& config) {
     median["ipopt_over_ceres"] = Median(ti) / Median(tc);
   }
   std::cout << median.dump() << std::endl;
+}
+
+// The nonlinear replay against the solve it checks: the 11 wind cases at the
+// nominal plant (ROM LPV, --theta_max_deg), each solved cold with Ceres and
+// replayed (best of --repeats for both), in one run.
+void BenchReplay(const fowtccd::StudyConfig& config) {
+  using namespace fowtccd;
+  const LpvModel lpv = RomLpv(config, std::nullopt);
+  const OcpOptions opt = OcpOptionsFromConfig(config, FLAGS_theta_max_deg);
+  const FowtModel rom(config, LoadRotorPerformance(config),
+                      config.platform.nominal_column_spacing_m,
+                      config.platform.nominal_column_diameter_m);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cp_max = CpMax(rom.rotor()).cp;
+  const double cp_max_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double solve_total = 0, replay_total = 0, worst = 0;
+  for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
+    const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
+    const OcpProblem p(lpv, ResampleWind(w, config.solver.nodes, config.wind_cases.horizon_s), opt);
+    const OcpResult a = BestOf([&] { return SolveWithCeres(p, CeresOcpOptions()); });
+    ReplayResult r = ReplaySolution(rom, p, a.z, true);
+    for (int i = 1; i < FLAGS_repeats; ++i) {
+      ReplayResult q = ReplaySolution(rom, p, a.z, true);
+      if (q.replay_time_s < r.replay_time_s) r = std::move(q);
+    }
+    const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, p);
+    solve_total += a.summary.solve_time_s;
+    replay_total += r.replay_time_s;
+    worst = std::max(worst, r.replay_time_s / a.summary.solve_time_s);
+    std::cout << nlohmann::json{{"bench", "replay_case"},
+                                {"case", c},
+                                {"theta_max_deg", FLAGS_theta_max_deg},
+                                {"status", OcpStatusName(a.summary.status)},
+                                {"solve_s", a.summary.solve_time_s},
+                                {"replay_s", r.replay_time_s},
+                                {"replay_over_solve", r.replay_time_s / a.summary.solve_time_s},
+                                {"rk4_steps", r.trajectory.steps},
+                                {"verdict", ReplayVerdictName(r.verdict)},
+                                {"optimum_power_W", a.summary.avg_power_W},
+                                {"replay_power_W", r.avg_power_W},
+                                {"power_error", r.power_error},
+                                {"max_gen_speed_radps", r.max_gen_speed_radps},
+                                {"max_platform_pitch_deg", r.max_platform_pitch_deg},
+                                {"power_ceiling_W", ceiling.total_W()}}
+                     .dump()
+              << std::endl;
+  }
+  std::cout << nlohmann::json{{"bench", "replay_total"},
+                              {"cases", std::min(11, FLAGS_cases)},
+                              {"solve_total_s", solve_total},
+                              {"replay_total_s", replay_total},
+                              {"replay_over_solve", replay_total / solve_total},
+                              {"worst_case_replay_over_solve", worst},
+                              {"cp_max", cp_max},
+                              {"cp_max_s", cp_max_s}}
+                   .dump()
+            << std::endl;
 }
 
 // Warm starts after a small plant change (plant-interpolated ROM LPV), case
@@ -389,6 +448,10 @@ int DoMain() {
     BenchSs2py(config);
     return 0;
   }
+  if (FLAGS_suite == "replay") {
+    BenchReplay(config);
+    return 0;
+  }
   const auto rotor = fowtccd::LoadRotorPerformance(config);
   const int hw = std::max(1u, std::thread::hardware_concurrency());
   fowtccd::ModelDatabase db;  // the last one built, for the figures below
@@ -488,9 +551,9 @@ int DoMain() {
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   if (FLAGS_suite == "plant") return BenchPlant();
-  const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "ss2py", "plant", "all"};
+  const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "ss2py", "plant", "replay", "all"};
   if (std::find(suites.begin(), suites.end(), FLAGS_suite) == suites.end()) {
-    std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe, ss2py, plant or all, got '"
+    std::cerr << "fowtccd_bench: --suite: expected database, lpv, ocp, warm, probe, ss2py, plant, replay or all, got '"
               << FLAGS_suite << "'\n";
     return 2;
   }

@@ -1,6 +1,7 @@
 // Writes docs/validation.md: fowtccd's reduced-order model against the
 // OpenFAST-derived linear models (SS2py.mat and the ROSCO .lin set), wind by
-// wind, and the paper's LPV checks on all three sources.
+// wind, the paper's LPV checks on all three sources, and the optima of
+// Problem (OC) replayed on the nonlinear ROM (core/replay).
 //
 //   validation_report --shared=../shared/data --out=docs/validation.md
 //
@@ -19,6 +20,9 @@
 #include "core/io/openfast_lin.h"
 #include "core/linear/linearize.h"
 #include "core/lpv/validation.h"
+#include "core/ocp/ceres_solver.h"
+#include "core/replay/replay.h"
+#include "core/wind/turbulence.h"
 #include "core/util/error.h"
 #include "core/util/paths.h"
 
@@ -79,6 +83,25 @@ std::string WorstWinds(const ValidationReport& r) {
   for (size_t k = 0; k < std::min<size_t>(3, e.size()); ++k) {
     o << (k ? ", " : "") << F(e[k].second, 1) << " m/s (" << F(e[k].first, 1) << " dB)";
   }
+  return o.str();
+}
+
+// One row of the replay table: the optimum of `problem` replayed on `rom`.
+std::string ReplayRow(const std::string& label, const FowtModel& rom, double cp_max,
+                      const OcpProblem& problem, bool plant_is_source) {
+  const OcpResult r = SolveWithCeres(problem);
+  const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
+  const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, problem);
+  const double p = r.summary.avg_power_W;
+  std::ostringstream o;
+  o << "| " << label << " | " << OcpStatusName(r.summary.status) << " | " << F(p / 1e6, 3)
+    << " | " << F(rp.avg_power_W / 1e6, 3) << " | " << (rp.power_error >= 0 ? "+" : "")
+    << F(100 * rp.power_error, 2) << " % | " << F(rp.max_gen_speed_radps, 4) << " | "
+    << F(rp.max_platform_pitch_deg, 2) << " | " << F(rp.time_above_speed_s, 0) << " / "
+    << F(rp.time_above_pitch_s, 0) << " | " << F(rp.max_twr_bs_fxt_N / 1e3, 0) << " | "
+    << F(rp.max_twr_bs_myt_Nm / 1e6, 0) << " | " << F(ceiling.total_W() / 1e6, 2)
+    << (p > ceiling.total_W() ? " (above)" : "") << " | " << ReplayVerdictName(rp.verdict)
+    << " |\n";
   return o.str();
 }
 
@@ -217,6 +240,42 @@ int DoMain() {
     << " over the four channels. The paper reports ~1e-5 dB for its OpenFAST "
        "grid; the ROM's pitch mode moves more with c_d across a 3 m cell, so its "
        "bilinear error is larger; `--plant-interp=cubic` is the smooth option.\n";
+
+  // The optima replayed on the nonlinear ROM (docs/ocp.md, "Replay").
+  const OcpOptions oo = OcpOptionsFromConfig(config);
+  const double cp_max = CpMax(*rotor).cp;
+  const LpvModel rom_lpv = LpvModel::Build(rom_set);
+  auto case_wind = [&](int c) {
+    const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
+    return ResampleWind(w, config.solver.nodes,
+                        std::min(config.wind_cases.horizon_s, w.Duration()), w.t_s.front());
+  };
+  o << "\n## Replay of the optima on the nonlinear ROM\n\n"
+       "Problem (OC) solved with Ceres at the nominal plant, Theta_max = "
+    << F(oo.theta_max_rad * kDeg, 0)
+    << " deg, the config's output bounds, for each wind case (`fowtccd solve --case=N "
+       "--theta-max-deg=6`), and the optimum's controls replayed open loop on the "
+       "nonlinear ROM in the same wind (`core/replay/replay.h`; definitions, thresholds "
+       "and the power ceiling in docs/ocp.md). Maxima from t = "
+    << F(oo.bounds_start_s, 0)
+    << " s on; time above a bound counts beyond 0.1 % of omega_max or 0.05 deg. "
+       "The last row is the WEIS export's optimum of case 3 without output bounds "
+       "(`--source=mat:../shared/data/weis-lpv/SS2py.mat --case=3 --theta-max-deg=6 "
+       "--output-constraints=`), replayed on the nominal ROM.\n\n"
+       "| case | status | optimum MW | replayed MW | error | max speed rad/s | max pitch deg "
+       "| s above speed / pitch | max shear kN | max moment MN m | ceiling MW | verdict |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int c = 1; c <= static_cast<int>(config.wind_cases.mean_speeds_mps.size()); ++c) {
+    const OcpProblem problem(rom_lpv, case_wind(c), oo);
+    o << ReplayRow(std::to_string(c) + " (" + F(config.wind_cases.mean_speeds_mps[c - 1], 0) +
+                       " m/s)",
+                   rom, cp_max, problem, true);
+  }
+  OcpOptions unbounded = oo;
+  unbounded.output_bounds.clear();
+  const LpvModel mat_lpv = LpvModel::Build(mat);
+  o << ReplayRow("3, SS2py.mat", rom, cp_max, OcpProblem(mat_lpv, case_wind(3), unbounded), false)
+    << "\n";
   std::ofstream out(FLAGS_out);
   out << o.str();
   if (!out) throw InputError(FLAGS_out + ": cannot write");
