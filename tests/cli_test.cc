@@ -138,7 +138,7 @@ TEST(Cli, BenchRejectsAnUnknownSuite) {
   if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
   const CliRun r = RunProgram(bench.string(), "--suite=nope");
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant or all, got 'nope'"),
+  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant, replay or all, got 'nope'"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
@@ -343,6 +343,23 @@ TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
   EXPECT_NE(s["replay"]["verdict"].get<std::string>(), "consistent");
   EXPECT_EQ(s["replay"]["model"].get<std::string>(), "the nominal plant's ROM");
   EXPECT_NE(r.out.find("warning: the optimum's mean power"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SolveBelowTheRomsTrimIsNotReplayedButSaysWhy) {
+  // A steady 1 m/s: the LPV model (extrapolated) has an optimum, the ROM no
+  // power-producing trim to start a replay from. The solve is a result all
+  // the same; the summary says why there is no replay and keeps the ceiling.
+  const std::string base = testing::TempDir("cli");
+  testing::WriteFile(base + "/calm.wnd", "! 1 m/s\n0 1\n60 1\n");
+  const CliRun r = Cli("solve --wind-file=" + base + "/calm.wnd --nodes=121 --out=" + base + "/o");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(base + "/o/summary.json"));
+  EXPECT_TRUE(s["replay"]["verdict"].is_null());
+  EXPECT_EQ(s["replay"]["reason"].get<std::string>().rfind("not replayed: trim at 1 m/s", 0), 0u)
+      << s["replay"].dump();
+  EXPECT_TRUE(s["power_ceiling_W"].is_number());
+  EXPECT_FALSE(fs::exists(base + "/o/replay.csv"));
+  EXPECT_NE(r.out.find("fowtccd solve: not replayed: "), std::string::npos) << r.out;
 }
 
 TEST(Cli, SolveWritesTrajectoryAndSummary) {

@@ -174,7 +174,7 @@ void BenchReplay(const fowtccd::StudyConfig& config) {
       ReplayResult q = ReplaySolution(rom, p, a.z, true);
       if (q.replay_time_s < r.replay_time_s) r = std::move(q);
     }
-    const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, p);
+    const PowerCeiling ceiling = ComputeCaseCeiling(rom.params(), cp_max, p);
     solve_total += a.summary.solve_time_s;
     replay_total += r.replay_time_s;
     worst = std::max(worst, r.replay_time_s / a.summary.solve_time_s);

@@ -51,8 +51,10 @@ int RunEvaluate() {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
               << " m/s): " << r.status;
     if (r.status == "optimal") {
-      std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW, replay " << r.replay_verdict
-                << " " << Fixed(r.replay_avg_power_W / 1e6, 4) << " MW";
+      std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW, replay " << r.replay_verdict;
+      if (std::isfinite(r.replay_avg_power_W)) {
+        std::cerr << " " << Fixed(r.replay_avg_power_W / 1e6, 4) << " MW";
+      }
     }
     std::cerr << ", " << r.iterations << " iterations, " << Fixed(r.solve_time_s, 3) << " s\n";
   };
@@ -74,7 +76,8 @@ int RunEvaluate() {
     csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
         << "," << r.status << "," << (optimal ? Csv(r.avg_power_W) : "") << "," << r.iterations
         << "," << Csv(r.solve_time_s) << "," << r.replay_verdict << ","
-        << (optimal ? Csv(r.replay_avg_power_W) : "") << "," << Csv(r.power_ceiling_W) << ","
+        << CsvOrEmpty(std::isfinite(r.replay_avg_power_W), r.replay_avg_power_W) << ","
+        << Csv(r.power_ceiling_W) << ","
         << (optimal ? (above ? "true" : "false") : "") << "\n";
     if (above) {
       std::cerr << "fowtccd evaluate: warning: case " << r.wind_case << "'s mean power "

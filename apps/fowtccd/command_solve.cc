@@ -1,5 +1,6 @@
 // fowtccd solve: Problem (OC) for one plant design and wind case.
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "apps/common/lpv_source.h"
@@ -7,6 +8,7 @@
 #include "apps/fowtccd/commands.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ipopt_solver.h"
+#include "core/model/trim.h"
 #include "core/replay/replay.h"
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
@@ -116,29 +118,36 @@ int RunSolve() {
 
   // The nonlinear replay on the ROM of the plant solved (rom) or of the
   // nominal plant (lin:/mat: sources hold one design, not a ROM), and the
-  // rotor's power ceiling in this wind.
+  // rotor's power ceiling in this wind. The replay starts from the ROM's
+  // trim at w(0); a wind the ROM cannot trim at (below ~3 m/s it makes no
+  // power) is not replayed, and the summary says why.
   double cs = 0, cd = 0;
   PlantFromFlags(config, &cs, &cd);
   const FowtModel rom(config, LoadRotorPerformance(config), cs, cd);
   const bool plant_is_source = src.kind == LpvSource::Kind::kRom;
-  const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
-  const double cp_max = CpMax(rom.rotor()).cp;
-  const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, problem);
+  const TrimResult start = Trim(rom, problem.wind(0));
+  std::optional<ReplayResult> rp;
+  const PowerCeiling ceiling = ComputeCaseCeiling(rom.params(), CpMax(rom.rotor()).cp, problem);
+  nlohmann::json replay;
+  if (start.ok) {
+    rp = ReplaySolution(rom, problem, r.z, plant_is_source);
+    replay = {{"verdict", ReplayVerdictName(rp->verdict)},
+              {"reason", rp->reason},
+              {"avg_power_W", Finite(rp->avg_power_W)},
+              {"power_error", Finite(rp->power_error)},
+              {"max_platform_pitch_deg", Finite(rp->max_platform_pitch_deg)},
+              {"max_gen_speed_radps", Finite(rp->max_gen_speed_radps)},
+              {"min_gen_speed_radps", Finite(rp->min_gen_speed_radps)},
+              {"time_above_speed_s", Finite(rp->time_above_speed_s)},
+              {"time_above_pitch_s", Finite(rp->time_above_pitch_s)},
+              {"max_twr_bs_fxt_N", Finite(rp->max_twr_bs_fxt_N)},
+              {"max_twr_bs_myt_Nm", Finite(rp->max_twr_bs_myt_Nm)},
+              {"replay_time_s", rp->replay_time_s}};
+  } else {
+    replay = {{"verdict", nullptr}, {"reason", "not replayed: " + start.message}};
+  }
+  replay["model"] = plant_is_source ? "the solved plant's ROM" : "the nominal plant's ROM";
   const bool above_ceiling = s.avg_power_W > ceiling.total_W();
-  const nlohmann::json replay = {
-      {"verdict", ReplayVerdictName(rp.verdict)},
-      {"reason", rp.reason},
-      {"model", plant_is_source ? "the solved plant's ROM" : "the nominal plant's ROM"},
-      {"avg_power_W", Finite(rp.avg_power_W)},
-      {"power_error", Finite(rp.power_error)},
-      {"max_platform_pitch_deg", Finite(rp.max_platform_pitch_deg)},
-      {"max_gen_speed_radps", Finite(rp.max_gen_speed_radps)},
-      {"min_gen_speed_radps", Finite(rp.min_gen_speed_radps)},
-      {"time_above_speed_s", Finite(rp.time_above_speed_s)},
-      {"time_above_pitch_s", Finite(rp.time_above_pitch_s)},
-      {"max_twr_bs_fxt_N", Finite(rp.max_twr_bs_fxt_N)},
-      {"max_twr_bs_myt_Nm", Finite(rp.max_twr_bs_myt_Nm)},
-      {"replay_time_s", rp.replay_time_s}};
   nlohmann::json j = {
       {"status", OcpStatusName(s.status)},
       {"message", s.message},
@@ -165,12 +174,14 @@ int RunSolve() {
       {"power_ceiling_kinetic_W", ceiling.kinetic_W},
       {"above_ceiling", above_ceiling}};
   out.Add("trajectory.csv", TrajectoryCsv(problem, lpv.training().state_names, r.z));
-  out.Add("replay.csv", ReplayCsv(rp));
+  if (rp) out.Add("replay.csv", ReplayCsv(*rp));
   out.Add("summary.json", j.dump(2) + "\n");
   out.Commit();
   std::cerr << "fowtccd solve: " << s.BriefReport() << ", mean power " << s.avg_power_W / 1e6
             << " MW, " << s.solve_time_s << " s\n"
-            << "fowtccd solve: " << rp.BriefReport() << "\n";
+            << "fowtccd solve: "
+            << (rp ? rp->BriefReport() : "not replayed: " + start.message)
+            << "\n";
   if (above_ceiling) {
     std::cerr << "fowtccd solve: warning: the optimum's mean power " << s.avg_power_W / 1e6
               << " MW is above the rotor's power ceiling " << ceiling.total_W() / 1e6

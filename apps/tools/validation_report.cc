@@ -91,7 +91,7 @@ std::string ReplayRow(const std::string& label, const FowtModel& rom, double cp_
                       const OcpProblem& problem, bool plant_is_source) {
   const OcpResult r = SolveWithCeres(problem);
   const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
-  const PowerCeiling ceiling = ComputeCaseCeiling(rom, cp_max, problem);
+  const PowerCeiling ceiling = ComputeCaseCeiling(rom.params(), cp_max, problem);
   const double p = r.summary.avg_power_W;
   std::ostringstream o;
   o << "| " << label << " | " << OcpStatusName(r.summary.status) << " | " << F(p / 1e6, 3)

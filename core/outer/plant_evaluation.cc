@@ -12,6 +12,7 @@
 #include "core/linear/model_database.h"
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
+#include "core/model/trim.h"
 #include "core/ocp/ocp_problem.h"
 #include "core/ocp/infeasibility_certificate.h"
 #include "core/replay/replay.h"
@@ -235,8 +236,10 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
         r.objective = s.result.summary.objective / problem.horizon();
         r.iterations = s.iterations;
         r.solve_time_s = s.time_s;
-        r.power_ceiling_W = ComputeCaseCeiling(rom, cp_max_, problem).total_W();
-        if (s.result.summary.status == OcpStatus::kOptimal) {
+        // The replay starts from the ROM's trim at w(0); a case whose initial
+        // wind the plant cannot trim at is not replayed.
+        r.power_ceiling_W = ComputeCaseCeiling(rom.params(), cp_max_, problem).total_W();
+        if (s.result.summary.status == OcpStatus::kOptimal && Trim(rom, problem.wind(0)).ok) {
           const ReplayResult rp = ReplaySolution(rom, problem, s.result.z, true);
           r.replay_verdict = ReplayVerdictName(rp.verdict);
           r.replay_avg_power_W = rp.avg_power_W;

@@ -35,8 +35,9 @@ struct SolveRecord {
   double solve_time_s = 0;     // wall clock of the solve
   // The optimum replayed on the plant's nonlinear ROM (core/replay): its
   // verdict ("consistent", "drifted", "stalled", "diverged"; "none" when
-  // the solve is not optimal and nothing was replayed) and mean power (NaN
-  // when not replayed), and the rotor's power ceiling in the case's wind.
+  // nothing was replayed: the solve is not optimal, or the ROM has no trim
+  // at the case's initial wind) and mean power (NaN when not replayed), and
+  // the rotor's power ceiling in the case's wind.
   std::string replay_verdict = "none";
   double replay_avg_power_W = 0;
   double power_ceiling_W = 0;

@@ -374,16 +374,15 @@ PowerCeiling ComputePowerCeiling(const FowtParameters& p, double cp_max,
   return c;
 }
 
-PowerCeiling ComputeCaseCeiling(const FowtModel& model, double cp_max, const OcpProblem& problem) {
-  const double w0 = problem.wind(0);
-  const TrimResult trim = Trim(model, w0);
-  if (!trim.ok) {
-    throw InputError("power ceiling: no trim at the initial wind " + Num(w0) +
-                     " m/s: " + trim.message);
-  }
+PowerCeiling ComputeCaseCeiling(const FowtParameters& p, double cp_max, const OcpProblem& problem) {
   Eigen::VectorXd w(problem.nodes());
   for (int k = 0; k < problem.nodes(); ++k) w(k) = problem.wind(k);
-  return ComputePowerCeiling(model.params(), cp_max, w, problem.h(), trim.point.x[kGenSpeed]);
+  const double omega0 = problem.xo(0)(problem.omega_index());
+  if (!(omega0 >= 0)) {
+    throw InputError("power ceiling: the problem's initial generator speed is " + Num(omega0) +
+                     " rad/s, expected >= 0");
+  }
+  return ComputePowerCeiling(p, cp_max, w, problem.h(), omega0);
 }
 
 }  // namespace fowtccd

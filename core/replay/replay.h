@@ -63,15 +63,16 @@
 // tracking replay (torque and blade pitch proportional to the speed error
 // against the optimum's speed) was measured and rejected: it did not reduce
 // the drift (case 4: 0.804 rad/s instead of 0.794) nor case 1's error
-// (+5.5 %), and blade-pitch gains above 0.5 s destabilize the platform
-// (the floating turbine's negative damping: 16 deg in case 6), docs/ocp.md.
+// (+5.5 %), and blade-pitch gains of 2-4 s destabilize the platform (the
+// floating turbine's negative damping: 16-17 deg in case 6), docs/ocp.md.
 //
 // Power ceiling of a wind case (PowerCeiling):
-//   P_max = eta 1/2 rho A Cp_max <w^3> + eta 1/2 J (omega_r,0^2 - omega_r,lo^2)
-//   / t_f
+//   P_max = eta 1/2 rho A Cp_max <w^3>
+//           + eta 1/2 J (omega_r,0^2 - omega_r,lo^2) / t_f
 // with <w^3> the trapezoid mean of the mesh wind cubed, Cp_max the largest
 // value of the rotor table's interpolant (CpMax), J the rotor-side drivetrain
-// inertia and omega_r,0 the initial rotor speed, omega_r,lo = 0 the OCP's
+// inertia, omega_r,0 the optimum's initial rotor speed (the OCP's operating
+// point at w(0)) and omega_r,lo = 0 the OCP's
 // lower speed bound (a true bound: the rotor may give up all its kinetic
 // energy). Generator power is eta (P_aero - dE_kin/dt) and
 // P_aero <= 1/2 rho A Cp_max v_n^3 with v_n <= w for a still platform;
@@ -116,8 +117,8 @@ const char* ReplayVerdictName(ReplayVerdict v);
 struct ReplayInput {
   double h_s = 0;             // mesh step
   Eigen::VectorXd wind_mps;   // at the nodes
-  Eigen::VectorXd torque_Nm;  // tau_g at the nodes (feed-forward)
-  Eigen::VectorXd pitch_rad;  // beta at the nodes (feed-forward)
+  Eigen::VectorXd torque_Nm;  // tau_g at the nodes
+  Eigen::VectorXd pitch_rad;  // beta at the nodes
   std::array<double, kNumStates> x0{};
 };
 
@@ -135,10 +136,11 @@ struct ReplayTrajectory {
 };
 
 // Integrates f from x0 with the controls and wind piecewise linear on the
-// mesh, RK4 with ceil(h / max_step_s) steps per interval. Stops at the first
-// non-finite state (finite = false; the columns from there on are NaN). Throws
-// InputError for a mesh of fewer than 2 nodes, vectors of unequal length, h <=
-// 0 or max_step_s <= 0.
+// mesh, RK4 with ceil(h / max_step_s) steps per interval. omega_max,
+// Theta_max and bounds_start_s only define the reported extremes and times
+// above the bounds. Stops at the first non-finite state (finite = false; the
+// columns from there on are NaN). Throws InputError for a mesh of fewer than
+// 2 nodes, vectors of unequal length, h <= 0 or max_step_s <= 0.
 ReplayTrajectory IntegrateReplay(const FowtModel& model, const ReplayInput& in, double max_step_s,
                                  double omega_max_radps = 1e300, double theta_max_rad = 1e300,
                                  double bounds_start_s = 0);
@@ -157,8 +159,8 @@ struct ReplayResult {
   double max_twr_bs_fxt_N = 0, max_twr_bs_myt_Nm = 0;
   double replay_time_s = 0;  // wall clock, with the trim
   ReplayInput input;         // what was replayed
-  Eigen::VectorXd optimum_speed_radps,
-      optimum_pitch_rad;  // the plan, at the nodes
+  // The plan at the nodes: the optimum's generator speed and platform pitch.
+  Eigen::VectorXd optimum_speed_radps, optimum_pitch_rad;
   ReplayTrajectory trajectory;
 
   // One line: verdict, replayed vs optimal power, extremes, reason.
@@ -166,8 +168,9 @@ struct ReplayResult {
 };
 
 // Replays the OCP solution z of `problem` on `model` (see above). The initial
-// state is Trim(model, w(0)). Throws InputError when the trim at w(0) fails, z
-// does not fit the problem, or the options are invalid.
+// state is Trim(model, w(0)). Throws InputError when the trim at w(0) fails
+// (callers that may meet such a wind check Trim first: below ~3 m/s the ROM
+// makes no power), z does not fit the problem, or the options are invalid.
 ReplayResult ReplaySolution(const FowtModel& model, const OcpProblem& problem,
                             const std::vector<double>& z, bool plant_is_source,
                             const ReplayOptions& options = {});
@@ -196,10 +199,11 @@ PowerCeiling ComputePowerCeiling(const FowtParameters& p, double cp_max,
                                  const Eigen::VectorXd& wind_mps, double h_s,
                                  double initial_gen_speed_radps, double min_gen_speed_radps = 0);
 
-// The ceiling of `problem`'s wind case on `model`: its mesh wind, omega_g,0
-// the trimmed speed at w(0) (the replay's initial state), omega_g,lo = 0.
-// Throws InputError when the trim at w(0) fails.
-PowerCeiling ComputeCaseCeiling(const FowtModel& model, double cp_max, const OcpProblem& problem);
+// The ceiling of `problem`'s wind case for the rotor and drivetrain of `p`:
+// its mesh wind, omega_g,0 the problem's own initial speed (its operating
+// point at w(0), where the optimum starts), omega_g,lo = 0. Needs no trim,
+// so it holds for every source and wind.
+PowerCeiling ComputeCaseCeiling(const FowtParameters& p, double cp_max, const OcpProblem& problem);
 
 }  // namespace fowtccd
 
