@@ -18,8 +18,9 @@
 //      only on its own inputs (and the neighbour's result for the same
 //      case), so the records do not depend on the thread count.
 //   3b. Every optimal case replayed on the plant's nonlinear ROM
-//      (core/replay: verdict and replayed power in the SolveRecord, ~1 ms
-//      a case) and every case's power ceiling. The economics use the
+//      (core/replay: verdict and replayed power in the SolveRecord, ~1.5 ms
+//      a case; "none" when not optimal or the ROM has no trim at the case's
+//      initial wind) and every case's power ceiling. The economics use the
 //      optimum's power, whatever the verdict: the verdict is reported, not
 //      applied.
 //   4. Economics (core/economics): capital cost C_F(c_s, c_d) of a
