@@ -38,14 +38,14 @@ bool ReplayOptions::IsValid(std::string* error) const {
   };
   // Every test is written so that NaN fails it.
   if (!(max_step_s > 0 && std::isfinite(max_step_s))) return bad("max_step_s must be positive");
-  if (!(power_tolerance > 0 && power_tolerance < 1))
+  if (!(power_tolerance > 0 && power_tolerance < 1)) {
     return bad("power_tolerance must be in (0, 1)");
+  }
   if (!(speed_margin >= 0 && speed_margin < 1)) return bad("speed_margin must be in [0, 1)");
   if (!(pitch_margin_deg >= 0 && pitch_margin_deg < 90)) {
     return bad("pitch_margin_deg must be in [0, 90)");
   }
   if (!(stall_fraction > 0 && stall_fraction <= 1)) return bad("stall_fraction must be in (0, 1]");
-
   if (!(divergence_pitch_deg > 0 && divergence_pitch_deg <= 90)) {
     return bad("divergence_pitch_deg must be in (0, 90]");
   }
@@ -182,11 +182,13 @@ void Judge(const OcpProblem& problem, const ReplayOptions& options, ReplayResult
   r.time_above_pitch_s = tr.time_above_pitch_s;
   r.max_twr_bs_fxt_N = tr.y.row(kOutTwrBsFxt).maxCoeff();
   r.max_twr_bs_myt_Nm = tr.y.row(kOutTwrBsMyt).maxCoeff();
-  // The lowest ratio of replayed to planned speed at a node.
+  // The lowest ratio of replayed to planned speed over the nodes where the
+  // plan's speed is positive (it may reach the OCP's lower bound 0).
   double speed_ratio = std::numeric_limits<double>::infinity();
   int stall_node = 0;
   if (tr.finite) {
     for (int k = 0; k < n; ++k) {
+      if (!(r.optimum_speed_radps(k) > 0)) continue;
       const double q = tr.x(kGenSpeed, k) / r.optimum_speed_radps(k);
       if (q < speed_ratio) speed_ratio = q, stall_node = k;
     }
@@ -286,9 +288,8 @@ ReplayResult ReplaySolution(const FowtModel& model, const OcpProblem& problem,
 std::string ReplayResult::BriefReport() const {
   char b[400];
   std::snprintf(b, sizeof(b),
-                "replay %s: %.6g MW replayed vs %.6g MW optimal (%+.2f %%), "
-                "platform pitch "
-                "<= %.3g deg, generator speed %.4g..%.4g rad/s%s; %s",
+                "replay %s: %.6g MW replayed vs %.6g MW optimal (%+.2f %%), platform "
+                "pitch <= %.3g deg, generator speed %.4g..%.4g rad/s%s; %s",
                 ReplayVerdictName(verdict), avg_power_W / 1e6, optimum_power_W / 1e6,
                 100 * power_error, max_platform_pitch_deg, min_gen_speed_radps, max_gen_speed_radps,
                 plant_is_source ? "" : " (nominal ROM)", reason.c_str());
