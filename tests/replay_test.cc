@@ -1,7 +1,7 @@
 // The nonlinear replay: RK4's order by step halving, the trim as a fixed
 // point, the drivetrain's closed-form response to a torque step, the power
-// ceiling by hand, and on the ROM's own optimum (consistent) against an
-// inflated trajectory (not consistent).
+// ceiling by hand, and on the ROM's own optima (consistent) against an
+// inflated trajectory (stalled) and a runaway rotor (diverged).
 #include "core/replay/replay.h"
 
 #include <gtest/gtest.h>
@@ -207,6 +207,23 @@ TEST(Replay, AnInflatedTrajectoryIsNotConsistent) {
       ComputePowerCeiling(NominalRom().params(), CpMax(NominalRom().rotor()).cp, r.input.wind_mps,
                           r.input.h_s, r.input.x0[kGenSpeed]);
   EXPECT_GT(r.optimum_power_W, ceil.total_W()) << "the linear model's power is above the ceiling";
+}
+
+TEST(Replay, ARunawayRotorDiverges) {
+  // Case 6's optimum (14 m/s) with no generator torque and feathered-in
+  // blades (pitch 0): the rotor runs away, beyond 1.5 omega_max.
+  Solved s = SolveShort(6);
+  ASSERT_EQ(s.result.summary.status, OcpStatus::kOptimal);
+  const OcpProblem& p = s.problem;
+  const int nz = p.vars_per_node(), n = p.num_states();
+  std::vector<double> z = s.result.z;
+  for (int k = 0; k < p.nodes(); ++k) {
+    z[k * nz + n] = -p.uo(k)(0) / p.control_scale()(0);
+    z[k * nz + n + 1] = -p.uo(k)(1) / p.control_scale()(1);
+  }
+  const ReplayResult r = ReplaySolution(NominalRom(), p, z, true);
+  EXPECT_EQ(r.verdict, ReplayVerdict::kDiverged) << r.BriefReport();
+  EXPECT_GT(r.max_gen_speed_radps, 1.5 * p.options().omega_max_radps);
 }
 
 TEST(Replay, StepHalvingOnAnOptimum) {
