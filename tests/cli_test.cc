@@ -142,7 +142,7 @@ TEST(Cli, BenchRejectsAnUnknownSuite) {
   if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
   const CliRun r = RunProgram(bench.string(), "--suite=nope");
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant or all, got 'nope'"),
+  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant, replay or all, got 'nope'"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
@@ -337,6 +337,41 @@ TEST(Cli, WindCaseSeries) {
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
 }
 
+TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
+  // The WEIS export's linear models book more power in case 3 than the rotor
+  // can give (docs/ocp.md): the optimum is above the ceiling, its replay on
+  // the nominal ROM is not consistent, and stderr says so in one line.
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const std::string dir = testing::TempDir("cli") + "/ss2py";
+  const CliRun r = Cli("solve --source=mat:" + mat +
+                       " --case=3 --theta-max-deg=6 --output-constraints= --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  ASSERT_EQ(s["status"].get<std::string>(), "optimal");
+  EXPECT_TRUE(s["above_ceiling"].get<bool>());
+  EXPECT_GT(s["avg_power_W"].get<double>(), s["power_ceiling_W"].get<double>());
+  EXPECT_NE(s["replay"]["verdict"].get<std::string>(), "consistent");
+  EXPECT_EQ(s["replay"]["model"].get<std::string>(), "the nominal plant's ROM");
+  EXPECT_NE(r.out.find("warning: the optimum's mean power"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SolveBelowTheRomsTrimIsNotReplayedButSaysWhy) {
+  // A steady 1 m/s: the LPV model (extrapolated) has an optimum, the ROM no
+  // power-producing trim to start a replay from. The solve is a result all
+  // the same; the summary says why there is no replay and keeps the ceiling.
+  const std::string base = testing::TempDir("cli");
+  testing::WriteFile(base + "/calm.wnd", "! 1 m/s\n0 1\n60 1\n");
+  const CliRun r = Cli("solve --wind-file=" + base + "/calm.wnd --nodes=121 --out=" + base + "/o");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(base + "/o/summary.json"));
+  EXPECT_TRUE(s["replay"]["verdict"].is_null());
+  EXPECT_EQ(s["replay"]["reason"].get<std::string>().rfind("not replayed: trim at 1 m/s", 0), 0u)
+      << s["replay"].dump();
+  EXPECT_TRUE(s["power_ceiling_W"].is_number());
+  EXPECT_FALSE(fs::exists(base + "/o/replay.csv"));
+  EXPECT_NE(r.out.find("fowtccd solve: not replayed: "), std::string::npos) << r.out;
+}
+
 TEST(Cli, SolveWritesTrajectoryAndSummary) {
   const std::string base = testing::TempDir("cli");
   std::string wnd = "! 60 s of 14 m/s with a ramp\n";
@@ -371,6 +406,21 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
                           "iterations", "solve_time_s", "active_constraints"}) {
       EXPECT_TRUE(s.contains(k)) << k;
     }
+    // The nonlinear replay of the ROM's own optimum agrees with it, below the
+    // rotor's power ceiling.
+    const auto& rp = s["replay"];
+    EXPECT_EQ(rp["verdict"].get<std::string>(), "consistent") << rp.dump();
+    EXPECT_NEAR(rp["avg_power_W"].get<double>(), s["avg_power_W"].get<double>(),
+                0.02 * s["avg_power_W"].get<double>());
+    for (const char* k : {"max_platform_pitch_deg", "max_gen_speed_radps", "time_above_speed_s",
+                          "time_above_pitch_s", "max_twr_bs_fxt_N", "max_twr_bs_myt_Nm"}) {
+      EXPECT_TRUE(rp[k].is_number()) << k;
+    }
+    EXPECT_FALSE(s["above_ceiling"].get<bool>());
+    EXPECT_GT(s["power_ceiling_W"].get<double>(), s["avg_power_W"].get<double>());
+    const std::string replay = testing::ReadFile(dir + "/replay.csv");
+    EXPECT_EQ(replay.rfind("t_s,wind_mps,optimum_gen_speed_radps,", 0), 0u);
+    EXPECT_EQ(std::count(replay.begin(), replay.end(), '\n'), 122);
   }
   struct Case {
     std::string args, needle;
@@ -412,16 +462,43 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string csv = testing::ReadFile(dir + "/cases.csv");
   EXPECT_EQ(csv.rfind("case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,"
-                      "solve_time_s\n1,4,", 0),
+                      "solve_time_s,replay_verdict,replay_avg_power_W,power_ceiling_W,"
+                      "above_ceiling\n1,4,",
+                      0),
             0u)
       << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);
+  // Each optimal case carries its replay's verdict and is below its ceiling;
+  // the others are not replayed.
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  while (std::getline(rows, row)) {
+    std::vector<std::string> f;
+    std::stringstream fields(row);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (row.back() == ',') f.push_back("");
+    ASSERT_EQ(f.size(), 11u) << row;
+    if (f[3] == "optimal") {
+      EXPECT_TRUE(f[7] == "consistent" || f[7] == "drifted" || f[7] == "stalled" ||
+                  f[7] == "diverged")
+          << row;
+      EXPECT_FALSE(f[8].empty()) << row;
+      EXPECT_EQ(f[10], "false") << row;
+    } else {
+      EXPECT_EQ(f[7], "none") << row;
+      EXPECT_TRUE(f[8].empty() && f[10].empty()) << row;
+    }
+    EXPECT_GT(std::stod(f[9]), 0.0) << row;
+  }
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   std::set<std::string> keys;
   for (auto it = s.begin(); it != s.end(); ++it) keys.insert(it.key());
   EXPECT_EQ(keys, (std::set<std::string>{"cs_m", "cd_m", "feasible", "reason", "aep_MWh",
                                          "capex_per_kW", "opex_per_kW_yr", "lcoe_per_MWh",
-                                         "n_infeasible_cases", "elapsed_s"}));
+                                         "n_infeasible_cases", "n_replays_not_consistent",
+                                         "n_cases_above_ceiling", "elapsed_s"}));
+  EXPECT_EQ(s["n_cases_above_ceiling"].get<int>(), 0);
   EXPECT_TRUE(s["feasible"].get<bool>());
   // LCOE = (fcr capex + opex) P_rated / AEP, P_rated in kW.
   const StudyConfig& c = testing::DefaultConfig();
@@ -440,7 +517,8 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   EXPECT_NE(us["reason"].get<std::string>().find("statically_unstable"), std::string::npos);
   EXPECT_TRUE(us["lcoe_per_MWh"].is_null());
   EXPECT_EQ(testing::ReadFile(base + "/unstable/cases.csv"),
-            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n");
+            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s,"
+            "replay_verdict,replay_avg_power_W,power_ceiling_W,above_ceiling\n");
 
   struct Case {
     std::string args, needle;

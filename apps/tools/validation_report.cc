@@ -1,7 +1,8 @@
 // Writes docs/validation.md: fowtccd's reduced-order model against the
 // OpenFAST-derived linear models (SS2py.mat and the ROSCO .lin set), wind by
-// wind, the paper's LPV checks on all three sources, and the generator-torque
-// feedback removed from the OpenFAST models with the power optima it moves.
+// wind, the paper's LPV checks on all three sources, the generator-torque
+// feedback removed from the OpenFAST models with the power optima it moves,
+// and the optima of Problem (OC) replayed on the nonlinear ROM (core/replay).
 //
 //   validation_report --shared=../shared/data --out=docs/validation.md
 //
@@ -23,6 +24,7 @@
 #include "core/lpv/validation.h"
 #include "core/ocp/ceres_solver.h"
 #include "core/ocp/ocp_problem.h"
+#include "core/replay/replay.h"
 #include "core/wind/turbulence.h"
 #include "core/util/error.h"
 #include "core/util/paths.h"
@@ -216,6 +218,25 @@ std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& r
   return o.str();
 }
 
+// One row of the replay table: the optimum of `problem` replayed on `rom`.
+std::string ReplayRow(const std::string& label, const FowtModel& rom, double cp_max,
+                      const OcpProblem& problem, bool plant_is_source) {
+  const OcpResult r = SolveWithCeres(problem);
+  const ReplayResult rp = ReplaySolution(rom, problem, r.z, plant_is_source);
+  const PowerCeiling ceiling = ComputeCaseCeiling(rom.params(), cp_max, problem);
+  const double p = r.summary.avg_power_W;
+  std::ostringstream o;
+  o << "| " << label << " | " << OcpStatusName(r.summary.status) << " | " << F(p / 1e6, 3)
+    << " | " << F(rp.avg_power_W / 1e6, 3) << " | " << (rp.power_error >= 0 ? "+" : "")
+    << F(100 * rp.power_error, 2) << " % | " << F(rp.max_gen_speed_radps, 4) << " | "
+    << F(rp.max_platform_pitch_deg, 2) << " | " << F(rp.time_above_speed_s, 0) << " / "
+    << F(rp.time_above_pitch_s, 0) << " | " << F(rp.max_twr_bs_fxt_N / 1e3, 0) << " | "
+    << F(rp.max_twr_bs_myt_Nm / 1e6, 0) << " | " << F(ceiling.total_W() / 1e6, 2)
+    << (p > ceiling.total_W() ? " (above)" : "") << " | " << ReplayVerdictName(rp.verdict)
+    << " |\n";
+  return o.str();
+}
+
 int DoMain() {
   const std::string shared = FLAGS_shared.empty() ? SharedDataDir() : FLAGS_shared;
   const StudyConfig config = LoadStudyConfig(DefaultConfigPath());
@@ -360,6 +381,47 @@ int DoMain() {
        "grid; the ROM's pitch mode moves more with c_d across a 3 m cell, so its "
        "bilinear error is larger; `--plant-interp=cubic` is the smooth option.\n\n";
   o << OpenLoopSection(config, *rotor, rom_set, mat_models, lin_models);
+
+  // The optima replayed on the nonlinear ROM (docs/ocp.md, "Replay").
+  const OcpOptions oo = OcpOptionsFromConfig(config);
+  const double cp_max = CpMax(*rotor).cp;
+  const LpvModel rom_lpv = LpvModel::Build(rom_set);
+  auto case_wind = [&](int c) {
+    const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
+    return ResampleWind(w, config.solver.nodes,
+                        std::min(config.wind_cases.horizon_s, w.Duration()), w.t_s.front());
+  };
+  o << "\n## Replay of the optima on the nonlinear ROM\n\n"
+       "Problem (OC) solved with Ceres at the nominal plant, Theta_max = "
+    << F(oo.theta_max_rad * kDeg, 0)
+    << " deg, the config's output bounds, for each wind case (`fowtccd solve --case=N "
+       "--theta-max-deg=6`), and the optimum's controls replayed open loop on the "
+       "nonlinear ROM in the same wind (`core/replay/replay.h`; definitions, thresholds "
+       "and the power ceiling in docs/ocp.md). Maxima from t = "
+    << F(oo.bounds_start_s, 0)
+    << " s on; time above a bound counts beyond 0.1 % of omega_max or 0.05 deg. "
+       "The last rows are the WEIS export's optimum of case 3 without output bounds, "
+       "as shipped (`--source=mat:../shared/data/weis-lpv/SS2py.mat --case=3 "
+       "--theta-max-deg=6 --output-constraints= --torque-feedback=keep`) and opened "
+       "(the default, without `--torque-feedback=keep`), replayed on the nominal ROM.\n\n"
+       "| case | status | optimum MW | replayed MW | error | max speed rad/s | max pitch deg "
+       "| s above speed / pitch | max shear kN | max moment MN m | ceiling MW | verdict |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int c = 1; c <= static_cast<int>(config.wind_cases.mean_speeds_mps.size()); ++c) {
+    const OcpProblem problem(rom_lpv, case_wind(c), oo);
+    o << ReplayRow(std::to_string(c) + " (" + F(config.wind_cases.mean_speeds_mps[c - 1], 0) +
+                       " m/s)",
+                   rom, cp_max, problem, true);
+  }
+  OcpOptions unbounded = oo;
+  unbounded.output_bounds.clear();
+  const LpvModel mat_lpv = LpvModel::Build(mat);
+  const LpvModel opened_lpv = LpvModel::Build(mat_models.opened);
+  o << ReplayRow("3, SS2py.mat as shipped", rom, cp_max,
+                 OcpProblem(mat_lpv, case_wind(3), unbounded), false)
+    << ReplayRow("3, SS2py.mat opened", rom, cp_max,
+                 OcpProblem(opened_lpv, case_wind(3), unbounded), false)
+    << "\n";
   std::ofstream out(FLAGS_out);
   out << o.str();
   if (!out) throw InputError(FLAGS_out + ": cannot write");
