@@ -182,7 +182,7 @@ TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
     const std::string dir = base + std::to_string(i++);
     const testing::CommandRun r =
         Cli("optimize --config=" + config + " " + flag + " --out=" + dir);
-    EXPECT_EQ(r.code, 1) << flag << ": " << r.out;
+    EXPECT_EQ(r.code, 2) << flag << ": " << r.out;  // usage errors exit 2
     EXPECT_NE(r.out.find(name), std::string::npos) << flag << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << flag << ": " << r.out;
     EXPECT_FALSE(fs::exists(dir)) << flag;
@@ -192,7 +192,7 @@ TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
   fs::create_directories(other);
   testing::WriteFile(other + "/notes.txt", "x");
   const testing::CommandRun r = Cli("optimize --config=" + config + " --out=" + other);
-  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(other + "/results.sqlite"));
   // A sweep-only flag is foreign to optimize.

@@ -202,13 +202,14 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   };
   for (const Case& b : bad) {
     const CliRun e = Cli(b.args + " --out=" + dir);
-    EXPECT_EQ(e.code, 1) << b.args;
+    // Flag errors are usage errors (exit 2), the store's other input errors 1.
+    EXPECT_EQ(e.code, b.needle.rfind("--", 0) == 0 ? 2 : 1) << b.args;
     EXPECT_NE(e.out.find(b.needle), std::string::npos) << b.args << " -> " << e.out;
     EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
     EXPECT_EQ(FolderBytes(dir), before) << b.args;
   }
   const CliRun f = Cli(args + "--out=" + foreign);
-  EXPECT_EQ(f.code, 1);
+  EXPECT_EQ(f.code, 2);
   EXPECT_NE(f.out.find("--out: " + foreign + " holds notes.txt"), std::string::npos) << f.out;
   EXPECT_EQ(FolderBytes(foreign).size(), 1u);
 

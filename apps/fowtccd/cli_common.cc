@@ -134,8 +134,8 @@ std::string FlagName(const std::string& gflags_name) {
   return s;
 }
 
-InputError FlagError(const char* name, const std::string& message) {
-  return InputError(FlagName(name) + ": " + message);
+UsageError FlagError(const char* name, const std::string& message) {
+  return UsageError(FlagName(name) + ": " + message);
 }
 
 LpvOptions LpvOptionsFromFlags() {

@@ -47,7 +47,7 @@ bool FlagGiven(const char* name);
 std::string FlagName(const std::string& gflags_name);
 
 // An InputError "--flag: message".
-InputError FlagError(const char* name, const std::string& message);
+UsageError FlagError(const char* name, const std::string& message);
 
 // Runs f; an InputError from it is rethrown as FlagError(name, its message).
 template <class F>

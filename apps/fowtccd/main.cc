@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -165,28 +166,73 @@ void PrintUsage(const Command& cmd) {
   }
 }
 
-// The flags set on the command line that `cmd` does not take, in the order
-// the command line names them.
-std::vector<std::string> ForeignFlags(const Command& cmd, int argc, char** argv) {
-  std::vector<gflags::CommandLineFlagInfo> all;
-  gflags::GetAllFlags(&all);
-  std::vector<std::pair<int, std::string>> found;
-  for (const gflags::CommandLineFlagInfo& f : all) {
-    if (f.is_default || Takes(cmd, f.name)) continue;
-    int at = argc;  // set another way (e.g. by --flagfile): last
-    for (int i = argc - 1; i >= 0; --i) {
-      std::string a = argv[i];
-      a = a.substr(std::min(a.find_first_not_of('-'), a.size()));
-      a = a.substr(0, a.find('='));
-      std::replace(a.begin(), a.end(), '-', '_');
-      if (a == f.name || a == "no" + f.name) at = i;
+// "--a, --b" of gflags names.
+std::string FlagList(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& f : names) out += (out.empty() ? "" : ", ") + fowtccd::cli::FlagName(f);
+  return out;
+}
+
+// Sets the flags of argv[first..argc) through gflags, refusing, with one line
+// naming the flag (UsageError): the flags that are unknown or that `cmd`
+// does not take (all of them, in command-line order), one given twice, a missing value, a value gflags cannot read
+// for the flag's type, and hexadecimal numbers (gflags and strtod read
+// 0x6 as 6). Forms: --name=value, --name value, -name..., and for booleans
+// --name and --noname. A word that is not a flag is an unexpected argument.
+void SetFlags(const Command& cmd, int first, int argc, char** argv) {
+  std::vector<std::string> seen, foreign;
+  for (int i = first; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.size() < 2 || arg[0] != '-') {
+      throw fowtccd::UsageError("unexpected argument '" + arg + "'");
     }
-    found.emplace_back(at, f.name);
+    std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
+    const size_t eq = body.find('=');
+    std::string name = body.substr(0, eq);
+    std::replace(name.begin(), name.end(), '-', '_');
+    std::optional<std::string> value;
+    if (eq != std::string::npos) value = body.substr(eq + 1);
+    gflags::CommandLineFlagInfo info;
+    bool known = gflags::GetCommandLineFlagInfo(name.c_str(), &info);
+    if (!known && !value && name.rfind("no", 0) == 0 &&
+        gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info) && info.type == "bool") {
+      name = name.substr(2);
+      value = "false";
+      known = true;
+    }
+    if (!known || !Takes(cmd, name)) {
+      foreign.push_back(name);
+      if (known && !value && info.type != "bool") ++i;  // skip its value
+      continue;
+    }
+    if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+      throw fowtccd::UsageError(fowtccd::cli::FlagName(name) +
+                                ": given twice (give each flag once)");
+    }
+    seen.push_back(name);
+    if (!value) {
+      if (info.type == "bool") {
+        value = "true";
+      } else if (i + 1 < argc) {
+        value = argv[++i];
+      } else {
+        throw fowtccd::UsageError(fowtccd::cli::FlagName(name) + ": expected a value");
+      }
+    }
+    const bool numeric = info.type != "bool" && info.type != "string";
+    if ((numeric && value->find_first_of("xX") != std::string::npos) ||
+        gflags::SetCommandLineOption(name.c_str(), value->c_str()).empty()) {
+      throw fowtccd::UsageError(fowtccd::cli::FlagName(name) + ": expected " +
+                                (info.type == "bool" ? std::string("true or false")
+                                                     : "a decimal " + info.type) +
+                                ", got '" + *value + "'");
+    }
   }
-  std::sort(found.begin(), found.end());
-  std::vector<std::string> names;
-  for (const auto& f : found) names.push_back(f.second);
-  return names;
+  if (!foreign.empty()) {
+    throw fowtccd::UsageError(FlagList(foreign) +
+                              (foreign.size() == 1 ? " is not a flag of '" : " are not flags of '") +
+                              cmd.name + "' (it takes " + FlagList(cmd.flags) + ")");
+  }
 }
 
 }  // namespace
@@ -213,33 +259,20 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
-  // Parse the flags after the command name (gflags' own help flags are
-  // ordinary flags here: no command takes them).
-  int sub_argc = argc - 1;
-  char** sub_argv = argv + 1;
+  // The flags after the command name (gflags' own help flags are ordinary
+  // flags here: no command takes them).
   gflags::SetUsageMessage(cmd->usage);
-  gflags::ParseCommandLineNonHelpFlags(&sub_argc, &sub_argv, true);
-  if (sub_argc > 1) {
-    std::cerr << "fowtccd " << cmd->name << ": unexpected argument '"
-              << sub_argv[1] << "'\n";
-    return 2;
-  }
-  const std::vector<std::string> foreign = ForeignFlags(*cmd, argc, argv);
-  if (!foreign.empty()) {
-    std::string names, takes;
-    for (const std::string& f : foreign) {
-      names += (names.empty() ? "" : ", ") + fowtccd::cli::FlagName(f);
-    }
-    for (const std::string& f : cmd->flags) {
-      takes += (takes.empty() ? "" : ", ") + fowtccd::cli::FlagName(f);
-    }
-    std::cerr << "fowtccd " << cmd->name << ": " << names
-              << (foreign.size() == 1 ? " is not a flag of '" : " are not flags of '")
-              << cmd->name << "' (it takes " << takes << ")\n";
+  try {
+    SetFlags(*cmd, 2, argc, argv);
+  } catch (const fowtccd::UsageError& e) {
+    std::cerr << "fowtccd " << cmd->name << ": " << e.what() << "\n";
     return 2;
   }
   try {
     return cmd->run();
+  } catch (const fowtccd::UsageError& e) {
+    std::cerr << "fowtccd " << cmd->name << ": " << e.what() << "\n";
+    return 2;
   } catch (const fowtccd::InputError& e) {
     std::cerr << "fowtccd " << cmd->name << ": " << e.what() << "\n";
     return 1;

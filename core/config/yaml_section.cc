@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -150,6 +151,10 @@ YamlSection::YamlSection(YamlSection&&) noexcept = default;
 YamlSection::~YamlSection() = default;
 
 YamlSection YamlSection::LoadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": is a folder, expected a study YAML file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the study file");
   std::ostringstream buffer;

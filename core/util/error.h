@@ -17,6 +17,14 @@ class InputError : public std::runtime_error {
       : std::runtime_error(message) {}
 };
 
+// Bad usage of a command: a flag that is unknown, repeated, malformed, out
+// of range or without effect (the CLI exits 2 for these, 1 for other bad
+// input).
+class UsageError : public InputError {
+ public:
+  explicit UsageError(const std::string& message) : InputError(message) {}
+};
+
 // "file:line: message" (line <= 0 omits the line).
 std::string Located(const std::string& file, int line,
                     const std::string& message);

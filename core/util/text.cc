@@ -27,6 +27,8 @@ bool ParseDouble(std::string_view token, double* value) {
   if (token.empty() ||
       token.find_first_of(" \t\r\n\f\v") != std::string_view::npos)
     return false;
+  // Decimal only: strtod would also read hex ("0x6" = 6, "0x1p3" = 8).
+  if (token.find_first_of("xX") != std::string_view::npos) return false;
   const std::string t(token);  // strtod needs a terminated string
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);

@@ -13,9 +13,9 @@ std::string_view TrimBlanks(std::string_view s);
 // True when s holds only blanks.
 bool IsBlank(std::string_view s);
 
-// The whole token as a double (strtod syntax, inf and nan included); false
-// for anything else (empty, blanks, trailing characters), leaving *value
-// untouched.
+// The whole token as a decimal double (strtod syntax, inf and nan included,
+// hexadecimal "0x..." not); false for anything else (empty, blanks, trailing
+// characters), leaving *value untouched.
 bool ParseDouble(std::string_view token, double* value);
 
 // FNV-1a 64 of the bytes of s as 16 lower-case hex digits:
