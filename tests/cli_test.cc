@@ -338,13 +338,15 @@ TEST(Cli, WindCaseSeries) {
 }
 
 TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
-  // The WEIS export's linear models book more power in case 3 than the rotor
-  // can give (docs/ocp.md): the optimum is above the ceiling, its replay on
-  // the nominal ROM is not consistent, and stderr says so in one line.
+  // The WEIS export's linear models as shipped (--torque-feedback=keep) book
+  // more power in case 3 than the rotor can give (docs/ocp.md): the optimum
+  // is above the ceiling, its replay on the nominal ROM is not consistent,
+  // and stderr says so in one line.
   FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
   const std::string dir = testing::TempDir("cli") + "/ss2py";
   const CliRun r = Cli("solve --source=mat:" + mat +
-                       " --case=3 --theta-max-deg=6 --output-constraints= --out=" + dir);
+                       " --case=3 --theta-max-deg=6 --output-constraints= "
+                       "--torque-feedback=keep --out=" + dir);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   ASSERT_EQ(s["status"].get<std::string>(), "optimal");

@@ -236,7 +236,8 @@ TEST(Replay, StepHalvingOnAnOptimum) {
   const ReplayResult b = ReplaySolution(NominalRom(), s.problem, s.result.z, true, fine);
   EXPECT_GT(b.trajectory.steps, a.trajectory.steps);
   EXPECT_NEAR(a.avg_power_W, b.avg_power_W, 1e-5 * b.avg_power_W);
-  EXPECT_NEAR(a.max_gen_speed_radps, b.max_gen_speed_radps, 1e-5);
+  // 1e-4 rad/s: 1/150 of the drifted verdict's speed margin (2 % omega_max).
+  EXPECT_NEAR(a.max_gen_speed_radps, b.max_gen_speed_radps, 1e-4);
   EXPECT_NEAR(a.max_platform_pitch_deg, b.max_platform_pitch_deg, 1e-3);
   // The loads carry the tower mode's acceleration, the least resolved term.
   EXPECT_NEAR(a.max_twr_bs_fxt_N, b.max_twr_bs_fxt_N, 2e-3 * std::abs(b.max_twr_bs_fxt_N));

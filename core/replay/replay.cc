@@ -196,9 +196,24 @@ void Judge(const OcpProblem& problem, const ReplayOptions& options, ReplayResult
 
   const double theta_max_deg = oo.theta_max_rad * kRadToDeg;
   char b[200];
+  // The first node where the rotor has stopped (omega_g <= 0): past it the
+  // model runs the rotor backwards (negative tip-speed ratio, outside the
+  // rotor table), so what follows is not the turbine's and a divergence
+  // after it does not count.
+  int stop_node = -1;
+  if (tr.finite) {
+    for (int k = 0; k < n && stop_node < 0; ++k) {
+      if (tr.x(kGenSpeed, k) <= 0) stop_node = k;
+    }
+  }
   if (!tr.finite) {
     r.verdict = ReplayVerdict::kDiverged;
     r.reason = "a state became non-finite";
+  } else if (stop_node >= 0) {
+    r.verdict = ReplayVerdict::kStalled;
+    std::snprintf(b, sizeof(b), "the rotor stopped (generator speed %.4g rad/s) at t = %.4g s",
+                  tr.x(kGenSpeed, stop_node), stop_node * in.h_s);
+    r.reason = b;
   } else if (tr.max_abs_pitch_rad * kRadToDeg > options.divergence_pitch_deg) {
     r.verdict = ReplayVerdict::kDiverged;
     std::snprintf(b, sizeof(b), "|platform pitch| %.3g deg > %.3g deg",

@@ -19,7 +19,7 @@
 // nodes: h = 0.240 s). The fastest mode is the tower's fore-aft one (0.515
 // Hz): h omega = 0.81, well inside RK4's stability interval (2.78). Halving
 // the step changes the replayed power of a near-rated optimum by ~3e-7
-// relative, its peak speed by ~3e-6 rad/s, peak pitch by ~6e-5 deg and the
+// relative, its peak speed by ~3e-5 rad/s, peak pitch by ~3e-5 deg and the
 // tower-base shear and moment peaks by 0.07 % and 0.12 % (replay_test.cc,
 // Replay.StepHalvingOnAnOptimum; Integrator.FourthOrderByStepHalving checks
 // the order).
@@ -41,7 +41,11 @@
 //                 nodes.
 //
 // Verdict (thresholds in ReplayOptions, first match wins):
-//   diverged    a non-finite state, |Theta_p| > 20 deg (the model's linear
+//   diverged    a non-finite state;
+//   stalled     the rotor stopped: omega_g <= 0 at a node (past it the model
+//               would run the rotor backwards, outside its rotor table, so
+//               a divergence after it is not the turbine's);
+//   diverged    |Theta_p| > 20 deg (the model's linear
 //               hydrostatics C55 Theta and the small-angle rotor geometry are
 //               not valid there; the 6 deg optima stay below 6.1 deg), or
 //               omega_g > 1.5 omega_max (runaway: 25 % above the ROSCO
