@@ -212,9 +212,9 @@ std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& r
        "```\n\n"
        "As shipped, both OpenFAST models book more power than the wind holds at "
        "8 m/s (above the ceiling). Opened, they stay below it; SS2py is within "
-       "~3 % of the ROM at 4-8 m/s and 6 % below it at 10 m/s (near rated, where "
-       "ROSCO shaves the thrust peak); the ROSCO set is within 2.5 % of SS2py at "
-       "4-8 m/s.\n";
+       "~2 % of the ROM at 4-8 m/s and ~5 % below it at 10 m/s, where the ROM's "
+       "steady point at the same speed and pitch already makes 2.9 % more power "
+       "(docs/model.md); the ROSCO set is within 2.5 % of SS2py at 4-8 m/s.\n";
   return o.str();
 }
 
@@ -307,9 +307,14 @@ int DoMain() {
        "- **Above rated** the ROM's blade pitch is within ~0.2 deg of both OpenFAST "
        "sources and its aerodynamic thrust within ~2 %: the rotor table and the "
        "schedule agree.\n"
-       "- **Near rated (9-11 m/s)** OpenFAST's ROSCO pitches early and runs slower "
-       "(peak shaving, `ps_percent` 0.8); the ROM has no peak shaving, so its thrust "
-       "and platform pitch peak higher (2.15 MN, 5.2 deg at 10 m/s).\n"
+       "- **Near rated (8-11 m/s)** the ROM's schedule has peak shaving "
+       "(`data/iea15_peak_shaving.txt`, docs/model.md): ROSCO's minimum blade pitch "
+       "from the deck's DISCON everywhere and, from 8 to 10.7 m/s, SS2py's own rotor "
+       "speed and pitch, because the DISCON table alone leaves the 10 m/s thrust 17 % "
+       "above OpenFAST's. At 10 m/s the ROM's thrust and platform pitch are therefore "
+       "within 5 % and 0.2 deg of SS2py's. Between 10.7 m/s and rated only ROSCO's "
+       "minimum pitch applies, so 11 m/s is the ROM's largest thrust (2.0 MN) while "
+       "SS2py dips there (its speed drops ~5 %).\n"
        "- **Low wind (3-6 m/s)**: the ROM holds the 5 rpm minimum speed with "
        "Cp-maximizing pitch; both OpenFAST models run below 5 rpm at 3-6 m/s (their "
        "controllers have no speed floor), so rotor speeds and torques differ "
