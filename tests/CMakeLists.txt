@@ -43,6 +43,15 @@ foreach(t ${FOWTCCD_TESTS})
     FOWTCCD_CLI_PATH="$<TARGET_FILE:fowtccd>")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
 endforeach()
+# The unit tests: every suite but those that run the CLI binaries (the
+# sanitizer build of scripts/test-sanitizers.sh builds and runs these).
+set(FOWTCCD_CLI_TESTS cli_test sweep_cli_test optimize_cli_test)
+add_custom_target(unit_tests)
+foreach(t ${FOWTCCD_TESTS})
+  if(NOT t IN_LIST FOWTCCD_CLI_TESTS)
+    add_dependencies(unit_tests ${t})
+  endif()
+endforeach()
 add_dependencies(cli_test fowtccd)
 # config_test regenerates the shipped peak-shaving table with its tool.
 add_dependencies(config_test make_peak_shaving_table)
