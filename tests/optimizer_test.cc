@@ -11,7 +11,16 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
+#include "core/config/study_config.h"
+#include "core/outer/internal/optimizer_steps.h"
+#include "surrogate/kriging.h"
 #include "surrogate/sobol.h"
 #include "tests/test_util.h"
 
@@ -59,7 +68,7 @@ TEST(Optimizer, FindsTheBraninMinimumWithinFortyEvaluations) {
   o.budget = 40;
   const OptimizerResult r = RunOptimizer(p, o);
   RecordProperty("evaluations_to_1e-3", EvaluationsTo(r, kBraninMin, 1e-3));
-  EXPECT_LE(r.objective, kBraninMin * (1 + 1e-3)) << "stop " << r.stop_reason;
+  EXPECT_LE(r.objective, kBraninMin * (1 + 1e-3)) << "stop " << OptimizerStopName(r.stop);
   EXPECT_LE(int(r.history.size()), 40);
   EXPECT_EQ(calls, int(r.history.size()));
   EXPECT_NEAR(r.objective, Branin(r.x), 0);
@@ -163,7 +172,7 @@ EdgeRun RunEdge(OptimizerModel model, OptimizerSurrogate surrogate, int batch,
               model == OptimizerModel::kCases ? "cases" : "single",
               surrogate == OptimizerSurrogate::kKriging ? "kriging" : "rbf", batch,
               int(run.result.history.size()), run.error, run.to_1e3,
-              run.result.stop_reason.c_str(), opt, at(0), at(1),
+              OptimizerStopName(run.result.stop), opt, at(0), at(1),
               run.result.x.size() ? run.result.x(0) : 0.0,
               run.result.x.size() ? run.result.x(1) : 0.0);
   return run;
@@ -173,7 +182,9 @@ TEST(Optimizer, CasesModelLocatesTheCliffEdgeOptimum) {
   std::vector<Eigen::VectorXd> evaluated;
   const EdgeRun run = RunEdge(OptimizerModel::kCases, OptimizerSurrogate::kKriging, 1, &evaluated);
   RecordProperty("evaluations_to_1e-3", run.to_1e3);
-  EXPECT_LE(run.error, 1e-3);
+  // docs/optimize.md's figure (1.3e-5): the edge brackets' work; EI alone
+  // ends near 3.6e-4.
+  EXPECT_LE(run.error, 1e-4);
   EXPECT_GE(run.error, 0.0);  // no evaluated point beats the optimum
   EXPECT_LE(int(run.result.history.size()), 40);
   // The known constraint: nothing inadmissible was evaluated, and the
@@ -249,7 +260,7 @@ TEST(Optimizer, RerunAsksForTheSamePointsAndCountsReuse) {
   for (size_t i = 0; i < a.history.size(); ++i) {
     EXPECT_EQ((a.history[i].x - b.history[i].x).norm(), 0.0) << i;
   }
-  EXPECT_EQ(a.stop_reason, b.stop_reason);
+  EXPECT_EQ(a.stop, b.stop);
 }
 
 // A smooth bowl: the loop stops by its tolerance (max EI < tol |f*|) well
@@ -268,7 +279,7 @@ TEST(Optimizer, StopsByToleranceOnASmoothFunction) {
   o.budget = 60;
   o.tolerance = 1e-4;
   const OptimizerResult r = RunOptimizer(p, o);
-  EXPECT_EQ(r.stop_reason, "tolerance");
+  EXPECT_EQ(r.stop, OptimizerStop::kTolerance);
   EXPECT_LT(int(r.history.size()), o.budget);
   EXPECT_LT(r.max_ei, o.tolerance * std::abs(r.objective));
   EXPECT_LE(r.objective, 1 + 1e-3);
@@ -294,8 +305,118 @@ TEST(Optimizer, ExploresUntilThreeFiniteEvaluations) {
   const OptimizerResult r = RunOptimizer(p, o);
   int finite = 0;
   for (const OptimizerSample& s : r.history) finite += std::isfinite(s.outcome.objective);
-  EXPECT_GE(finite, 3) << "stop " << r.stop_reason << " after " << r.history.size();
-  EXPECT_LE(r.objective, 1 + 1e-3) << "stop " << r.stop_reason;
+  EXPECT_GE(finite, 3) << "stop " << OptimizerStopName(r.stop) << " after " << r.history.size();
+  EXPECT_LE(r.objective, 1 + 1e-3) << "stop " << OptimizerStopName(r.stop);
+}
+
+// The tolerance rule (header): at two consecutive searches max EI below
+// tolerance |f*| and no bracket open.
+TEST(OptimizerSteps, StopRuleNeedsTwoConsecutiveSearchesAndNoOpenBracket) {
+  const double tol = 1e-4, fstar = 200;  // tolerance |f*| = 0.02
+  {
+    internal::StopRule rule(tol);
+    EXPECT_FALSE(rule.Update(0.01, fstar, false));  // one search is not enough
+    EXPECT_TRUE(rule.Update(0.01, fstar, false));
+  }
+  {
+    internal::StopRule rule(tol);
+    EXPECT_FALSE(rule.Update(0.01, fstar, false));
+    EXPECT_FALSE(rule.Update(0.03, fstar, false));  // the count restarts
+    EXPECT_FALSE(rule.Update(0.01, fstar, false));
+    EXPECT_TRUE(rule.Update(0.01, -fstar, false));  // |f*|
+  }
+  {
+    internal::StopRule rule(tol);
+    for (int i = 0; i < 5; ++i) EXPECT_FALSE(rule.Update(0.0, fstar, true)) << i;
+    EXPECT_FALSE(rule.Update(0.0, fstar, false));  // an open bracket restarts the count
+    EXPECT_TRUE(rule.Update(0.0, fstar, false));
+  }
+}
+
+// The refitted leave-one-out prediction the optimizer's loo_rmse uses
+// equals Dubrule's closed form of the same kriging (hyperparameters held),
+// and is not the full model's (which interpolates: residual ~ 0).
+TEST(OptimizerSteps, LeaveOneOutEqualsTheClosedForm) {
+  auto inputs = std::make_shared<internal::SurrogateInputs>();
+  inputs->box = UnitBox::FromData(Eigen::Vector2d(-5, 0), Eigen::Vector2d(10, 15),
+                                  Eigen::MatrixXd(0, 2));
+  const Eigen::MatrixXd X = LatinHypercube(inputs->box.lower, inputs->box.upper, 14, 3);
+  Eigen::VectorXd y(X.rows());
+  for (int i = 0; i < X.rows(); ++i) y(i) = Branin(X.row(i).transpose());
+  const internal::ScalarFit fit = internal::FitScalar(OptimizerSurrogate::kKriging, inputs, X, y);
+  const auto* kriging = dynamic_cast<const Kriging*>(fit.model.get());
+  ASSERT_NE(kriging, nullptr);
+  ASSERT_EQ(kriging->sites().rows(), X.rows());  // no merged sites: same order
+  const Eigen::VectorXd closed = kriging->LeaveOneOutResiduals();
+  double scale = 0;
+  for (int i = 0; i < X.rows(); ++i) {
+    const double full = y(i) - fit.Predict(X.row(i).transpose()).mean;
+    EXPECT_LT(std::abs(full), 1e-3 * std::abs(closed(i)) + 1e-8) << "the full model interpolates";
+    scale = std::max(scale, std::abs(closed(i)));
+  }
+  ASSERT_GT(scale, 1e-2);
+  for (int i = 0; i < X.rows(); ++i) {
+    EXPECT_NEAR(y(i) - internal::LeaveOneOutMean(fit, i), closed(i), 1e-6 * scale) << i;
+  }
+}
+
+// I(m, s) = E[max(f* - N / E, 0)], E ~ N(m, s^2), against a fine midpoint
+// rule over m +- 12 s, and its limits.
+TEST(OptimizerSteps, CaseEnergyImprovementAgreesWithDirectQuadrature) {
+  const auto direct = [](double fstar, double n, double m, double s) {
+    const int kSteps = 400000;
+    const double a = m - 12 * s, h = 24 * s / kSteps;
+    double sum = 0;
+    for (int i = 0; i < kSteps; ++i) {
+      const double e = a + (i + 0.5) * h, z = (e - m) / s;
+      if (e > 0) sum += std::max(fstar - n / e, 0.0) * std::exp(-0.5 * z * z);
+    }
+    return sum * h / (s * std::sqrt(2 * M_PI));
+  };
+  for (const auto& [fstar, m, s] : std::vector<std::tuple<double, double, double>>{
+           {100, 10, 0.5}, {100, 10, 2}, {100, 9.5, 0.3}, {140, 7, 0.2}, {100, 12, 0.1}}) {
+    const double n = 1000;
+    const double ref = direct(fstar, n, m, s);
+    EXPECT_NEAR(internal::CaseEnergyImprovement(fstar, n, m, s), ref, 1e-6 * fstar + 1e-6 * ref)
+        << fstar << " " << m << " " << s;
+  }
+  EXPECT_DOUBLE_EQ(internal::CaseEnergyImprovement(100, 1000, 12.5, 0), 100 - 80);
+  EXPECT_EQ(internal::CaseEnergyImprovement(100, 1000, 5, 0), 0.0);
+  EXPECT_EQ(internal::CaseEnergyImprovement(100, 1000, 0, 0), 0.0);
+}
+
+// Regis & Shoemaker's score: weight 1 picks the least predicted value,
+// weight 0 the candidate farthest from the taken sites; candidates at a
+// taken site, with no finite prediction or inadmissible are never picked.
+TEST(OptimizerSteps, RbfScoreWeighsValueAgainstDistance) {
+  Eigen::MatrixXd cand(5, 1);
+  cand << 0.0, 0.2, 0.5, 0.9, 1.0;
+  const std::vector<Eigen::VectorXd> taken = {Eigen::VectorXd::Constant(1, 0.0)};
+  const auto value = [](const Eigen::VectorXd& u) {
+    return u(0) == 0.5 ? std::numeric_limits<double>::infinity() : std::abs(u(0) - 0.25);
+  };
+  const auto admissible = [](const Eigen::VectorXd& u) { return u(0) != 1.0; };
+  const auto pick = [&](double w) {
+    const std::optional<Eigen::VectorXd> u = internal::RbfScorePick(cand, taken, w, value, admissible);
+    return u ? (*u)(0) : -1.0;
+  };
+  EXPECT_EQ(pick(1.0), 0.2);
+  EXPECT_EQ(pick(0.0), 0.9);
+  const auto none = [](const Eigen::VectorXd&) { return false; };
+  EXPECT_FALSE(internal::RbfScorePick(cand, taken, 0.5, value, none));
+}
+
+// Exploration: the admissible candidate farthest from the taken sites.
+TEST(OptimizerSteps, FarthestCandidateSkipsInadmissibleAndTaken) {
+  Eigen::MatrixXd cand(4, 1);
+  cand << 0.0, 0.4, 0.7, 1.0;
+  const std::vector<Eigen::VectorXd> taken = {Eigen::VectorXd::Constant(1, 0.0)};
+  const auto all = [](const Eigen::VectorXd&) { return true; };
+  const auto not_one = [](const Eigen::VectorXd& u) { return u(0) != 1.0; };
+  EXPECT_EQ((*internal::FarthestCandidate(cand, taken, all))(0), 1.0);
+  EXPECT_EQ((*internal::FarthestCandidate(cand, taken, not_one))(0), 0.7);
+  const std::vector<Eigen::VectorXd> every = {cand.row(0), cand.row(1), cand.row(2), cand.row(3)};
+  EXPECT_FALSE(internal::FarthestCandidate(cand, every, all));
 }
 
 // Known features of x as extra inputs of the case powers: the power
@@ -397,6 +518,43 @@ TEST(Optimizer, RejectsBadInput) {
   EXPECT_TRUE(testing::ThrowsWith([] { LatinHypercube(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), 1, 1); },
                                   "n >= 2"));
   EXPECT_TRUE(testing::ThrowsWith([] { ParseOptimizerSurrogate("gp"); }, "kriging or rbf"));
+  EXPECT_TRUE(testing::ThrowsWith(with([](auto&, auto& oo) { oo.candidates = 0; }), "candidates"));
+}
+
+TEST(Optimizer, OptionsIsValidNamesTheField) {
+  OptimizerOptions o;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));  // no initial design
+  EXPECT_NE(why.find("initial"), std::string::npos) << why;
+  o.initial = GridDesign(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), 2, 2);
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  for (const auto& [edit, field] :
+       std::vector<std::pair<std::function<void(OptimizerOptions*)>, std::string>>{
+           {[](OptimizerOptions* x) { x->budget = 0; }, "budget"},
+           {[](OptimizerOptions* x) { x->batch = 0; }, "batch"},
+           {[](OptimizerOptions* x) { x->tolerance = std::nan(""); }, "tolerance"},
+           {[](OptimizerOptions* x) { x->refine = -1; }, "refine"},
+           {[](OptimizerOptions* x) { x->max_local_evaluations = 0; }, "max_local_evaluations"}}) {
+    OptimizerOptions bad = o;
+    edit(&bad);
+    EXPECT_FALSE(bad.IsValid(&why)) << field;
+    EXPECT_NE(why.find(field), std::string::npos) << why;
+  }
+}
+
+// A grid design's values are the sweep's (AxisGrid::Values) bit for bit,
+// so that the store finds a swept plant again.
+TEST(Optimizer, GridDesignHasTheSweepGridValues) {
+  const Eigen::Vector2d lo(0.2, 1.0 / 3), hi(0.9, 2.9);
+  const Eigen::MatrixXd g = GridDesign(lo, hi, 3, 41);
+  const std::vector<double> a = AxisGrid{lo(0), hi(0), 3}.Values();
+  const std::vector<double> b = AxisGrid{lo(1), hi(1), 41}.Values();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 41; ++j) {
+      EXPECT_EQ(g(i * 41 + j, 0), a[i]);
+      EXPECT_EQ(g(i * 41 + j, 1), b[j]);
+    }
+  }
 }
 
 TEST(Optimizer, DesignsLieInTheBox) {

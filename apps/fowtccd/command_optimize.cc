@@ -377,7 +377,7 @@ int RunOptimize() {
   j["reused"] = r.reused;
   j["elapsed_s"] = elapsed;
   j["loo_rmse_per_MWh"] = Finite(r.loo_rmse);
-  j["stop_reason"] = r.stop_reason;
+  j["stop_reason"] = OptimizerStopName(r.stop);
   j["iterations"] = r.iterations;
   j["max_expected_improvement_per_MWh"] = Finite(r.max_ei);
   j["inadmissible_initial"] = r.inadmissible_initial;
@@ -407,7 +407,7 @@ int RunOptimize() {
     std::cout << "no design with a finite LCOE\n";
   }
   std::cerr << "fowtccd optimize: " << r.history.size() << " plant evaluations (" << r.reused
-            << " reused, " << inner_solves << " solves), stop: " << r.stop_reason << ", "
+            << " reused, " << inner_solves << " solves), stop: " << OptimizerStopName(r.stop) << ", "
             << Fixed(elapsed, 1) << " s\n";
 
   if (FLAGS_plot) {

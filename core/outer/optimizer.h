@@ -105,12 +105,12 @@
 // over the box and reported, but not a stopping rule: without a variance it
 // says nothing of what is unexplored, so the RBF runs to its budget.
 //
-// Stopping. stop_reason "tolerance" (kriging only): at two consecutive
+// Stopping. OptimizerStop::kTolerance (kriging only): at two consecutive
 // searches the maximum of EI over the box is below tolerance |f*| and no
 // bracket is unresolved (one search is not enough: where f* creeps along a
 // flat valley, EI hovers about the tolerance from one step to the next
-// while the optimum is still several steps away); "budget": the budget is
-// spent; "no_candidate": no admissible
+// while the optimum is still several steps away); kBudget: the budget is
+// spent; kNoCandidate: no admissible
 // point is farther than 1e-6 (unit box) from the evaluated ones. Until 3
 // evaluations have a finite f (fewer sites fit only a constant, whose EI
 // vanishes: a false "tolerance"), each pick is the admissible candidate
@@ -132,6 +132,10 @@
 namespace fowtccd {
 
 enum class OptimizerModel { kSingle, kCases };
+// Why the loop stopped (the header's Stopping); its text ("tolerance",
+// "budget", "no_candidate") is OptimizerStopName's, for files.
+enum class OptimizerStop { kTolerance, kBudget, kNoCandidate };
+const char* OptimizerStopName(OptimizerStop stop);
 enum class OptimizerSurrogate { kKriging, kRbf };
 // "kriging" / "rbf"; throws InputError otherwise.
 OptimizerSurrogate ParseOptimizerSurrogate(const std::string& name);
@@ -191,6 +195,11 @@ struct OptimizerOptions {
   int refine = 6;           // local searches from the best candidates
   int max_local_evaluations = 150;
   std::function<void(const OptimizerProgress&)> on_progress;
+
+  // False, with *error naming the field and what it must be, for a budget,
+  // batch or max_local_evaluations below 1, a tolerance not > 0 and finite,
+  // an empty initial design, candidates < 1 or refine < 0.
+  bool IsValid(std::string* error) const;
 };
 
 struct OptimizerResult {
@@ -202,7 +211,7 @@ struct OptimizerResult {
   int inadmissible_initial = 0;  // initial-design points the known constraint rejected
   double max_ei = 0;       // at the last search (NaN if none ran)
   double loo_rmse = 0;     // NaN with fewer than 3 finite evaluations
-  std::string stop_reason; // "tolerance", "budget" or "no_candidate"
+  OptimizerStop stop = OptimizerStop::kBudget;
   // The final model's predicted f (kCases: the most probable verdicts),
   // valid while the problem and options given to RunOptimizer live; null if
   // nothing finite was evaluated.
@@ -215,6 +224,9 @@ struct OptimizerResult {
     int surrogates = 0, nugget_raised = 0, merged_duplicates = 0;
     double max_nugget = 0, min_rcond = 0;
   } fits;
+
+  // One line: evaluations (reused), iterations, stop, best f, max EI, LOO.
+  std::string BriefReport() const;
 };
 
 // The n1 x n2 grid of the box's corners-included lattice (axis values
@@ -228,8 +240,8 @@ Eigen::MatrixXd GridDesign(const Eigen::VectorXd& lower, const Eigen::VectorXd& 
 Eigen::MatrixXd LatinHypercube(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                int n, std::uint64_t seed);
 
-// Throws InputError for a bad box, budget < 1, batch < 1, tolerance <= 0,
-// an empty initial design or one outside the box, one with more admissible
+// Throws InputError for a bad box, options that are not IsValid, an
+// initial design of another dimension or outside the box, one with more admissible
 // points than the budget, an objective that is NaN or -infinity, a feasible
 // case with a non-finite value, a missing evaluate (or,
 // for kCases, numerator or weights), an outcome of the wrong case count, a
