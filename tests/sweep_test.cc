@@ -176,6 +176,18 @@ TEST(SweepOrder, SerpentineCoversEachPointOncePerLimitWithNeighbourSteps) {
   }
   ASSERT_EQ(seen.size(), thetas.size() * omegas.size());
   for (const auto& [limits, points] : seen) EXPECT_EQ(points.size(), block);
+  // The header's direction: every block starts at (c_s min, c_d min), c_d
+  // ascending along even c_s rows (i = 0, 2, ...), descending along odd ones.
+  for (size_t start = 0; start < order.size(); start += block) {
+    for (size_t i = 0; i < cs.size(); ++i) {
+      for (size_t n = 0; n < cd.size(); ++n) {
+        const PlantKey& k = order[start + i * cd.size() + n];
+        EXPECT_EQ(index(cs, k.cs_m), static_cast<int>(i));
+        EXPECT_EQ(index(cd, k.cd_m), static_cast<int>(i % 2 == 0 ? n : cd.size() - 1 - n))
+            << "row " << i << ", step " << n;
+      }
+    }
+  }
 }
 
 TEST(SweepOrder, BadGridOrLimitsAreInputErrors) {
