@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/lpv/lpv_model.h"
 #include "core/lpv/plant_grid.h"
@@ -185,6 +186,19 @@ TEST(LeastViolation, AgreesWithColdCeresVerdicts) {
   }
   EXPECT_GE(infeasible, 1);
   EXPECT_GE(feasible, 1);
+}
+
+// The rounding margin: a Phi at rounding level of its terms' magnitude
+// certifies nothing, one clearly above it does; a non-finite Phi never.
+TEST(InfeasibilityCertificate, RoundingMarginDecides) {
+  const double magnitude = 1e3;
+  EXPECT_FALSE(CertifiesInfeasibility(0.0, magnitude));
+  EXPECT_FALSE(CertifiesInfeasibility(1e-14 * magnitude, magnitude));  // rounding
+  EXPECT_FALSE(CertifiesInfeasibility(1e-9 * magnitude, magnitude));
+  EXPECT_TRUE(CertifiesInfeasibility(1e-8 * magnitude, magnitude));
+  EXPECT_TRUE(CertifiesInfeasibility(1.0, magnitude));
+  EXPECT_FALSE(CertifiesInfeasibility(std::numeric_limits<double>::infinity(), magnitude));
+  EXPECT_FALSE(CertifiesInfeasibility(std::nan(""), magnitude));
 }
 
 }  // namespace

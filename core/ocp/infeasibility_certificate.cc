@@ -14,6 +14,9 @@ namespace fowtccd {
 
 namespace {
 
+// Phi must exceed this share of the magnitude of its terms: Phi sums
+// ~N (n + 2 + nb) terms whose repaired parts vanish only to rounding (~1e-16
+// relative each), so a smaller Phi may be rounding of a feasible problem's.
 constexpr double kMargin = 1e-9;
 // The least-violation windows: nodes whose violation exceeds this share of
 // the largest are inside, with a lead-in of kLeadIn nodes (doubling) before
@@ -23,6 +26,10 @@ constexpr int kLeadIn = 100;
 constexpr double kViolationShare = 1e-2;
 
 }  // namespace
+
+bool CertifiesInfeasibility(double phi, double magnitude) {
+  return std::isfinite(phi) && phi > kMargin * magnitude;
+}
 
 std::vector<double> OutputBoundMultipliers(
     const OcpProblem& p, const std::vector<double>& lambda_hinge) {
@@ -141,7 +148,7 @@ InfeasibilityCertificate CertifyInfeasible(
   }
   cert.phi = phi;
   cert.magnitude = magnitude;
-  cert.infeasible = std::isfinite(phi) && phi > kMargin * magnitude;
+  cert.infeasible = CertifiesInfeasibility(phi, magnitude);
   return cert;
 }
 

@@ -55,6 +55,10 @@ struct InfeasibilityCertificate {
   std::vector<double> nu_output;      // the nu used, N nb (node-major)
 };
 
+// The rounding rule above: Phi certifies infeasibility only when finite and
+// Phi > kMargin * magnitude (magnitude: the sum of |terms| of Phi).
+bool CertifiesInfeasibility(double phi, double magnitude);
+
 // Checks the certificate for `problem` from the candidate multipliers
 // (lambda: layout of OcpResult::lambda_defect, interval-major, (N-1) n;
 // nu: N nb, entry k nb + j, empty for nu = 0). A candidate of the wrong size
