@@ -333,6 +333,43 @@ TEST(OptimizerSteps, StopRuleNeedsTwoConsecutiveSearchesAndNoOpenBracket) {
   }
 }
 
+// A cliff on the unit square: f = N / (P_1 Z_1 + P_2), N = 1 + x0 + 0.1 x1,
+// P_1 = 1 feasible only for x0 >= 0.37, P_2 = 1 + 0.01 x1 everywhere; the
+// optimum (1.37 / 2) on the edge. Both powers are smooth and well fitted,
+// so EI soon falls below the tolerance while the edge is still bracketed
+// coarsely: only the open brackets keep the loop going, and a run at
+// tolerance 1e-3 must end within 1e-3 of the optimum (a stop that ignored
+// them ends at 1.3e-3 here).
+TEST(Optimizer, AnOpenBracketKeepsTheLoopFromStoppingByTolerance) {
+  constexpr double kEdge = 0.37;
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(0, 0);
+  p.upper = Eigen::Vector2d(1, 1);
+  p.numerator = [](const Eigen::VectorXd& x) { return 1 + x(0) + 0.1 * x(1); };
+  p.case_weights = {1.0, 1.0};
+  p.evaluate = [&](const std::vector<Eigen::VectorXd>& xs) {
+    std::vector<Outcome> out;
+    for (const auto& x : xs) {
+      const bool on = x(0) >= kEdge;
+      const double p2 = 1 + 0.01 * x(1);
+      out.push_back({p.numerator(x) / ((on ? 1.0 : 0.0) + p2), {on, true}, {on ? 1.0 : 0.0, p2},
+                     false});
+    }
+    return out;
+  };
+  OptimizerOptions o;
+  o.initial = GridDesign(p.lower, p.upper, 4, 4);
+  o.budget = 40;
+  o.tolerance = 1e-3;
+  const OptimizerResult r = RunOptimizer(p, o);
+  const double optimum = (1 + kEdge) / 2;
+  const double error = r.objective / optimum - 1;
+  std::printf("cliff: %zu evaluations, stop %s, error %.2e\n", r.history.size(),
+              OptimizerStopName(r.stop), error);
+  EXPECT_GE(error, 0.0);
+  EXPECT_LE(error, o.tolerance) << r.BriefReport();
+}
+
 // The refitted leave-one-out prediction the optimizer's loo_rmse uses
 // equals Dubrule's closed form of the same kriging (hyperparameters held),
 // and is not the full model's (which interpolates: residual ~ 0).
