@@ -10,9 +10,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "core/config/canonical_settings.h"
 #include "core/io/openfast_lin.h"
-#include "core/outer/plant_evaluation.h"
+#include "core/outer/outer_loop_policy.h"
 #include "core/util/paths.h"
 #include "core/util/text.h"
 
@@ -144,8 +143,7 @@ StudyConfig LoadConfigFromFlags() {
   if (FlagGiven("config") && FLAGS_config.empty()) {
     throw FlagError("config", "expected a study YAML file, got an empty path");
   }
-  return LoadStudyConfig(FLAGS_config.empty() ? DefaultConfigPath()
-                                              : FLAGS_config);
+  return LoadStudyConfig(ConfigPathFromFlags());
 }
 
 void PlantFromFlags(const StudyConfig& config, double* cs, double* cd) {
@@ -245,22 +243,6 @@ std::vector<std::string> SplitComma(const std::string& s) {
   }
 }
 
-// Bump when a code change alters stored results (solves or records): the
-// store then keeps the old plants invisible instead of reusing them.
-constexpr int kResultsVersion = 1;
-
-bool OuterLoopOwnFile(const std::string& name) {
-  const auto ends = [&](const std::string& s) {
-    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-  };
-  for (const char* own : {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm",
-                          "results.sqlite-journal", "lcoe.csv", "history.csv", "summary.json",
-                          "surrogate_map.csv", "stored_plants.csv"}) {
-    if (name == own || name == "." + std::string(own) + ".tmp") return true;
-  }
-  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // the plot scripts
-}
-
 }  // namespace
 
 std::pair<double, double> PositivePair(const char* flag, const std::string& what) {
@@ -274,32 +256,12 @@ std::pair<double, double> PositivePair(const char* flag, const std::string& what
   return {a, b};
 }
 
-std::string OuterLoopSettingsText(const StudyConfig& config) {
-  const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
-  return CanonicalSettingsText(config_path) + "plant_model=" +
-         PlantModelName(PlantModel::kDirect) +
-         "\nsolver_backend=" + config.solver.backend +
-         "\nnodes=" + std::to_string(config.solver.nodes) +
-         "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+std::string ConfigPathFromFlags() {
+  return FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
 }
 
-void PrepareOuterLoopFolder(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (fs::exists(dir)) {
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      if (!OuterLoopOwnFile(name)) {
-        throw FlagError("out", dir + " holds " + name +
-                                   ", not a file of sweep or optimize (results.sqlite, "
-                                   "lcoe.csv, history.csv, summary.json, plots): use a new "
-                                   "folder or one of theirs");
-      }
-    }
-    return;
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
+void PrepareOuterLoopFolderForFlag(const std::string& dir) {
+  ForFlag("out", [&] { PrepareOuterLoopFolder(dir); });
 }
 
 StudyConfig CostedFromFlags(const StudyConfig& config) {
@@ -309,15 +271,6 @@ StudyConfig CostedFromFlags(const StudyConfig& config) {
         PositivePair("cost_factors", "FS,FD, both > 0");
   }
   return costed;
-}
-
-std::vector<CaseResult> CaseResults(const PlantRecord& record) {
-  std::vector<CaseResult> cases;
-  for (const SolveRecord& r : record.solves) {
-    const bool ok = r.status == "optimal";
-    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
-  }
-  return cases;
 }
 
 void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {

@@ -109,22 +109,14 @@ std::string CsvOrEmpty(bool have, double v);
 // "A,B" in `flag` with A, B finite and > 0; else FlagError naming `what`.
 std::pair<double, double> PositivePair(const char* flag, const std::string& what);
 
-// The outer loop's commands (sweep, optimize) share a folder and its store.
-//
-// The canonical settings text of the results store (docs/store-format.md):
-// the config file's canonical text (--config or the default) and what else
-// changes an inner solve (plant model, solver backend, nodes, the version of
-// the stored results). Cost settings are not in it.
-std::string OuterLoopSettingsText(const StudyConfig& config);
-// Creates `dir` or checks that it holds only files of sweep or optimize
-// (results.sqlite and its journals, lcoe.csv, history.csv, summary.json,
-// their temporaries, plots and the plot data); FlagError("out") otherwise.
-void PrepareOuterLoopFolder(const std::string& dir);
+// The config file --config names, or the shipped default's path.
+std::string ConfigPathFromFlags();
+// The outer loop's commands (sweep, optimize) share a folder and its store
+// (core/outer/outer_loop_policy.h). PrepareOuterLoopFolder(dir) with its
+// error as FlagError("out").
+void PrepareOuterLoopFolderForFlag(const std::string& dir);
 // `config` with --cost-factors=FS,FD applied (when given).
 StudyConfig CostedFromFlags(const StudyConfig& config);
-// The AEP's inputs from a stored plant: every case that is not optimal
-// earns nothing.
-std::vector<CaseResult> CaseResults(const PlantRecord& record);
 // Writes `text` to dir/name via a temporary file in dir: write, fsync,
 // rename, fsync the folder. A reader sees the old file or the new one.
 void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text);

@@ -22,6 +22,7 @@
 #include "core/model/fowt_model.h"
 #include "core/model/platform.h"
 #include "core/outer/optimizer.h"
+#include "core/outer/outer_loop_policy.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/outer/progress.h"
 #include "core/outer/results_store.h"
@@ -154,8 +155,8 @@ int RunOptimize() {
         throw FlagError("initial", "store: " + store_path +
                                        " does not exist (sweep into this --out first)");
       }
-      PrepareOuterLoopFolder(dir);
-      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(config)));
+      PrepareOuterLoopFolderForFlag(dir);
+      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(ConfigPathFromFlags(), config)));
       std::vector<std::pair<double, double>> sites;
       for (const PlantRecord& p : store->Plants(store->hash())) {
         const PlantKey& k = p.key;
@@ -189,8 +190,8 @@ int RunOptimize() {
     script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
     if (FLAGS_plot && !fs::exists(script)) throw FlagError("plot", script + " not found");
     if (!from_store) {
-      PrepareOuterLoopFolder(dir);
-      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(config)));
+      PrepareOuterLoopFolderForFlag(dir);
+      store.emplace(ResultsStore::Open(store_path, OuterLoopSettingsText(ConfigPathFromFlags(), config)));
     }
   };
   if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd optimize", setup)) return *rc;

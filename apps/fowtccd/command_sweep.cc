@@ -25,6 +25,7 @@
 #include "apps/mpi/mpi_session.h"
 #include "core/economics/lcoe.h"
 #include "core/outer/plant_evaluation.h"
+#include "core/outer/outer_loop_policy.h"
 #include "core/outer/results_store.h"
 #include "core/outer/sweep.h"
 #include "core/util/error.h"
@@ -120,9 +121,9 @@ int RunSweep() {
     }
     order = ForFlag("grid", [&] { return fowtccd::SweepOrder(grid, thetas, {omega}); });
     if (!root) return;
-    PrepareOuterLoopFolder(dir);
+    PrepareOuterLoopFolderForFlag(dir);
     store.emplace(ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
-                                     OuterLoopSettingsText(config)));
+                                     OuterLoopSettingsText(ConfigPathFromFlags(), config)));
     if (mpi.size() > 1) writer.emplace(order, &*store, store->hash(), &progress);
   };
   if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd sweep", setup)) return *rc;

@@ -1,0 +1,60 @@
+#include "core/outer/outer_loop_policy.h"
+
+#include <filesystem>
+#include <system_error>
+
+#include "core/config/canonical_settings.h"
+#include "core/outer/plant_evaluation.h"
+#include "core/util/error.h"
+
+namespace fowtccd {
+
+std::string OuterLoopSettingsText(const std::string& config_path, const StudyConfig& config) {
+  return CanonicalSettingsText(config_path) + "plant_model=" +
+         PlantModelName(PlantModel::kDirect) +
+         "\nsolver_backend=" + config.solver.backend +
+         "\nnodes=" + std::to_string(config.solver.nodes) +
+         "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+}
+
+bool IsOuterLoopFile(const std::string& name) {
+  const auto ends = [&](const std::string& s) {
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  for (const char* own : {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm",
+                          "results.sqlite-journal", "lcoe.csv", "history.csv", "summary.json",
+                          "surrogate_map.csv", "stored_plants.csv"}) {
+    if (name == own || name == "." + std::string(own) + ".tmp") return true;
+  }
+  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // the plot scripts
+}
+
+void PrepareOuterLoopFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (!IsOuterLoopFile(name)) {
+        throw InputError(dir + " holds " + name +
+                         ", not a file of sweep or optimize (results.sqlite, "
+                         "lcoe.csv, history.csv, summary.json, plots): use a new "
+                         "folder or one of theirs");
+      }
+    }
+    return;
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create: " + ec.message());
+}
+
+std::vector<CaseResult> CaseResults(const PlantRecord& record) {
+  std::vector<CaseResult> cases;
+  for (const SolveRecord& r : record.solves) {
+    const bool ok = r.status == "optimal";
+    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
+  }
+  return cases;
+}
+
+}  // namespace fowtccd
