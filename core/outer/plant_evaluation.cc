@@ -13,6 +13,7 @@
 #include "core/lpv/plant_grid.h"
 #include "core/ocp/ocp_problem.h"
 #include "core/ocp/infeasibility_certificate.h"
+#include "core/outer/outer_loop_policy.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 
@@ -251,13 +252,8 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
     if (e) std::rethrow_exception(e);
   }
 
-  // 4. Economics: a case that is not optimal earns nothing.
-  std::vector<CaseResult> cases;
-  for (const SolveRecord& r : rec.solves) {
-    const bool ok = r.status == OcpStatusName(OcpStatus::kOptimal);
-    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
-  }
-  ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, cases);
+  // 4. Economics: a case that is not optimal earns nothing (outer_loop_policy.h).
+  ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, CaseResults(rec));
   rec.elapsed_s = SecondsSince(t0);
   return ev;
 }
