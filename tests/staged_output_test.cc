@@ -168,5 +168,21 @@ TEST(StagedOutput, BadNamesAreProgrammerErrors) {
   EXPECT_THROW(out.Add("a", ""), std::logic_error);
 }
 
+// ReplaceFileDurably: the new text replaces the old, the other files stay,
+// no temporary is left (not even a stale one from a killed run), and a
+// folder that does not exist is an error naming the path.
+TEST(ReplaceFileDurably, ReplacesOneFileAndLeavesNoTemporary) {
+  const std::string dir = testing::TempDir("replace_file");
+  testing::WriteFile(dir + "/results.sqlite", "store");
+  testing::WriteFile(dir + "/.summary.json.tmp", "stale");
+  ReplaceFileDurably(dir, "summary.json", "one");
+  ReplaceFileDurably(dir, "summary.json", "two");
+  const std::map<std::string, std::string> want = {{"results.sqlite", "store"},
+                                                   {"summary.json", "two"}};
+  EXPECT_EQ(Snapshot(dir), want);
+  EXPECT_TRUE(testing::ThrowsWith([&] { ReplaceFileDurably(dir + "/missing", "a.csv", "x"); },
+                                  dir + "/missing/a.csv: cannot write"));
+}
+
 }  // namespace
 }  // namespace fowtccd

@@ -1,12 +1,7 @@
 #include "apps/fowtccd/cli_common.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -271,35 +266,6 @@ StudyConfig CostedFromFlags(const StudyConfig& config) {
         PositivePair("cost_factors", "FS,FD, both > 0");
   }
   return costed;
-}
-
-void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {
-  namespace fs = std::filesystem;
-  const std::string final_path = (fs::path(dir) / name).string();
-  const std::string tmp = (fs::path(dir) / ("." + name + ".tmp")).string();
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError(tmp + ": cannot write: " + std::strerror(err));
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(final_path + ": cannot write: " + std::strerror(err));
-  }
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
 }
 
 }  // namespace fowtccd::cli

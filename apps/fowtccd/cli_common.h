@@ -117,9 +117,6 @@ std::string ConfigPathFromFlags();
 void PrepareOuterLoopFolderForFlag(const std::string& dir);
 // `config` with --cost-factors=FS,FD applied (when given).
 StudyConfig CostedFromFlags(const StudyConfig& config);
-// Writes `text` to dir/name via a temporary file in dir: write, fsync,
-// rename, fsync the folder. A reader sees the old file or the new one.
-void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text);
 
 }  // namespace fowtccd::cli
 

@@ -29,6 +29,7 @@
 #include "core/outer/sweep.h"
 #include "core/util/error.h"
 #include "core/util/paths.h"
+#include "core/util/staged_output.h"
 #include "core/util/text.h"
 
 DEFINE_string(surrogate, "kriging",
@@ -399,8 +400,8 @@ int RunOptimize() {
   j["warm_start"] = warm_start;
   j["tolerance"] = FLAGS_tolerance;
   j["settings_hash"] = hash;
-  WriteAtomically(dir, "history.csv", csv.str());
-  WriteAtomically(dir, "summary.json", j.dump(2) + "\n");
+  ReplaceFileDurably(dir, "history.csv", csv.str());
+  ReplaceFileDurably(dir, "summary.json", j.dump(2) + "\n");
   if (r.x.size()) {
     std::cout << "optimum " << Fixed(r.objective, 4) << " $/MWh at c_s " << Fixed(r.x(0), 3)
               << " m, c_d " << Fixed(r.x(1), 3) << " m (theta " << Num(theta) << " deg)\n";
@@ -440,8 +441,8 @@ int RunOptimize() {
       plants << Csv(p.key.cs_m) << "," << Csv(p.key.cd_m) << "," << (p.design_feasible ? 1 : 0)
              << "," << CsvOrEmpty(p.design_feasible, f) << "\n";
     }
-    WriteAtomically(dir, "surrogate_map.csv", map.str());
-    WriteAtomically(dir, "stored_plants.csv", plants.str());
+    ReplaceFileDurably(dir, "surrogate_map.csv", map.str());
+    ReplaceFileDurably(dir, "stored_plants.csv", plants.str());
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
     const int rc = std::system(cmd.c_str());
     if (rc != 0) {

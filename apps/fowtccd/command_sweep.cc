@@ -30,6 +30,7 @@
 #include "core/outer/sweep.h"
 #include "core/util/error.h"
 #include "core/util/paths.h"
+#include "core/util/staged_output.h"
 #include "core/util/text.h"
 
 DEFINE_string(grid, "", "sweep: plants per axis, NSxND (default: the config's plant_grid counts)");
@@ -263,8 +264,8 @@ int RunSweep() {
                        {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor}},
                       {"settings_hash", hash},
                       {"optimum", optima}};
-  WriteAtomically(dir, "lcoe.csv", csv.str());
-  WriteAtomically(dir, "summary.json", j.dump(2) + "\n");
+  ReplaceFileDurably(dir, "lcoe.csv", csv.str());
+  ReplaceFileDurably(dir, "summary.json", j.dump(2) + "\n");
   std::cerr << "fowtccd sweep: " << s.plants << " plants (" << s.evaluated << " evaluated, "
             << s.reused << " reused, " << solves_done << " solves), "
             << Num(s.elapsed_s) << " s\n";

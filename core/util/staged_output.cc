@@ -177,4 +177,19 @@ void StagedOutput::Commit() {
   SyncFolder(parent);  // the swap is done; syncing it is best effort
 }
 
+void ReplaceFileDurably(const std::string& dir, const std::string& name,
+                        const std::string& text) {
+  const fs::path final_path = fs::path(dir) / name;
+  const fs::path tmp = fs::path(dir) / ("." + name + ".tmp");
+  ::unlink(tmp.c_str());  // a temporary left by a killed run
+  int e = WriteDurably(tmp, text);
+  if (e == 0 && ::rename(tmp.c_str(), final_path.c_str()) != 0) e = errno;
+  if (e != 0) {
+    ::unlink(tmp.c_str());
+    throw InputError(final_path.string() + ": cannot write: " + ErrnoText(e));
+  }
+  e = SyncFolder(dir);
+  if (e != 0) throw InputError(dir + ": cannot sync the folder: " + ErrnoText(e));
+}
+
 }  // namespace fowtccd

@@ -59,6 +59,14 @@ class StagedOutput {
   int fail_at_ = -1;
 };
 
+// One file replaced in place, for folders whose other files outlive a run
+// (the outer loop's store): `text` is written to dir/.NAME.tmp and fsynced,
+// renamed over dir/NAME, and the folder fsynced, so a reader sees the old
+// file or the new one, never a partial one. Throws InputError naming the
+// path on failure (the temporary removed, dir/NAME as before).
+void ReplaceFileDurably(const std::string& dir, const std::string& name,
+                        const std::string& text);
+
 }  // namespace fowtccd
 
 #endif  // FOWTCCD_CORE_UTIL_STAGED_OUTPUT_H_
