@@ -66,6 +66,7 @@ fowtccd_add_layer(outer DIR core/outer
   SOURCES outer/plant_evaluation.cc outer/results_store.cc
           outer/sweep.cc outer/warm_starts.cc outer/progress.cc outer/optimizer.cc
           outer/internal/optimizer_steps.cc outer/outer_loop_policy.cc
+          outer/plant_problem.cc
   PUBLIC config economics ocp wind
   PRIVATE linear lpv model util surrogate)
 target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)

@@ -29,6 +29,7 @@ set(FOWTCCD_TESTS
   results_store_test
   sweep_test
   optimizer_test
+  plant_problem_test
   sweep_cli_test
   optimize_cli_test
   plant_message_test

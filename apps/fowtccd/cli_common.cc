@@ -1,7 +1,10 @@
 #include "apps/fowtccd/cli_common.h"
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -249,6 +252,23 @@ std::pair<double, double> PositivePair(const char* flag, const std::string& what
     throw FlagError(flag, "expected " + what + ", got '" + value + "'");
   }
   return {a, b};
+}
+
+void RunPlotScript(const std::string& command, const std::string& script,
+                   const std::string& written) {
+  const int status = std::system(command.c_str());
+  std::string how;
+  if (status == -1) {
+    how = "could not be started";
+  } else if (WIFEXITED(status)) {
+    if (WEXITSTATUS(status) == 0) return;
+    how = "exit status " + std::to_string(WEXITSTATUS(status));
+  } else if (WIFSIGNALED(status)) {
+    how = "killed by signal " + std::to_string(WTERMSIG(status));
+  } else {
+    how = "wait status " + std::to_string(status);
+  }
+  throw FlagError("plot", script + " failed (" + how + "); " + written + " are written");
 }
 
 std::string ConfigPathFromFlags() {

@@ -109,6 +109,12 @@ std::string CsvOrEmpty(bool have, double v);
 // "A,B" in `flag` with A, B finite and > 0; else FlagError naming `what`.
 std::pair<double, double> PositivePair(const char* flag, const std::string& what);
 
+// --plot's script: runs `command` (a shell command line); unless it exits
+// with status 0, FlagError("plot") naming `script`, how it ended (exit
+// status or signal) and that `written` are written.
+void RunPlotScript(const std::string& command, const std::string& script,
+                   const std::string& written);
+
 // The config file --config names, or the shipped default's path.
 std::string ConfigPathFromFlags();
 // The outer loop's commands (sweep, optimize) share a folder and its store

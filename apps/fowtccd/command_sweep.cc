@@ -272,11 +272,7 @@ int RunSweep() {
   if (FLAGS_plot) {
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" +
                             (fs::path(dir) / "lcoe.csv").string() + "' --out '" + dir + "'";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0) {
-      throw FlagError("plot", "scripts/plot_sweep.py failed (exit status " +
-                                  std::to_string(rc) + "); lcoe.csv and summary.json are written");
-    }
+    RunPlotScript(cmd, "scripts/plot_sweep.py", "lcoe.csv and summary.json");
   }
   return 0;
 }
