@@ -314,14 +314,7 @@ int RunOptimize() {
         warm_start ? NearestEvaluated(done, s.config.plant_grid, key.cs_m, key.cd_m) : nullptr;
     PlantEvaluation e = evaluator->Evaluate(key.cs_m, key.cd_m, warm);
     e.record.key = key;
-    EvaluatedPlant out;
-    out.record = e.record;
-    if (e.economics) {
-      out.summary = {e.economics->aep_net_MWh, e.economics->capital_per_kw,
-                     e.economics->lcoe_per_MWh, e.economics->infeasible_cases};
-    } else {
-      out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
-    }
+    EvaluatedPlant out{e.record, StoredSummary(e.economics), nullptr};
     if (warm_start) done.push_back(std::move(e));
     return out;
   };

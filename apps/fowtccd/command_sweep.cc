@@ -83,121 +83,101 @@ struct Row {
   PlantEconomics economics;  // feasible designs only
 };
 
-}  // namespace
-
-int RunSweep() {
-  // Under an MPI launcher every rank checks the flags and builds the order;
-  // rank 0 alone touches the folder and the store. The ranks then agree on
-  // whether every setup succeeded before any plant is handed out.
-  const MpiSession mpi;
-  const bool root = mpi.rank() == 0;
+// What the flags and the folder give, checked before any model is built.
+struct Setup {
   StudyConfig config, costed;
-  std::string dir;
+  std::string dir, script;
   int ns = 0, nd = 0;
   PlantGrid grid;
   std::vector<double> thetas;
   double omega = 0;
   int threads = 1;
-  std::string script;
   std::vector<PlantKey> order;
-  std::optional<ResultsStore> store;
-  Progress progress(&std::cerr, 5.0);
-  std::optional<SweepWriter> writer;  // rank 0 under MPI
-  const auto setup = [&] {
-    // Every flag and the folder are checked before any model is built.
-    config = LoadConfigFromFlags();
-    dir = OutFromFlags();
-    GridCounts(config, &ns, &nd);
-    grid.cs = Axis("cs_range", config.plant_grid.column_spacing_m, ns);
-    grid.cd = Axis("cd_range", config.plant_grid.column_diameter_m, nd);
-    thetas = ThetaMaxListFromFlags(config.constraints.platform_pitch_max_deg);
-    omega = OmegaMaxFromFlags().value_or(config.constraints.gen_speed_max_radps);
-    costed = CostedFromFlags(config);
-    // Default: this host's hardware threads shared by its ranks.
-    const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
-    script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
-    if (FLAGS_plot && !fs::exists(script)) {
-      throw FlagError("plot", script + " not found");
-    }
-    order = ForFlag("grid", [&] { return fowtccd::SweepOrder(grid, thetas, {omega}); });
-    if (!root) return;
-    PrepareOuterLoopFolderForFlag(dir);
-    store.emplace(ResultsStore::Open((fs::path(dir) / "results.sqlite").string(),
-                                     OuterLoopSettingsText(ConfigPathFromFlags(), config)));
-    if (mpi.size() > 1) writer.emplace(order, &*store, store->hash(), &progress);
-  };
-  if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd sweep", setup)) return *rc;
+  std::optional<ResultsStore> store;  // rank 0
+};
 
-  // One evaluator per pitch limit, built when its first plant needs solving
-  // (evaluate runs on one thread per process).
-  std::map<double, std::unique_ptr<PlantEvaluator>> evaluators;
-  // Warm starts: the payload is the full evaluation (a few MB); the sweep
-  // drops each one once no unstarted plant has it as its nearest.
-  const bool warm_start = FLAGS_warm_start;
-  const Evaluate evaluate = [&](const PlantKey& key, const EvaluatedPlant* neighbour) {
-    std::unique_ptr<PlantEvaluator>& ev = evaluators[key.theta_max_deg];
+// Every rank: the flags and the order; rank 0 also the folder and store.
+void SetUpFromFlags(const MpiSession& mpi, Setup* s) {
+  s->config = LoadConfigFromFlags();
+  s->dir = OutFromFlags();
+  GridCounts(s->config, &s->ns, &s->nd);
+  s->grid.cs = Axis("cs_range", s->config.plant_grid.column_spacing_m, s->ns);
+  s->grid.cd = Axis("cd_range", s->config.plant_grid.column_diameter_m, s->nd);
+  s->thetas = ThetaMaxListFromFlags(s->config.constraints.platform_pitch_max_deg);
+  s->omega = OmegaMaxFromFlags().value_or(s->config.constraints.gen_speed_max_radps);
+  s->costed = CostedFromFlags(s->config);
+  // Default: this host's hardware threads shared by its ranks.
+  const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  s->threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
+  s->script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
+  if (FLAGS_plot && !fs::exists(s->script)) {
+    throw FlagError("plot", s->script + " not found");
+  }
+  s->order = ForFlag("grid", [&] { return fowtccd::SweepOrder(s->grid, s->thetas, {s->omega}); });
+  if (mpi.rank() != 0) return;
+  PrepareOuterLoopFolderForFlag(s->dir);
+  s->store.emplace(ResultsStore::Open((fs::path(s->dir) / "results.sqlite").string(),
+                                      OuterLoopSettingsText(ConfigPathFromFlags(), s->config)));
+}
+
+// One plant evaluation: one evaluator per pitch limit, built when its first
+// plant needs solving. Warm starts: the payload is the full evaluation (a
+// few MB); the sweep drops each one once no unstarted plant has it as its
+// nearest.
+class PlantEvaluations {
+ public:
+  explicit PlantEvaluations(const Setup& s) : s_(s) {}
+
+  EvaluatedPlant operator()(const PlantKey& key, const EvaluatedPlant* neighbour) {
+    std::unique_ptr<PlantEvaluator>& ev = evaluators_[key.theta_max_deg];
     if (!ev) {
       PlantEvaluatorOptions o;
       o.theta_max_deg = key.theta_max_deg;
       o.omega_max_radps = key.omega_max_radps;
       o.plant_model = PlantModel::kDirect;
-      o.threads = threads;
-      ev = std::make_unique<PlantEvaluator>(config, o);
+      o.threads = s_.threads;
+      ev = std::make_unique<PlantEvaluator>(s_.config, o);
     }
     std::shared_ptr<const PlantEvaluation> warm;
-    if (warm_start && neighbour && neighbour->warm_start) {
+    if (warm_start_ && neighbour && neighbour->warm_start) {
       warm = std::static_pointer_cast<const PlantEvaluation>(neighbour->warm_start);
       if (warm && !warm->record.design_feasible) warm.reset();
     }
     auto e = std::make_shared<PlantEvaluation>(ev->Evaluate(key.cs_m, key.cd_m, warm.get()));
     e->record.key = key;
-    EvaluatedPlant out;
-    out.record = e->record;
-    if (e->economics) {
-      out.summary = {e->economics->aep_net_MWh, e->economics->capital_per_kw,
-                     e->economics->lcoe_per_MWh, e->economics->infeasible_cases};
-    } else {
-      out.summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
-    }
-    if (warm_start) out.warm_start = e;
+    EvaluatedPlant out{e->record, StoredSummary(e->economics), nullptr};
+    if (warm_start_) out.warm_start = e;
     return out;
-  };
-  const std::string hash = store ? store->hash() : std::string();
-  SweepSummary s;
-  std::vector<int> by_rank;
-  if (mpi.size() == 1) {
-    s = fowtccd::RunSweep(order, &*store, hash, evaluate, SweepOptions{}, &progress);
-    by_rank = {s.evaluated};
-  } else {
-    const DistributedSweepSummary d =
-        RunDistributedSweep(mpi, order, root ? &*writer : nullptr, evaluate, "fowtccd sweep");
-    if (!root) return 0;
-    s = d.sweep;
-    by_rank = d.evaluated_by_rank;
   }
-  const int solves_done = s.solves;
 
-  // Economics of every plant of the order from its stored solves.
+ private:
+  const Setup& s_;
+  const bool warm_start_ = FLAGS_warm_start;
+  std::map<double, std::unique_ptr<PlantEvaluator>> evaluators_;
+};
+
+// The economics of every plant of the order from its stored solves, sorted
+// by (theta, c_s, c_d).
+std::vector<Row> StoredRows(const Setup& s) {
   std::map<std::tuple<double, double, double, double>, PlantRecord> stored;
-  for (PlantRecord& r : store->Plants(hash)) {
+  for (PlantRecord& r : s.store->Plants(s.store->hash())) {
     const PlantKey& k = r.key;
     stored.emplace(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m),
                    std::move(r));
   }
-  const CapitalCostModel capital = CapitalCostModel::FromConfig(costed);
+  const CapitalCostModel capital = CapitalCostModel::FromConfig(s.costed);
   std::vector<Row> rows;
-  for (const PlantKey& k : order) {
+  for (const PlantKey& k : s.order) {
     const auto it =
         stored.find(std::make_tuple(k.theta_max_deg, k.omega_max_radps, k.cs_m, k.cd_m));
     if (it == stored.end()) {
-      throw InputError(store->path() + ": plant c_s=" + Num(k.cs_m) + ", c_d=" + Num(k.cd_m) +
+      throw InputError(s.store->path() + ": plant c_s=" + Num(k.cs_m) + ", c_d=" + Num(k.cd_m) +
                        " missing after the sweep");
     }
     Row row{k, it->second.design_feasible, {}};
     if (row.feasible) {
       row.economics =
-          EvaluatePlantEconomics(costed, capital, k.cs_m, k.cd_m, CaseResults(it->second));
+          EvaluatePlantEconomics(s.costed, capital, k.cs_m, k.cd_m, CaseResults(it->second));
     }
     rows.push_back(std::move(row));
   }
@@ -205,10 +185,12 @@ int RunSweep() {
     return std::tie(a.key.theta_max_deg, a.key.cs_m, a.key.cd_m) <
            std::tie(b.key.theta_max_deg, b.key.cs_m, b.key.cd_m);
   });
+  return rows;
+}
 
-  std::ostringstream csv;
-  csv << "cs_m,cd_m,theta_max_deg,feasible,aep_MWh,capex_per_kW,lcoe_per_MWh,"
-         "n_infeasible_cases\n";
+// Per pitch limit, the least finite LCOE of the rows (printed, and
+// summary.json's "optimum").
+nlohmann::json Optima(const std::vector<double>& thetas, const std::vector<Row>& rows) {
   nlohmann::json optima = nlohmann::json::array();
   for (double theta : thetas) {
     const Row* best = nullptr;
@@ -238,6 +220,13 @@ int RunSweep() {
     }
     optima.push_back(o);
   }
+  return optima;
+}
+
+std::string LcoeCsv(const std::vector<Row>& rows) {
+  std::ostringstream csv;
+  csv << "cs_m,cd_m,theta_max_deg,feasible,aep_MWh,capex_per_kW,lcoe_per_MWh,"
+         "n_infeasible_cases\n";
   for (const Row& r : rows) {
     const PlantEconomics& e = r.economics;
     csv << Csv(r.key.cs_m) << "," << Csv(r.key.cd_m) << "," << Csv(r.key.theta_max_deg) << ","
@@ -246,32 +235,76 @@ int RunSweep() {
         << CsvOrEmpty(r.feasible, e.lcoe_per_MWh) << ","
         << (r.feasible ? std::to_string(e.infeasible_cases) : "") << "\n";
   }
+  return csv.str();
+}
+
+}  // namespace
+
+int RunSweep() {
+  // Under an MPI launcher every rank checks the flags and builds the order;
+  // rank 0 alone touches the folder and the store. The ranks then agree on
+  // whether every setup succeeded before any plant is handed out.
+  const MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  Setup setup;
+  Progress progress(&std::cerr, 5.0);
+  std::optional<SweepWriter> writer;  // rank 0 under MPI
+  if (const std::optional<int> rc = SetUpOnEveryRank(mpi, "fowtccd sweep", [&] {
+        SetUpFromFlags(mpi, &setup);
+        if (root && mpi.size() > 1) {
+          writer.emplace(setup.order, &*setup.store, setup.store->hash(), &progress);
+        }
+      })) {
+    return *rc;
+  }
+  PlantEvaluations evaluations(setup);
+  const Evaluate evaluate = [&](const PlantKey& key, const EvaluatedPlant* neighbour) {
+    return evaluations(key, neighbour);
+  };
+  const std::string hash = setup.store ? setup.store->hash() : std::string();
+  SweepSummary s;
+  std::vector<int> by_rank;
+  if (mpi.size() == 1) {
+    s = fowtccd::RunSweep(setup.order, &*setup.store, hash, evaluate, SweepOptions{}, &progress);
+    by_rank = {s.evaluated};
+  } else {
+    const DistributedSweepSummary d = RunDistributedSweep(
+        mpi, setup.order, root ? &*writer : nullptr, evaluate, "fowtccd sweep");
+    if (!root) return 0;
+    s = d.sweep;
+    by_rank = d.evaluated_by_rank;
+  }
+
+  const std::vector<Row> rows = StoredRows(setup);
+  const PlantGrid& grid = setup.grid;
+  const StudyConfig& costed = setup.costed;
   nlohmann::json j = {{"plants", s.plants},
                       {"evaluated", s.evaluated},
                       {"reused", s.reused},
-                      {"solves", solves_done},
+                      {"solves", s.solves},
                       {"infeasible_designs", s.infeasible_designs},
                       {"infeasible_cases", s.infeasible_cases},
                       {"elapsed_s", s.elapsed_s},
                       {"mean_plant_s", s.mean_plant_s},
                       {"ranks", mpi.size()},
                       {"evaluated_by_rank", by_rank},
-                      {"grid", {ns, nd}},
+                      {"grid", {setup.ns, setup.nd}},
                       {"cs_range_m", {grid.cs.min, grid.cs.max}},
                       {"cd_range_m", {grid.cd.min, grid.cd.max}},
-                      {"omega_max_radps", omega},
+                      {"omega_max_radps", setup.omega},
                       {"cost_factors",
                        {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor}},
                       {"settings_hash", hash},
-                      {"optimum", optima}};
-  ReplaceFileDurably(dir, "lcoe.csv", csv.str());
-  ReplaceFileDurably(dir, "summary.json", j.dump(2) + "\n");
+                      {"optimum", Optima(setup.thetas, rows)}};
+  ReplaceFileDurably(setup.dir, "lcoe.csv", LcoeCsv(rows));
+  ReplaceFileDurably(setup.dir, "summary.json", j.dump(2) + "\n");
   std::cerr << "fowtccd sweep: " << s.plants << " plants (" << s.evaluated << " evaluated, "
-            << s.reused << " reused, " << solves_done << " solves), "
-            << Num(s.elapsed_s) << " s\n";
+            << s.reused << " reused, " << s.solves << " solves), " << Num(s.elapsed_s)
+            << " s\n";
   if (FLAGS_plot) {
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" +
-                            (fs::path(dir) / "lcoe.csv").string() + "' --out '" + dir + "'";
+    const std::string cmd = "/usr/bin/python3 '" + setup.script + "' '" +
+                            (fs::path(setup.dir) / "lcoe.csv").string() + "' --out '" +
+                            setup.dir + "'";
     RunPlotScript(cmd, "scripts/plot_sweep.py", "lcoe.csv and summary.json");
   }
   return 0;

@@ -1,6 +1,7 @@
 #include "core/outer/outer_loop_policy.h"
 
 #include <filesystem>
+#include <limits>
 #include <system_error>
 
 #include "core/config/canonical_settings.h"
@@ -56,6 +57,16 @@ std::vector<CaseResult> CaseResults(const PlantRecord& record) {
     cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
   }
   return cases;
+}
+
+PlantSummary StoredSummary(const std::optional<PlantEconomics>& economics) {
+  PlantSummary s;
+  if (!economics) {
+    s.lcoe_per_MWh = std::numeric_limits<double>::infinity();
+    return s;
+  }
+  return {economics->aep_net_MWh, economics->capital_per_kw, economics->lcoe_per_MWh,
+          economics->infeasible_cases};
 }
 
 }  // namespace fowtccd

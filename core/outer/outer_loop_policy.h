@@ -15,12 +15,15 @@
 #ifndef FOWTCCD_CORE_OUTER_OUTER_LOOP_POLICY_H_
 #define FOWTCCD_CORE_OUTER_OUTER_LOOP_POLICY_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/config/study_config.h"
 #include "core/economics/aep.h"
+#include "core/economics/lcoe.h"
 #include "core/outer/plant_record.h"
+#include "core/outer/results_store.h"
 
 namespace fowtccd {
 
@@ -43,6 +46,10 @@ void PrepareOuterLoopFolder(const std::string& dir);
 // The AEP's inputs from a stored plant (the earnings rule above), in case
 // order.
 std::vector<CaseResult> CaseResults(const PlantRecord& record);
+
+// The store's summary row of an evaluated plant: its AEP, capital cost and
+// LCOE, or LCOE +infinity for a design without economics (infeasible).
+PlantSummary StoredSummary(const std::optional<PlantEconomics>& economics);
 
 }  // namespace fowtccd
 
