@@ -1,6 +1,7 @@
 #include "core/linear/model_database.h"
 
 #include <atomic>
+#include <exception>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -73,15 +74,17 @@ ModelDatabase BuildModelDatabase(const StudyConfig& config,
                     : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min(threads, ncs * ncd));
   std::atomic<int> next{0};
-  std::vector<std::string> errors(threads);
+  // A worker's exception is rethrown as it is (an InputError stays one, a
+  // bad_alloc or logic_error is not turned into bad input).
+  std::vector<std::exception_ptr> errors(threads);
   auto work = [&](int tid) {
     try {
       for (int k = next++; k < ncs * ncd; k = next++) {
         db.designs[k] = BuildDesign(config, rotor, db.column_spacing_m[k / ncd],
                                     db.column_diameter_m[k % ncd]);
       }
-    } catch (const std::exception& e) {
-      errors[tid] = e.what();
+    } catch (...) {
+      errors[tid] = std::current_exception();
       next = ncs * ncd;  // stop the others early
     }
   };
@@ -90,7 +93,7 @@ ModelDatabase BuildModelDatabase(const StudyConfig& config,
   work(0);
   for (auto& t : pool) t.join();
   for (const auto& e : errors) {
-    if (!e.empty()) throw InputError(e);
+    if (e) std::rethrow_exception(e);
   }
   return db;
 }
