@@ -397,6 +397,29 @@ TEST(OptimizerSteps, LeaveOneOutEqualsTheClosedForm) {
   }
 }
 
+// A fit that cannot be made (a linear-trend classifier on collinear sites)
+// predicts the mean of its values with variance 0, and says so.
+TEST(OptimizerSteps, AFailedFitIsTheMeanAndIsCounted) {
+  auto inputs = std::make_shared<internal::SurrogateInputs>();
+  inputs->box = UnitBox::FromData(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1),
+                                  Eigen::MatrixXd(0, 2));
+  Eigen::MatrixXd X(3, 2);
+  X << 0.1, 0.1, 0.5, 0.5, 0.9, 0.9;
+  const Eigen::Vector3d y(-0.4, 0.2, 0.5);
+  const internal::ScalarFit line =
+      internal::FitScalar(OptimizerSurrogate::kKriging, inputs, X, y, /*classifier=*/true);
+  EXPECT_TRUE(line.fit_failed);
+  EXPECT_EQ(line.model, nullptr);
+  const SurrogatePrediction p = line.Predict(Eigen::Vector2d(0.2, 0.7));
+  EXPECT_DOUBLE_EQ(p.mean, y.mean());
+  EXPECT_EQ(p.variance, 0.0);
+  Eigen::MatrixXd X4(4, 2);  // four sites spanning the plane
+  X4 << 0.1, 0.1, 0.9, 0.1, 0.1, 0.9, 0.6, 0.7;
+  EXPECT_FALSE(internal::FitScalar(OptimizerSurrogate::kKriging, inputs, X4,
+                                   Eigen::Vector4d(-0.4, 0.2, 0.5, 0.1), true)
+                   .fit_failed);
+}
+
 // I(m, s) = E[max(f* - N / E, 0)], E ~ N(m, s^2), against a fine midpoint
 // rule over m +- 12 s, and its limits.
 TEST(OptimizerSteps, CaseEnergyImprovementAgreesWithDirectQuadrature) {

@@ -236,6 +236,7 @@ nlohmann::json SummaryJson(const Setup& s, const OptimizerResult& r, const Plant
                      {"nugget_raised", r.fits.nugget_raised},
                      {"max_nugget", r.fits.max_nugget},
                      {"merged_duplicates", r.fits.merged_duplicates},
+                     {"failed_fits", r.fits.failed_fits},
                      {"min_rcond", Finite(r.fits.min_rcond)}};
   j["theta_max_deg"] = s.theta;
   j["omega_max_radps"] = s.omega;

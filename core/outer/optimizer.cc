@@ -402,9 +402,9 @@ std::string OptimizerResult::BriefReport() const {
   char b[200];
   std::snprintf(b, sizeof(b),
                 "%zu evaluations (%d reused), %d iterations, stop %s, best %.10g, max EI %.3g, "
-                "LOO RMSE %.3g",
+                "LOO RMSE %.3g, %d surrogates (%d failed fits)",
                 history.size(), reused, iterations, OptimizerStopName(stop), objective, max_ei,
-                loo_rmse);
+                loo_rmse, fits.surrogates, fits.failed_fits);
   return b;
 }
 

@@ -219,9 +219,11 @@ struct OptimizerResult {
   // The final model's surrogates (those with a fit; each surrogate's
   // report(), surrogate.h): how many, how many had their nugget raised for
   // conditioning, the largest nugget, the merged duplicate sites, the least
-  // reciprocal condition estimate (NaN with no fit).
+  // reciprocal condition estimate (NaN with no fit); and how many had
+  // enough sites but a fit that failed (too few distinct or collinear
+  // sites), so that they predict the mean of their values, variance 0.
   struct FitHealth {
-    int surrogates = 0, nugget_raised = 0, merged_duplicates = 0;
+    int surrogates = 0, nugget_raised = 0, merged_duplicates = 0, failed_fits = 0;
     double max_nugget = 0, min_rcond = 0;
   } fits;
 

@@ -84,7 +84,7 @@ ScalarFit Refit(const ScalarFit& s, Eigen::MatrixXd X, Eigen::MatrixXd Z, Eigen:
     try {
       r.model = s.model->RefitWithSameHyperparameters(r.Z, r.y);
     } catch (const std::invalid_argument&) {
-      // too few distinct or collinear sites for this surrogate: the mean.
+      r.fit_failed = true;  // too few distinct or collinear sites: the mean
     }
   }
   return r;
@@ -196,7 +196,7 @@ ScalarFit FitScalar(OptimizerSurrogate kind, std::shared_ptr<const SurrogateInpu
       m->Fit(s.Z, y);
       s.model = std::move(m);
     } catch (const std::invalid_argument&) {
-      // too few distinct or collinear sites for this surrogate: the mean.
+      s.fit_failed = true;  // too few distinct or collinear sites: the mean
     }
   }
   return s;
@@ -387,6 +387,7 @@ OptimizerResult::FitHealth IterationModel::Health() const {
   OptimizerResult::FitHealth h;
   h.min_rcond = kNaN;
   const auto add = [&](const ScalarFit& sc) {
+    h.failed_fits += sc.fit_failed ? 1 : 0;
     if (!sc.model) return;
     const SurrogateFitReport& r = sc.model->report();
     ++h.surrogates;

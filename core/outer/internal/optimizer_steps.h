@@ -109,10 +109,12 @@ std::shared_ptr<const SurrogateInputs> FeatureInputs(const OptimizerProblem& pro
 
 // A scalar surrogate, or the mean of its values (variance 0) where there
 // are fewer than kMinSurrogateSites sites or the fit is impossible (too few
-// distinct or collinear sites: the surrogate's std::invalid_argument). X
-// holds the points (data units), the surrogate sees inputs->Of(x).
+// distinct or collinear sites: the surrogate's std::invalid_argument; then
+// fit_failed, counted in the result's FitHealth). X holds the points (data
+// units), the surrogate sees inputs->Of(x).
 struct ScalarFit {
   std::unique_ptr<Surrogate> model;
+  bool fit_failed = false;  // enough sites, but the fit threw: the mean
   std::shared_ptr<const SurrogateInputs> inputs;
   double constant = 0;
   Eigen::MatrixXd X;  // the points
