@@ -4,6 +4,7 @@
 #include <exception>
 #include <nlopt.hpp>
 #include <numeric>
+#include <stdexcept>
 
 #include "surrogate/sobol.h"
 
@@ -12,11 +13,15 @@ namespace fowtccd {
 MultistartResult MaximizeOverUnitBox(
     const std::function<double(const Eigen::VectorXd& u)>& merit, int d,
     const MultistartOptions& options) {
+  if (options.candidates < 1 || options.refine < 1 || options.max_local_evaluations < 1) {
+    throw std::invalid_argument(
+        "multistart: candidates >= 1, refine >= 1 and max_local_evaluations >= 1 expected");
+  }
   MultistartResult r;
   const auto score = [&](const Eigen::VectorXd& u) {
     return merit(u.cwiseMax(0.0).cwiseMin(1.0));
   };
-  r.candidates = SobolPoints(1, std::max(1, options.candidates), d);
+  r.candidates = SobolPoints(1, options.candidates, d);
   r.candidate_merit.resize(r.candidates.rows());
   for (int i = 0; i < r.candidates.rows(); ++i) {
     r.candidate_merit[i] = score(r.candidates.row(i).transpose());
@@ -32,7 +37,7 @@ MultistartResult MaximizeOverUnitBox(
 
   std::vector<Eigen::VectorXd> starts;
   for (int i : order) {
-    if (int(starts.size()) >= std::max(1, options.refine) || r.candidate_merit[i] <= 0) break;
+    if (int(starts.size()) >= options.refine || r.candidate_merit[i] <= 0) break;
     const Eigen::VectorXd u = r.candidates.row(i).transpose();
     bool distinct = true;
     for (const auto& s : starts) distinct = distinct && (s - u).norm() > 0.05;
@@ -52,7 +57,7 @@ MultistartResult MaximizeOverUnitBox(
           return (*c->s)(Eigen::Map<const Eigen::VectorXd>(x.data(), c->d));
         },
         &ctx);
-    solver.set_maxeval(std::max(1, options.max_local_evaluations));
+    solver.set_maxeval(options.max_local_evaluations);
     solver.set_xtol_abs(1e-10);
     solver.set_initial_step(0.02);
     std::vector<double> x(u0.data(), u0.data() + d);

@@ -19,10 +19,14 @@
 
 namespace fowtccd {
 
+// No defaults of its own: the caller sets every field (the outer loop's are
+// OptimizerOptions', core/outer/optimizer.h). MaximizeOverUnitBox throws
+// std::invalid_argument for candidates < 1, refine < 1 or
+// max_local_evaluations < 1.
 struct MultistartOptions {
-  int candidates = 4096;
-  int refine = 10;
-  int max_local_evaluations = 300;
+  int candidates = 0;
+  int refine = 0;
+  int max_local_evaluations = 0;
 };
 
 struct MultistartResult {

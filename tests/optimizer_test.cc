@@ -593,7 +593,7 @@ TEST(Optimizer, OptionsIsValidNamesTheField) {
            {[](OptimizerOptions* x) { x->budget = 0; }, "budget"},
            {[](OptimizerOptions* x) { x->batch = 0; }, "batch"},
            {[](OptimizerOptions* x) { x->tolerance = std::nan(""); }, "tolerance"},
-           {[](OptimizerOptions* x) { x->refine = -1; }, "refine"},
+           {[](OptimizerOptions* x) { x->refine = 0; }, "refine"},
            {[](OptimizerOptions* x) { x->max_local_evaluations = 0; }, "max_local_evaluations"}}) {
     OptimizerOptions bad = o;
     edit(&bad);

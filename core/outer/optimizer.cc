@@ -391,7 +391,7 @@ bool OptimizerOptions::IsValid(std::string* error) const {
   if (!(tolerance > 0) || !std::isfinite(tolerance)) return fail("tolerance must be > 0, finite");
   if (initial.rows() < 1) return fail("the initial design needs >= 1 point");
   if (candidates < 1) return fail("candidates must be >= 1, got " + std::to_string(candidates));
-  if (refine < 0) return fail("refine must be >= 0, got " + std::to_string(refine));
+  if (refine < 1) return fail("refine must be >= 1, got " + std::to_string(refine));
   if (max_local_evaluations < 1) {
     return fail("max_local_evaluations must be >= 1, got " + std::to_string(max_local_evaluations));
   }

@@ -198,7 +198,7 @@ struct OptimizerOptions {
 
   // False, with *error naming the field and what it must be, for a budget,
   // batch or max_local_evaluations below 1, a tolerance not > 0 and finite,
-  // an empty initial design, candidates < 1 or refine < 0.
+  // an empty initial design, candidates < 1 or refine < 1.
   bool IsValid(std::string* error) const;
 };
 
