@@ -1,9 +1,9 @@
-#include <chrono>
 #include <iostream>
 
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
 #include "core/linear/model_database.h"
+#include "core/util/clock.h"
 #include "core/util/error.h"
 #include "core/util/staged_output.h"
 
@@ -18,12 +18,11 @@ int RunLinearize() {
   StagedOutput out(OutFromFlags());
   BuildOptions options;
   options.threads = FlagGiven("threads") ? FLAGS_threads : config.linearization.threads;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   const ModelDatabase db =
       BuildModelDatabase(config, LoadRotorPerformance(config), options);
   const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-          .count();
+      (SteadySeconds() - t0);
   nlohmann::json unstable = nlohmann::json::array();
   nlohmann::json failed = nlohmann::json::array();
   int n_dyn_unstable = 0;

@@ -6,15 +6,11 @@
 
 #include "apps/mpi/plant_pool.h"
 #include "core/outer/warm_starts.h"
+#include "core/util/clock.h"
 
 namespace fowtccd {
 
 namespace {
-
-double Seconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
 
 // One process's evaluations and warm starts, fed plants by their position
 // in `pending` (ascending: the pool hands them out in order).
@@ -36,9 +32,9 @@ class LocalEvaluator {
     seen_ = n + 1;
     const std::size_t i = pending_[n];
     const EvaluatedPlant* neighbour = warm_.Start(i);
-    const double t0 = Seconds();
+    const double t0 = SteadySeconds();
     EvaluatedPlant e = evaluate_(order_[i], neighbour);
-    PlantMessage m{n, e.record, e.summary, Seconds() - t0};
+    PlantMessage m{n, e.record, e.summary, SteadySeconds() - t0};
     results_[i] = std::make_unique<EvaluatedPlant>(std::move(e));
     warm_.Returned(i);
     return m;

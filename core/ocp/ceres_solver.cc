@@ -2,7 +2,6 @@
 
 #include <ceres/ceres.h>
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -11,6 +10,7 @@
 #include "core/ocp/internal/ceres_costs.h"
 #include "core/ocp/internal/hinge_layout.h"
 #include "core/ocp/internal/kkt_newton.h"
+#include "core/util/clock.h"
 
 namespace fowtccd {
 
@@ -53,10 +53,6 @@ constexpr double kPolishStartViolation = 1e-2;
 constexpr double kPolishViolationFactor = 1.0;
 constexpr double kPolishAfterCycleFactor = 1e-2;
 constexpr int kMaxPolishAttempts = 10;
-
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // The augmented-Lagrangian subproblem on z as a Ceres problem: a DefectCost
 // per interval and a NodeCost per node, all reading the penalties and
@@ -221,7 +217,7 @@ std::optional<OcpResult> Polish(const OcpProblem& p, const internal::ScaledTrans
 OcpResult RunAugmentedLagrangian(const OcpProblem& p, const internal::ScaledTranscription& t,
                                  const CeresOcpOptions& opt, std::vector<double> z_start,
                                  AlState* al_state) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   AlState& al = *al_state;
   OcpResult result;
   result.summary.backend = "ceres";
@@ -263,7 +259,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const internal::ScaledTran
         rk->summary.message = "augmented Lagrangian, polished by Newton on the KKT conditions";
         rk->summary.iterations += inner_total;
         rk->summary.outer_iterations = outer;
-        rk->summary.solve_time_s = SecondsSince(t0);
+        rk->summary.solve_time_s = SteadySeconds() - t0;
         return std::move(*rk);
       }
     }
@@ -288,7 +284,7 @@ OcpResult RunAugmentedLagrangian(const OcpProblem& p, const internal::ScaledTran
   }
   result.summary.iterations = inner_total;
   result.summary.outer_iterations = std::min(outer, opt.max_outer_iterations);
-  result.summary.solve_time_s = SecondsSince(t0);
+  result.summary.solve_time_s = SteadySeconds() - t0;
   if (converged) {
     result.summary.status = OcpStatus::kOptimal;
     result.summary.message = "augmented Lagrangian converged";

@@ -4,10 +4,10 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/ocp/internal/node_objective.h"
+#include "core/util/clock.h"
 
 namespace fowtccd {
 
@@ -185,7 +185,7 @@ class OcpTnlp : public Ipopt::TNLP {
 
 OcpResult SolveWithIpopt(const OcpProblem& problem, const IpoptOptions& opt,
                          const std::vector<double>* warm) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   Ipopt::SmartPtr<OcpTnlp> nlp = new OcpTnlp(problem, warm);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", opt.tolerance);
@@ -209,7 +209,7 @@ OcpResult SolveWithIpopt(const OcpProblem& problem, const IpoptOptions& opt,
   }
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
   r.summary.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      (SteadySeconds() - t0);
   if (Ipopt::IsValid(app->Statistics())) {
     r.summary.iterations = app->Statistics()->IterationCount();
   }

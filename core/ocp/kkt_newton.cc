@@ -3,7 +3,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -13,6 +12,7 @@
 #include "core/ocp/internal/banded_lu.h"
 #include "core/ocp/internal/hinge_layout.h"
 #include "core/ocp/internal/kkt_costs.h"
+#include "core/util/clock.h"
 
 namespace fowtccd::internal {
 
@@ -423,7 +423,7 @@ std::vector<double> HingeMultipliers(const OcpProblem& p, const ScaledTranscript
 OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                        const CeresOcpOptions& opt, const OcpResult& start,
                        bool* cycled) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   const HingeLayout hl(p);
   KktUnknowns u = FromAugmentedLagrangian(d, hl, start);
   const std::vector<char> live = LiveOutputNodes(p, d, &u);
@@ -449,7 +449,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
   result.summary.iterations = steps;
   result.summary.outer_iterations = 0;
   result.summary.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      (SteadySeconds() - t0);
   const double f_tolerance = std::max(opt.optimality_tolerance, kNewtonTolerance);
   const bool solved = converged && fmax <= f_tolerance;
   const double dmax = p.MaxDefect(u.z.data()), vmax = p.MaxViolation(u.z.data());
@@ -459,7 +459,7 @@ OcpResult SolveKktFrom(const OcpProblem& p, const ScaledTranscription& d,
                << " iterations, last |F|^2/2 " << sweep.cost()
                << "; at the returned point max defect " << dmax << ", max violation " << vmax
                << ", "
-               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+               << (SteadySeconds() - t0)
                << " s\n";
   }
   if (solved && dmax <= opt.defect_tolerance && vmax <= opt.violation_tolerance) {

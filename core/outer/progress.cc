@@ -1,16 +1,10 @@
 #include "core/outer/progress.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <utility>
 
 namespace fowtccd {
-
-double SteadySeconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
 
 std::string FormatDuration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";

@@ -16,10 +16,9 @@
 #include <ostream>
 #include <string>
 
-namespace fowtccd {
+#include "core/util/clock.h"
 
-// Seconds of a monotonic clock (std::chrono::steady_clock).
-double SteadySeconds();
+namespace fowtccd {
 
 // A duration rounded to whole seconds: "9s", "27m40s", "3h05m12s"
 // (negative or non-finite: "?").

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <utility>
 
+#include "core/util/clock.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
@@ -43,11 +44,6 @@ void CheckLimits(const std::vector<double>& v, const std::string& name) {
       }
     }
   }
-}
-
-double Seconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -98,7 +94,7 @@ std::vector<PlantKey> SweepOrder(const PlantGrid& grid,
 SweepWriter::SweepWriter(const std::vector<PlantKey>& order, ResultsStore* store,
                          std::string settings_hash, Progress* progress)
     : order_(order), store_(store), hash_(std::move(settings_hash)), progress_(progress),
-      t_start_(Seconds()) {
+      t_start_(SteadySeconds()) {
   {
     std::vector<PlantKey> sorted = order;
     std::sort(sorted.begin(), sorted.end(),
@@ -147,7 +143,7 @@ void SweepWriter::Store(std::size_t i, const PlantRecord& record,
 }
 
 SweepSummary SweepWriter::Finish() {
-  summary_.elapsed_s = Seconds() - t_start_;
+  summary_.elapsed_s = SteadySeconds() - t_start_;
   summary_.mean_plant_s =
       summary_.evaluated > 0 ? evaluate_total_s_ / summary_.evaluated : 0;
   if (progress_ != nullptr) progress_->Finish();
@@ -178,9 +174,9 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
   if (options.workers == 1 || pending.size() <= 1) {
     for (size_t i : pending) {
       const EvaluatedPlant* neighbour = warm.Start(i);
-      const double t0 = Seconds();
+      const double t0 = SteadySeconds();
       EvaluatedPlant e = evaluate(order[i], neighbour);
-      eval_s[i] = Seconds() - t0;
+      eval_s[i] = SteadySeconds() - t0;
       results[i] = std::make_unique<EvaluatedPlant>(std::move(e));
       warm.Returned(i);
       store_plant(i);
@@ -211,9 +207,9 @@ SweepSummary RunSweep(const std::vector<PlantKey>& order, ResultsStore* store,
       double dt = 0;
       std::exception_ptr error;
       try {
-        const double t0 = Seconds();
+        const double t0 = SteadySeconds();
         e = std::make_unique<EvaluatedPlant>(evaluate(order[i], neighbour));
-        dt = Seconds() - t0;
+        dt = SteadySeconds() - t0;
       } catch (...) {
         error = std::current_exception();
       }
