@@ -66,6 +66,17 @@ void ExpectJacobianMatchesDifferences(const ceres::CostFunction& f, std::vector<
   }
 }
 
+// A solve status's text (the store's and the files') names it and only it.
+TEST(OcpStatus, TextRoundTrips) {
+  for (OcpStatus st : {OcpStatus::kOptimal, OcpStatus::kInfeasible, OcpStatus::kFailed}) {
+    EXPECT_EQ(OcpStatusFromName(OcpStatusName(st)), st);
+  }
+  EXPECT_EQ(std::string(OcpStatusName(OcpStatus::kOptimal)), "optimal");
+  EXPECT_FALSE(OcpStatusFromName("Optimal"));
+  EXPECT_FALSE(OcpStatusFromName("?"));
+  EXPECT_FALSE(OcpStatusFromName(""));
+}
+
 TEST(Transcription, DefectsVanishForATrapezoidalTrajectory) {
   const OcpProblem p(RomLpv(), ShortCase(7, 60, 121), Options(6));
   const int n = p.num_states(), nz = n + 2;

@@ -51,7 +51,7 @@ const PlantEvaluation& Nominal() {
   return e;
 }
 
-bool Optimal(const SolveRecord& r) { return r.status == "optimal"; }
+bool Optimal(const SolveRecord& r) { return r.status == OcpStatus::kOptimal; }
 
 TEST(PlantEvaluation, UnstableOrUntrimmableDesignIsInfeasibleWithoutSolves) {
   int calls = 0;
@@ -84,7 +84,7 @@ TEST(PlantEvaluation, RecordsDoNotDependOnTheThreadCount) {
   const PlantEvaluation& b = Nominal();
   ASSERT_EQ(a.record.solves.size(), 11u);
   ASSERT_EQ(b.record.solves.size(), 11u);
-  std::set<std::string> statuses;
+  std::set<OcpStatus> statuses;
   for (size_t k = 0; k < 11; ++k) {
     const SolveRecord &x = a.record.solves[k], &y = b.record.solves[k];
     EXPECT_EQ(x.wind_case, static_cast<int>(k) + 1);
@@ -97,8 +97,8 @@ TEST(PlantEvaluation, RecordsDoNotDependOnTheThreadCount) {
     statuses.insert(x.status);
   }
   // Both verdicts occur, so the comparison covers both.
-  EXPECT_TRUE(statuses.count("optimal"));
-  EXPECT_TRUE(statuses.count("infeasible"));
+  EXPECT_TRUE(statuses.count(OcpStatus::kOptimal));
+  EXPECT_TRUE(statuses.count(OcpStatus::kInfeasible));
   EXPECT_EQ(a.economics->lcoe_per_MWh, b.economics->lcoe_per_MWh);
 }
 
@@ -134,9 +134,9 @@ TEST(PlantEvaluation, CertifiedInfeasibleAgreesWithColdVerdicts) {
     for (size_t k = 0; k < 11; ++k) {
       if (warm.starts[k] != CaseStart::kCertified) continue;
       ++certified;
-      EXPECT_EQ(warm.record.solves[k].status, "infeasible");
+      EXPECT_EQ(warm.record.solves[k].status, OcpStatus::kInfeasible);
       const PlantEvaluation cold = ev.Evaluate(cs, cd);
-      EXPECT_EQ(cold.record.solves[k].status, "infeasible") << cs << ", " << cd << " case " << k + 1;
+      EXPECT_EQ(cold.record.solves[k].status, OcpStatus::kInfeasible) << cs << ", " << cd << " case " << k + 1;
       ++checked;
     }
   }

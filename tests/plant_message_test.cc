@@ -24,7 +24,7 @@ PlantMessage Sample() {
     SolveRecord s;
     s.wind_case = c;
     s.wind_mean_mps = 2.0 + 2 * c;
-    s.status = c == 2 ? "infeasible" : "optimal";
+    s.status = c == 2 ? OcpStatus::kInfeasible : OcpStatus::kOptimal;
     s.avg_power_W = c == 2 ? std::nan("") : 1.0 / 3.0 * 1e7 * c;
     s.objective = -s.avg_power_W;
     s.iterations = 17 * c;

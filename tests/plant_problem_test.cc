@@ -38,7 +38,7 @@ PlantRecord Synthetic(double cs, double cd, int seed, double theta, double omega
     v.wind_case = int(k) + 1;
     v.wind_mean_mps = means[k];
     const int m = (int(k) + seed) % 3;
-    v.status = m == 0 ? (k % 2 ? "failed" : "infeasible") : "optimal";
+    v.status = m == 0 ? (k % 2 ? OcpStatus::kFailed : OcpStatus::kInfeasible) : OcpStatus::kOptimal;
     v.avg_power_W = 1e6 * (1 + 0.7 * k) * (1 + 0.01 * (cs - 36) - 0.02 * (cd - 6));
     r.solves.push_back(v);
   }
@@ -82,7 +82,7 @@ TEST(PlantProblem, NumeratorOverWeightedPowersIsTheLcoe) {
     const Eigen::Vector2d x(cs, cd);
     double e = 0;
     for (size_t k = 0; k < r.solves.size(); ++k) {
-      EXPECT_EQ(o.case_feasible[k], r.solves[k].status == "optimal") << k;
+      EXPECT_EQ(o.case_feasible[k], r.solves[k].status == OcpStatus::kOptimal) << k;
       if (o.case_feasible[k]) e += p.case_weights[k] * o.case_value[k];
     }
     const double lcoe = EvaluatePlantEconomics(Config(), capital, cs, cd, CaseResults(r)).lcoe_per_MWh;
@@ -157,7 +157,7 @@ TEST(OuterLoopPolicy, NotOptimalEarnsNothing) {
   const std::vector<CaseResult> cases = CaseResults(r);
   ASSERT_EQ(cases.size(), r.solves.size());
   for (size_t k = 0; k < cases.size(); ++k) {
-    const bool optimal = r.solves[k].status == "optimal";
+    const bool optimal = r.solves[k].status == OcpStatus::kOptimal;
     EXPECT_EQ(cases[k].feasible, optimal);
     EXPECT_EQ(cases[k].avg_power_W, optimal ? r.solves[k].avg_power_W : 0.0);
     EXPECT_EQ(cases[k].mean_wind_mps, r.solves[k].wind_mean_mps);

@@ -166,7 +166,7 @@ TEST(ResultsStore, RoundTripsEveryValueExactlyAcrossOpens) {
   odd.solves[1].objective = std::numeric_limits<double>::max();
   odd.solves[2].avg_power_W = std::numeric_limits<double>::quiet_NaN();
   odd.solves[2].objective = -std::numeric_limits<double>::infinity();
-  odd.solves[3].status = "failed";
+  odd.solves[3].status = OcpStatus::kFailed;
   PlantSummary summary = StoreTestSummary(3);
   summary.lcoe_per_MWh = std::numeric_limits<double>::infinity();
   const PlantRecord infeasible = StoreTestPlant(5, 11);  // i % 13 == 5
@@ -254,7 +254,8 @@ TEST(ResultsStore, PutPlantIsAtomic) {
   ResultsStore store = ResultsStore::Open(path, kSettingsA);
 
   PlantRecord bad_status = StoreTestPlant(2, 11);
-  bad_status.solves[6].status = "maybe";  // violates the CHECK of solves
+  // A value outside the enum: written as "?", which violates the CHECK of solves.
+  bad_status.solves[6].status = static_cast<OcpStatus>(7);
   EXPECT_TRUE(ThrowsWith(
       [&] { store.PutPlant(store.hash(), bad_status, StoreTestSummary(2)); },
       path));

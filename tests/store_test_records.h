@@ -33,7 +33,7 @@ inline PlantRecord StoreTestPlant(int i, int solves) {
     SolveRecord v;
     v.wind_case = c;
     v.wind_mean_mps = 2.0 + 2.0 * c;
-    v.status = (i + c) % 9 == 0 ? "infeasible" : "optimal";
+    v.status = (i + c) % 9 == 0 ? OcpStatus::kInfeasible : OcpStatus::kOptimal;
     v.avg_power_W = 1.5e7 / (1.0 + i + c / 7.0);
     v.objective = -v.avg_power_W / 3.0 + 1e-9 * i;
     v.iterations = 10 + (i * 7 + c) % 40;

@@ -60,8 +60,8 @@ EvaluatedPlant FakeEvaluation(const PlantKey& k) {
     SolveRecord s;
     s.wind_case = c;
     s.wind_mean_mps = 4.0 + 2 * c;
-    s.status = (h + c) % 5 == 0 ? "infeasible" : "optimal";
-    infeasible += s.status != "optimal";
+    s.status = (h + c) % 5 == 0 ? OcpStatus::kInfeasible : OcpStatus::kOptimal;
+    infeasible += s.status != OcpStatus::kOptimal;
     s.avg_power_W = 1e6 * k.cs_m / k.cd_m + c;
     s.objective = -s.avg_power_W / 3;
     s.iterations = 10 + h + c;

@@ -272,7 +272,7 @@ nlohmann::json PlantLine(const char* what, const fowtccd::PlantEvaluation& e) {
   nlohmann::json statuses = nlohmann::json::array(), starts = nlohmann::json::array(),
                  times = nlohmann::json::array();
   for (size_t k = 0; k < e.record.solves.size(); ++k) {
-    statuses.push_back(e.record.solves[k].status);
+    statuses.push_back(OcpStatusName(e.record.solves[k].status));
     starts.push_back(CaseStartName(e.starts[k]));
     times.push_back(e.record.solves[k].solve_time_s);
   }
@@ -310,7 +310,7 @@ int RunPlantSuite() {
   for (size_t k = 0; k < warm.record.solves.size(); ++k) {
     const SolveRecord &a = warm.record.solves[k], &b = check.record.solves[k];
     same_status &= a.status == b.status;
-    if (a.status == "optimal" && b.status == "optimal") {
+    if (a.status == OcpStatus::kOptimal && b.status == OcpStatus::kOptimal) {
       power_rel = std::max(power_rel, std::abs(a.avg_power_W / b.avg_power_W - 1));
     }
   }

@@ -49,8 +49,8 @@ int RunEvaluate() {
   o.threads = ThreadsFromFlags(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   o.on_case_done = [](int, const SolveRecord& r) {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
-              << " m/s): " << r.status;
-    if (r.status == "optimal") std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW";
+              << " m/s): " << OcpStatusName(r.status);
+    if (r.status == OcpStatus::kOptimal) std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW";
     std::cerr << ", " << r.iterations << " iterations, " << Fixed(r.solve_time_s, 3) << " s\n";
   };
 
@@ -63,7 +63,8 @@ int RunEvaluate() {
   for (size_t k = 0; k < rec.solves.size(); ++k) {
     const SolveRecord& r = rec.solves[k];
     csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
-        << "," << r.status << "," << (r.status == "optimal" ? Csv(r.avg_power_W) : "") << ","
+        << "," << OcpStatusName(r.status) << ","
+        << (r.status == OcpStatus::kOptimal ? Csv(r.avg_power_W) : "") << ","
         << r.iterations << "," << Csv(r.solve_time_s) << "\n";
   }
   const double capex =

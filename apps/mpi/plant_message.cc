@@ -2,7 +2,9 @@
 
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace fowtccd {
 
@@ -81,7 +83,7 @@ std::string PackPlantMessage(const PlantMessage& m) {
   for (const SolveRecord& s : r.solves) {
     w.Put(static_cast<std::int32_t>(s.wind_case));
     w.Put(s.wind_mean_mps);
-    w.Str(s.status);
+    w.Str(OcpStatusName(s.status));
     w.Put(s.avg_power_W);
     w.Put(s.objective);
     w.Put(static_cast<std::int32_t>(s.iterations));
@@ -118,7 +120,10 @@ PlantMessage UnpackPlantMessage(const std::string& bytes) {
   for (SolveRecord& s : r.solves) {
     s.wind_case = rd.Get<std::int32_t>();
     s.wind_mean_mps = rd.Get<double>();
-    s.status = rd.Str();
+    const std::string status = rd.Str();
+    const std::optional<OcpStatus> parsed = OcpStatusFromName(status);
+    if (!parsed) throw std::runtime_error("plant message: unknown solve status '" + status + "'");
+    s.status = *parsed;
     s.avg_power_W = rd.Get<double>();
     s.objective = rd.Get<double>();
     s.iterations = rd.Get<std::int32_t>();

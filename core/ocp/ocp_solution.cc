@@ -17,6 +17,13 @@ const char* OcpStatusName(OcpStatus s) {
   return "?";
 }
 
+std::optional<OcpStatus> OcpStatusFromName(const std::string& text) {
+  for (OcpStatus s : {OcpStatus::kOptimal, OcpStatus::kInfeasible, OcpStatus::kFailed}) {
+    if (text == OcpStatusName(s)) return s;
+  }
+  return std::nullopt;
+}
+
 const char* OcpMethodName(OcpMethod m) {
   switch (m) {
     case OcpMethod::kAugmentedLagrangian:

@@ -6,16 +6,9 @@
 #include <vector>
 
 #include "core/ocp/ocp_problem.h"
+#include "core/ocp/ocp_status.h"
 
 namespace fowtccd {
-
-enum class OcpStatus {
-  kOptimal,     // converged: defects and violation within tolerance
-  kInfeasible,  // the constraints cannot be met (violation persists as the
-                // penalty grows, or the backend proved local infeasibility)
-  kFailed,      // the solver stopped without either (iteration limit, error)
-};
-const char* OcpStatusName(OcpStatus s);
 
 // The method that produced a solve's returned point.
 enum class OcpMethod {

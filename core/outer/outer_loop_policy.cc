@@ -5,7 +5,6 @@
 #include <system_error>
 
 #include "core/config/canonical_settings.h"
-#include "core/ocp/ocp_solution.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/util/error.h"
 
@@ -53,7 +52,7 @@ void PrepareOuterLoopFolder(const std::string& dir) {
 std::vector<CaseResult> CaseResults(const PlantRecord& record) {
   std::vector<CaseResult> cases;
   for (const SolveRecord& r : record.solves) {
-    const bool ok = r.status == OcpStatusName(OcpStatus::kOptimal);
+    const bool ok = r.status == OcpStatus::kOptimal;
     cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
   }
   return cases;

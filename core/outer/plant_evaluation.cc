@@ -226,7 +226,7 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
         SolveRecord& r = rec.solves[k];
         r.wind_case = k + 1;
         r.wind_mean_mps = config_.wind_cases.mean_speeds_mps[k];
-        r.status = OcpStatusName(s.result.summary.status);
+        r.status = s.result.summary.status;
         r.avg_power_W = s.result.summary.avg_power_W;
         r.objective = s.result.summary.objective / problem.horizon();
         r.iterations = s.iterations;

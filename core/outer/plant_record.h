@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "core/ocp/ocp_status.h"
+
 namespace fowtccd {
 
 // One point of the outer loop's design space and the limits of its control
@@ -28,7 +30,7 @@ struct PlantKey {
 struct SolveRecord {
   int wind_case = 0;           // 1-based, as in the config's wind_cases
   double wind_mean_mps = 0;    // the case's design mean speed
-  std::string status;          // "optimal", "infeasible" or "failed"
+  OcpStatus status = OcpStatus::kFailed;  // its text only in the store and files
   double avg_power_W = 0;      // mean generator power (meaningful if optimal)
   double objective = 0;        // J / t_f of Problem (OC)
   int iterations = 0;          // the backend's iteration count

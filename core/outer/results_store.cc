@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <string>
 #include <utility>
 
 #include "core/util/error.h"
@@ -390,7 +392,13 @@ PlantRecord ReadPlant(sqlite3* db, const std::string& path,
     SolveRecord v;
     v.wind_case = static_cast<int>(s.ColumnInt(0));
     v.wind_mean_mps = s.ColumnReal(1);
-    v.status = s.ColumnText(2);
+    const std::string status = s.ColumnText(2);
+    const std::optional<OcpStatus> parsed = OcpStatusFromName(status);
+    if (!parsed) {
+      throw InputError(path + ": a solve's status is '" + status +
+                       "', expected optimal, infeasible or failed");
+    }
+    v.status = *parsed;
     v.avg_power_W = s.ColumnReal(3);
     v.objective = s.ColumnReal(4);
     v.iterations = static_cast<int>(s.ColumnInt(5));
@@ -467,7 +475,7 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
       s.Int(1, id)
           .Int(2, v.wind_case)
           .Real(3, v.wind_mean_mps)
-          .Text(4, v.status)
+          .Text(4, OcpStatusName(v.status))
           .Real(5, v.avg_power_W)
           .Real(6, v.objective)
           .Int(7, v.iterations)
