@@ -5,7 +5,6 @@
 // trim + linearization. Compare ratios measured in one run: machines are noisy.
 #include <gflags/gflags.h>
 
-#include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -31,6 +30,7 @@
 #include <utility>
 #include <fstream>
 #include <sys/resource.h>
+#include "core/util/clock.h"
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
@@ -47,10 +47,8 @@ DEFINE_double(cd, 0, "ocp suite: outer column diameter of the plant, m (0: the n
 
 namespace {
 
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-      .count();
-}
+// Seconds since t0 (SteadySeconds).
+double Seconds(double t0) { return fowtccd::SteadySeconds() - t0; }
 
 long PeakRssKb() {
   std::ifstream in("/proc/self/status");
@@ -396,7 +394,7 @@ int DoMain() {
     double best = 1e300;
     int models = 0;
     for (int r = 0; r < FLAGS_repeats; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = fowtccd::SteadySeconds();
       db = fowtccd::BuildModelDatabase(config, rotor, {threads});
       best = std::min(best, Seconds(t0));
       models = db.CountModels();
@@ -414,10 +412,10 @@ int DoMain() {
   }
   // Writing and reading the database file (JSON), which dominates the
   // `fowtccd linearize` command's wall time.
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = fowtccd::SteadySeconds();
   const std::string text = fowtccd::ModelDatabaseToJson(db);
   const double write_s = Seconds(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = fowtccd::SteadySeconds();
   const fowtccd::ModelDatabase back =
       fowtccd::ModelDatabaseFromJson(text, "bench");
   const double read_s = Seconds(t0);
@@ -437,7 +435,7 @@ int DoMain() {
     fowtccd::LpvBatch batch;
     double best = 1e300;
     for (int r = 0; r < 20 * FLAGS_repeats; ++r) {
-      const auto t = std::chrono::steady_clock::now();
+      const double t = fowtccd::SteadySeconds();
       lpv.EvaluateBatch(w, &batch);
       best = std::min(best, Seconds(t));
     }
@@ -459,7 +457,7 @@ int DoMain() {
     double best = 1e300;
     int models = 0;
     for (int r = 0; r < FLAGS_repeats; ++r) {
-      const auto t = std::chrono::steady_clock::now();
+      const double t = fowtccd::SteadySeconds();
       models = static_cast<int>(
           fowtccd::ReadLinFolder(lin, fowtccd::LinSelection::PaperDefault()).points.size());
       best = std::min(best, Seconds(t));

@@ -14,6 +14,7 @@
 #include "core/ocp/ocp_problem.h"
 #include "core/ocp/infeasibility_certificate.h"
 #include "core/outer/outer_loop_policy.h"
+#include "core/outer/warm_starts.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 
@@ -269,14 +270,14 @@ void CheckInsidePlantGrid(const PlantGridConfig& grid, double cs, double cd) {
 
 const PlantEvaluation* NearestEvaluated(const std::vector<PlantEvaluation>& done,
                                         const PlantGridConfig& grid, double cs, double cd) {
-  const double ss = std::max(grid.column_spacing_m.max - grid.column_spacing_m.min, 1e-12);
-  const double sd = std::max(grid.column_diameter_m.max - grid.column_diameter_m.min, 1e-12);
+  const double ss = grid.column_spacing_m.max - grid.column_spacing_m.min;
+  const double sd = grid.column_diameter_m.max - grid.column_diameter_m.min;
+  const PlantKey at{cs, cd, 0, 0};
   const PlantEvaluation* best = nullptr;
   double best_d2 = 0;
   for (const PlantEvaluation& e : done) {
     if (!e.record.design_feasible || e.results.empty()) continue;
-    const double a = (e.record.key.cs_m - cs) / ss, b = (e.record.key.cd_m - cd) / sd;
-    const double d2 = a * a + b * b;
+    const double d2 = PlantDistanceSquared(at, e.record.key, ss, sd);
     if (!best || d2 < best_d2) best = &e, best_d2 = d2;
   }
   return best;

@@ -151,8 +151,8 @@ void CheckInsidePlantGrid(const PlantGridConfig& grid, double column_spacing_m,
                           double column_diameter_m);
 
 // The design-feasible evaluation in `done` nearest to (c_s, c_d), distances
-// measured in units of the plant grid's spans (c_s and c_d weigh alike), or
-// null when there is none.
+// measured in units of the plant grid's spans (c_s and c_d weigh alike;
+// PlantDistanceSquared of warm_starts.h), or null when there is none.
 const PlantEvaluation* NearestEvaluated(const std::vector<PlantEvaluation>& done,
                                         const PlantGridConfig& grid,
                                         double column_spacing_m,

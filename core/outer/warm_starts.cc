@@ -28,13 +28,14 @@ bool SameLimits(const PlantKey& p, const PlantKey& q) {
   return p.theta_max_deg == q.theta_max_deg && p.omega_max_radps == q.omega_max_radps;
 }
 
-double Dist2(const PlantKey& p, const PlantKey& q, double s_cs, double s_cd) {
-  const double a = s_cs > 0 ? (q.cs_m - p.cs_m) / s_cs : 0;
-  const double b = s_cd > 0 ? (q.cd_m - p.cd_m) / s_cd : 0;
+}  // namespace
+
+double PlantDistanceSquared(const PlantKey& p, const PlantKey& q, double span_cs_m,
+                            double span_cd_m) {
+  const double a = span_cs_m > 0 ? (q.cs_m - p.cs_m) / span_cs_m : 0;
+  const double b = span_cd_m > 0 ? (q.cd_m - p.cd_m) / span_cd_m : 0;
   return a * a + b * b;
 }
-
-}  // namespace
 
 std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
                                        const std::vector<bool>& candidate,
@@ -48,7 +49,7 @@ std::optional<std::size_t> NearestDone(const std::vector<PlantKey>& order,
   double best_d2 = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < order.size(); ++k) {
     if (k == plant || !candidate[k] || !SameLimits(order[plant], order[k])) continue;
-    const double d2 = Dist2(order[plant], order[k], s_cs, s_cd);
+    const double d2 = PlantDistanceSquared(order[plant], order[k], s_cs, s_cd);
     if (d2 < best_d2) {
       best_d2 = d2;
       best = k;
@@ -85,7 +86,7 @@ void WarmStarts::Taken(std::size_t p) {
 void WarmStarts::Returned(std::size_t p) {
   for (size_t q : unstarted_) {
     if (!waiting_[q] || !SameLimits(order_[p], order_[q])) continue;
-    const double d2 = Dist2(order_[q], order_[p], s_cs_, s_cd_);
+    const double d2 = PlantDistanceSquared(order_[q], order_[p], s_cs_, s_cd_);
     if (d2 < best_d2_[q] || (d2 == best_d2_[q] && p < best_[q])) {
       if (best_[q] != kNone) Drop(best_[q]);
       best_[q] = p;

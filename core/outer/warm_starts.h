@@ -28,6 +28,12 @@ namespace fowtccd {
 
 struct EvaluatedPlant;  // core/outer/sweep.h
 
+// The header's d^2 between two plants with spans S_s = span_cs_m and
+// S_d = span_cd_m in m (a span <= 0 drops its term): the one plant distance
+// of every warm start (the sweep's and optimize's, NearestEvaluated).
+double PlantDistanceSquared(const PlantKey& p, const PlantKey& q, double span_cs_m,
+                            double span_cd_m);
+
 // The index of the plant nearest to order[plant] among those with
 // candidate[k] true and the same (theta_max, omega_max); nullopt when there
 // is none. `candidate` has order.size() entries; order[plant] itself is
