@@ -116,6 +116,12 @@
 // vanishes: a false "tolerance"), each pick is the admissible candidate
 // farthest from the evaluated and picked points.
 //
+// Steps. RunOptimizer is a loop over the named steps of
+// core/outer/internal/optimizer_steps.h (each tested on its own), where
+// every constant above (1e-9, 10, 8 s, 1e-4, 0.01, 50 bisections, 5 %,
+// 1e-3 of the tolerance for a negligible EI, 5 likelihood starts) is named
+// with its reason.
+//
 // LOO. loo_rmse: the root mean square, over the evaluated points with
 // finite f, of f_i minus its prediction from the others (each surrogate
 // refitted without point i, hyperparameters held; kCases: the case
