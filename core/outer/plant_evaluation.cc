@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -15,6 +14,7 @@
 #include "core/ocp/infeasibility_certificate.h"
 #include "core/outer/outer_loop_policy.h"
 #include "core/outer/warm_starts.h"
+#include "core/util/clock.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 
@@ -22,9 +22,7 @@ namespace fowtccd {
 
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+double SecondsSince(double t0) { return SteadySeconds() - t0; }
 
 bool Inside(const AxisGrid& axis, double q) {
   const double tol = 1e-9 * std::max(1.0, std::abs(q));
@@ -55,7 +53,7 @@ CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
     if (s.result.summary.status == OcpStatus::kOptimal) return s;
     s.start = CaseStart::kWarmThenCold;
   } else if (before == OcpStatus::kInfeasible) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = SteadySeconds();
     InfeasibilityCertificate cert = CertifyInfeasible(
         problem, previous->lambda_defect, OutputBoundMultipliers(problem, previous->lambda_hinge));
     std::string from = "the neighbour's multipliers";
@@ -161,7 +159,7 @@ PlantEvaluator::~PlantEvaluator() = default;
 
 PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
                                          const PlantEvaluation* neighbour) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   if (!(cs > 0 && std::isfinite(cs)) || !(cd > 0 && std::isfinite(cd))) {
     throw InputError("plant evaluation: expected a positive, finite design, got c_s=" + Num(cs) +
                      " m, c_d=" + Num(cd) + " m");
