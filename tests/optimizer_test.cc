@@ -370,6 +370,65 @@ TEST(Optimizer, AnOpenBracketKeepsTheLoopFromStoppingByTolerance) {
   EXPECT_LE(error, o.tolerance) << r.BriefReport();
 }
 
+// The edge brackets' selection and resolution rules (header) on six hand-made
+// evaluations over the unit square: N = 1 + x0, two cases of weight 1, the
+// incumbent x* = (0.5, 0.5) with both cases (f* = 0.75).
+TEST(OptimizerSteps, EdgeBracketsSelectAndResolveByTheHeadersRules) {
+  OptimizerProblem p;
+  p.lower = Eigen::Vector2d(0, 0);
+  p.upper = Eigen::Vector2d(1, 1);
+  p.numerator = [](const Eigen::VectorXd& x) { return 1 + x(0); };
+  p.case_weights = {1.0, 1.0};
+  const auto sample = [&](double x0, double x1, bool on0, double p0, double p1) {
+    const Eigen::Vector2d x(x0, x1);
+    OptimizerSample s;
+    s.x = x;
+    s.outcome.case_feasible = {on0, true};
+    s.outcome.case_value = {on0 ? p0 : 0.0, p1};
+    s.outcome.objective = p.numerator(x) / ((on0 ? p0 : 0.0) + p1);
+    return s;
+  };
+  const std::vector<OptimizerSample> samples = {
+      sample(0.5, 0.5, true, 1, 1),     // 0: x*, f = 0.75
+      sample(0.2, 0.5, false, 1, 1),    // 1: cheaper by 25 %, lost case 0: a bracket
+      sample(0.45, 0.9, false, 1, 1),   // 2: cheaper by 3.4 % only
+      sample(0.9, 0.5, false, 1, 1),    // 3: dearer
+      sample(0.1, 0.1, true, 0.5, 0.5), // 4: cheaper and worse, but no case lost
+      sample(0.3, 0.1, false, 1, 1)};   // 5: cheaper by 15 %, lost case 0, farther
+  std::vector<Eigen::VectorXd> sites;
+  for (const OptimizerSample& s : samples) sites.push_back(s.x);
+  const UnitBox box = UnitBox::FromData(p.lower, p.upper, Eigen::MatrixXd(0, 2));
+  auto plain = std::make_shared<internal::SurrogateInputs>();
+  plain->box = box;
+  OptimizerOptions o;
+  o.tolerance = 0.05;
+  const internal::IterationModel model(p, o, plain, plain, samples);
+  const internal::EdgeContext c{p, o, model, box, samples, sites, 0};
+  const std::vector<internal::EdgeBracket> brackets = internal::FindEdgeBrackets(c);
+  ASSERT_EQ(brackets.size(), 2u);
+  EXPECT_EQ(brackets[0].lost, 1);
+  EXPECT_EQ(brackets[1].lost, 5);
+  EXPECT_EQ(brackets[0].verdict_case, 0);
+  EXPECT_NEAR(brackets[0].distance, 0.3, 1e-12);
+  // Open: x_a = x* (the nearest plant with case 0), f(x_a) N(x_b) / N(x_a)
+  // = 0.6 < f* (1 - 0.05): the proposal lies inside the segment [x*, x_1].
+  internal::AdmissibleCache all(p.admissible);
+  const std::optional<Eigen::VectorXd> x = internal::EdgeProposal(c, brackets, 0.75, &all);
+  ASSERT_TRUE(x);
+  EXPECT_EQ((*x)(1), 0.5);
+  EXPECT_GT((*x)(0), 0.2 + 0.01 * 0.3 - 1e-12);
+  EXPECT_LT((*x)(0), 0.5 - 0.01 * 0.3 + 1e-12);
+  // At tolerance 0.22 only x_1 is selected (N falls by 25 % > 22 %), and its
+  // bracket is resolved: 0.6 is not below f* (1 - 0.22) = 0.585.
+  OptimizerOptions loose = o;
+  loose.tolerance = 0.22;
+  const internal::EdgeContext cl{p, loose, model, box, samples, sites, 0};
+  const std::vector<internal::EdgeBracket> one = internal::FindEdgeBrackets(cl);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].lost, 1);
+  EXPECT_FALSE(internal::EdgeProposal(cl, one, 0.75, &all));
+}
+
 // The refitted leave-one-out prediction the optimizer's loo_rmse uses
 // equals Dubrule's closed form of the same kriging (hyperparameters held),
 // and is not the full model's (which interpolates: residual ~ 0).
