@@ -7,7 +7,7 @@ target_compile_definitions(fowtccd_util PRIVATE
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 fowtccd_add_layer(config DIR core/config
-  SOURCES config/yaml_section.cc config/study_config.cc config/canonical_settings.cc
+  SOURCES config/yaml_section.cc config/study_config.cc config/peak_shaving_table.cc config/canonical_settings.cc
   PRIVATE util)
 target_link_libraries(fowtccd_config PRIVATE yaml-cpp)
 
@@ -20,6 +20,7 @@ target_link_libraries(fowtccd_model PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)
 
 fowtccd_add_layer(linear DIR core/linear
   SOURCES linear/linear_model_set.cc linear/linearize.cc linear/model_database.cc
+          linear/torque_feedback.cc
   PUBLIC model
   PRIVATE util)
 target_link_libraries(fowtccd_linear
@@ -56,6 +57,12 @@ target_link_libraries(fowtccd_ocp
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres LAPACK::LAPACK PkgConfig::IPOPT)
 
+fowtccd_add_layer(replay DIR core/replay
+  SOURCES replay/replay.cc
+  PUBLIC model ocp wind
+  PRIVATE util)
+target_link_libraries(fowtccd_replay PUBLIC Eigen3::Eigen)
+
 fowtccd_add_layer(economics DIR core/economics
   SOURCES economics/weibull.cc economics/aep.cc economics/capital_cost.cc
           economics/lcoe.cc
@@ -68,11 +75,11 @@ fowtccd_add_layer(outer DIR core/outer
           outer/internal/optimizer_steps.cc outer/outer_loop_policy.cc
           outer/plant_problem.cc
   PUBLIC config economics ocp wind
-  PRIVATE linear lpv model util surrogate)
+  PRIVATE linear lpv model replay util surrogate)
 target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)
 
 # All of core, for the apps and the tests.
 add_library(fowtccd_core INTERFACE)
 target_link_libraries(fowtccd_core INTERFACE
   fowtccd_util fowtccd_config fowtccd_model fowtccd_linear fowtccd_io
-  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_economics fowtccd_outer)
+  fowtccd_lpv fowtccd_wind fowtccd_ocp fowtccd_replay fowtccd_economics fowtccd_outer)

@@ -21,6 +21,7 @@ set(FOWTCCD_TESTS
   validation_test
   wind_test
   ocp_test
+  replay_test
   banded_lu_test
   economics_test
   infeasibility_certificate_test
@@ -33,6 +34,7 @@ set(FOWTCCD_TESTS
   sweep_cli_test
   optimize_cli_test
   plant_message_test
+  torque_feedback_test
 )
 foreach(t ${FOWTCCD_TESTS})
   add_executable(${t} ${t}.cc test_util.cc)
@@ -42,13 +44,27 @@ foreach(t ${FOWTCCD_TESTS})
     FOWTCCD_CLI_PATH="$<TARGET_FILE:fowtccd>")
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
 endforeach()
+# The unit tests: every suite but those that run the CLI binaries (the
+# sanitizer build of scripts/test-sanitizers.sh builds and runs these).
+set(FOWTCCD_CLI_TESTS cli_test sweep_cli_test optimize_cli_test)
+add_custom_target(unit_tests)
+foreach(t ${FOWTCCD_TESTS})
+  if(NOT t IN_LIST FOWTCCD_CLI_TESTS)
+    add_dependencies(unit_tests ${t})
+  endif()
+endforeach()
 add_dependencies(cli_test fowtccd)
+# config_test regenerates the shipped peak-shaving table with its tool.
+add_dependencies(config_test make_peak_shaving_table)
+target_compile_definitions(config_test PRIVATE
+  FOWTCCD_PEAK_SHAVING_TOOL_PATH="$<TARGET_FILE:make_peak_shaving_table>")
 add_dependencies(sweep_cli_test fowtccd)
 add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(optimize_cli_test PRIVATE SQLite::SQLite3)
 target_link_libraries(matlab_lpv_test PRIVATE PkgConfig::MATIO)
 target_link_libraries(plant_message_test PRIVATE fowtccd_apps_mpi)
+target_link_libraries(torque_feedback_test PRIVATE fowtccd_apps_common)
 
 # fowtccd sweep under mpirun, where an MPI launcher is installed (always
 # with --allow-run-as-root --oversubscribe: CI runs as root on 2 cores).

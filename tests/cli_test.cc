@@ -1,7 +1,9 @@
 // The fowtccd commands as a user runs them: exit codes, files, messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -36,15 +38,16 @@ const std::map<std::string, std::set<std::string>>& CommandFlags() {
   static const std::map<std::string, std::set<std::string>> m = {
       {"trim", {"--config", "--cs", "--cd", "--out"}},
       {"linearize", {"--config", "--threads", "--out"}},
-      {"validate-lpv", {"--source", "--config", "--extrapolation", "--reduction", "--out"}},
+      {"validate-lpv",
+       {"--source", "--config", "--extrapolation", "--reduction", "--torque-feedback", "--out"}},
       {"lpv-eval",
        {"--source", "--config", "--wind", "--cs", "--cd", "--plant-interp", "--extrapolation",
-        "--reduction", "--out"}},
+        "--reduction", "--torque-feedback", "--out"}},
       {"wind", {"--config", "--case", "--out"}},
       {"solve",
        {"--config", "--source", "--case", "--wind-file", "--theta-max-deg", "--omega-max-radps",
         "--cs", "--cd", "--solver", "--nodes", "--output-constraints", "--trace",
-        "--extrapolation", "--plant-interp", "--reduction", "--out"}},
+        "--extrapolation", "--plant-interp", "--reduction", "--torque-feedback", "--out"}},
       {"evaluate",
        {"--config", "--cs", "--cd", "--theta-max-deg", "--omega-max-radps", "--plant-model",
         "--threads", "--out"}},
@@ -63,6 +66,7 @@ const std::map<std::string, std::string>& FlagSamples() {
       {"--source", "--source=rom"},
       {"--extrapolation", "--extrapolation=clamp"},
       {"--reduction", "--reduction=residualize"},
+      {"--torque-feedback", "--torque-feedback=keep"},
       {"--plant-interp", "--plant-interp=cubic"},
       {"--wind", "--wind=13"},
       {"--case", "--case=3"},
@@ -138,7 +142,7 @@ TEST(Cli, BenchRejectsAnUnknownSuite) {
   if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
   const CliRun r = RunProgram(bench.string(), "--suite=nope");
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant or all, got 'nope'"),
+  EXPECT_NE(r.out.find("--suite: expected database, lpv, ocp, warm, probe, ss2py, plant, replay or all, got 'nope'"),
             std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
@@ -153,8 +157,8 @@ TEST(Cli, BadFlagValuesNameTheFlag) {
   struct Case {
     std::string args, needle;
   } cases[] = {
-      {"solve --case=3 --nodes=-5", "--nodes: expected 3..1000000"},
-      {"solve --case=3 --nodes=0", "--nodes: expected 3..1000000"},
+      {"solve --case=3 --nodes=-5", "--nodes: expected 3..100000 mesh points"},
+      {"solve --case=3 --nodes=0", "--nodes: expected 3..100000 mesh points"},
       {"solve --case=3 --theta-max-deg=0", "--theta-max-deg: expected a bound in (0, 45]"},
       {"solve --case=3 --theta-max-deg=90", "--theta-max-deg: expected a bound in (0, 45]"},
       {"solve --case=3 --omega-max-radps=0", "--omega-max-radps: expected a positive"},
@@ -170,6 +174,10 @@ TEST(Cli, BadFlagValuesNameTheFlag) {
       {"solve --case=3 --reduction=residualize", "--reduction: applies to lin:DIR"},
       {"solve --case=3 --source=rom5", "--source: "},
       {"solve --case=3 --extrapolation=spline", "--extrapolation: "},
+      {"solve --case=3 --source=mat:/x.mat --torque-feedback=open", "--torque-feedback: "},
+      {"solve --case=3 --torque-feedback=keep", "--torque-feedback: applies to lin:DIR and mat"},
+      {"lpv-eval --wind=5 --torque-feedback=remove", "the ROM is open loop"},
+      {"validate-lpv --torque-feedback=keep", "--torque-feedback: applies to lin:DIR"},
       {"linearize --threads=-1", "--threads: expected 0"},
       {"linearize --threads=5000", "--threads: expected 0"},
       {"lpv-eval --wind=0", "--wind: expected a positive"},
@@ -266,6 +274,8 @@ TEST(Cli, LinearizeSmallGrid) {
           "column_diameter_m: {min: 6.0, max: 24.0, count: 3}");
   replace("performance_table: iea15_rotor_performance.txt",
           "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
+  replace("peak_shaving_table: iea15_peak_shaving.txt",
+          "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   testing::WriteFile(base + "/small.yaml", text);
   const CliRun r = Cli("linearize --config=" + base + "/small.yaml --out=" + base + "/db");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -327,6 +337,43 @@ TEST(Cli, WindCaseSeries) {
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
 }
 
+TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
+  // The WEIS export's linear models as shipped (--torque-feedback=keep) book
+  // more power in case 3 than the rotor can give (docs/ocp.md): the optimum
+  // is above the ceiling, its replay on the nominal ROM is not consistent,
+  // and stderr says so in one line.
+  FOWTCCD_REQUIRE_SHARED(mat, "weis-lpv/SS2py.mat");
+  const std::string dir = testing::TempDir("cli") + "/ss2py";
+  const CliRun r = Cli("solve --source=mat:" + mat +
+                       " --case=3 --theta-max-deg=6 --output-constraints= "
+                       "--torque-feedback=keep --out=" + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
+  ASSERT_EQ(s["status"].get<std::string>(), "optimal");
+  EXPECT_TRUE(s["above_ceiling"].get<bool>());
+  EXPECT_GT(s["avg_power_W"].get<double>(), s["power_ceiling_W"].get<double>());
+  EXPECT_NE(s["replay"]["verdict"].get<std::string>(), "consistent");
+  EXPECT_EQ(s["replay"]["model"].get<std::string>(), "the nominal plant's ROM");
+  EXPECT_NE(r.out.find("warning: the optimum's mean power"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SolveBelowTheRomsTrimIsNotReplayedButSaysWhy) {
+  // A steady 1 m/s: the LPV model (extrapolated) has an optimum, the ROM no
+  // power-producing trim to start a replay from. The solve is a result all
+  // the same; the summary says why there is no replay and keeps the ceiling.
+  const std::string base = testing::TempDir("cli");
+  testing::WriteFile(base + "/calm.wnd", "! 1 m/s\n0 1\n60 1\n");
+  const CliRun r = Cli("solve --wind-file=" + base + "/calm.wnd --nodes=121 --out=" + base + "/o");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(base + "/o/summary.json"));
+  EXPECT_TRUE(s["replay"]["verdict"].is_null());
+  EXPECT_EQ(s["replay"]["reason"].get<std::string>().rfind("not replayed: trim at 1 m/s", 0), 0u)
+      << s["replay"].dump();
+  EXPECT_TRUE(s["power_ceiling_W"].is_number());
+  EXPECT_FALSE(fs::exists(base + "/o/replay.csv"));
+  EXPECT_NE(r.out.find("fowtccd solve: not replayed: "), std::string::npos) << r.out;
+}
+
 TEST(Cli, SolveWritesTrajectoryAndSummary) {
   const std::string base = testing::TempDir("cli");
   std::string wnd = "! 60 s of 14 m/s with a ramp\n";
@@ -361,6 +408,21 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
                           "iterations", "solve_time_s", "active_constraints"}) {
       EXPECT_TRUE(s.contains(k)) << k;
     }
+    // The nonlinear replay of the ROM's own optimum agrees with it, below the
+    // rotor's power ceiling.
+    const auto& rp = s["replay"];
+    EXPECT_EQ(rp["verdict"].get<std::string>(), "consistent") << rp.dump();
+    EXPECT_NEAR(rp["avg_power_W"].get<double>(), s["avg_power_W"].get<double>(),
+                0.02 * s["avg_power_W"].get<double>());
+    for (const char* k : {"max_platform_pitch_deg", "max_gen_speed_radps", "time_above_speed_s",
+                          "time_above_pitch_s", "max_twr_bs_fxt_N", "max_twr_bs_myt_Nm"}) {
+      EXPECT_TRUE(rp[k].is_number()) << k;
+    }
+    EXPECT_FALSE(s["above_ceiling"].get<bool>());
+    EXPECT_GT(s["power_ceiling_W"].get<double>(), s["avg_power_W"].get<double>());
+    const std::string replay = testing::ReadFile(dir + "/replay.csv");
+    EXPECT_EQ(replay.rfind("t_s,wind_mps,optimum_gen_speed_radps,", 0), 0u);
+    EXPECT_EQ(std::count(replay.begin(), replay.end(), '\n'), 122);
   }
   struct Case {
     std::string args, needle;
@@ -387,7 +449,9 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   for (auto [a, b] : {std::pair<std::string, std::string>{"horizon_s: 600.0", "horizon_s: 60.0"},
                       {"nodes: 2500", "nodes: 241"},
                       {"performance_table: iea15_rotor_performance.txt",
-                       "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"}}) {
+                       "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"},
+                      {"peak_shaving_table: iea15_peak_shaving.txt",
+                       "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt"}}) {
     const size_t at = text.find(a);
     ASSERT_NE(at, std::string::npos) << a;
     text.replace(at, a.size(), b);
@@ -400,16 +464,43 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string csv = testing::ReadFile(dir + "/cases.csv");
   EXPECT_EQ(csv.rfind("case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,"
-                      "solve_time_s\n1,4,", 0),
+                      "solve_time_s,replay_verdict,replay_avg_power_W,power_ceiling_W,"
+                      "above_ceiling\n1,4,",
+                      0),
             0u)
       << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);
+  // Each optimal case carries its replay's verdict and is below its ceiling;
+  // the others are not replayed.
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  while (std::getline(rows, row)) {
+    std::vector<std::string> f;
+    std::stringstream fields(row);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (row.back() == ',') f.push_back("");
+    ASSERT_EQ(f.size(), 11u) << row;
+    if (f[3] == "optimal") {
+      EXPECT_TRUE(f[7] == "consistent" || f[7] == "drifted" || f[7] == "stalled" ||
+                  f[7] == "diverged")
+          << row;
+      EXPECT_FALSE(f[8].empty()) << row;
+      EXPECT_EQ(f[10], "false") << row;
+    } else {
+      EXPECT_EQ(f[7], "none") << row;
+      EXPECT_TRUE(f[8].empty() && f[10].empty()) << row;
+    }
+    EXPECT_GT(std::stod(f[9]), 0.0) << row;
+  }
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   std::set<std::string> keys;
   for (auto it = s.begin(); it != s.end(); ++it) keys.insert(it.key());
   EXPECT_EQ(keys, (std::set<std::string>{"cs_m", "cd_m", "feasible", "reason", "aep_MWh",
                                          "capex_per_kW", "opex_per_kW_yr", "lcoe_per_MWh",
-                                         "n_infeasible_cases", "elapsed_s"}));
+                                         "n_infeasible_cases", "n_replays_not_consistent",
+                                         "n_cases_above_ceiling", "elapsed_s"}));
+  EXPECT_EQ(s["n_cases_above_ceiling"].get<int>(), 0);
   EXPECT_TRUE(s["feasible"].get<bool>());
   // LCOE = (fcr capex + opex) P_rated / AEP, P_rated in kW.
   const StudyConfig& c = testing::DefaultConfig();
@@ -428,7 +519,8 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   EXPECT_NE(us["reason"].get<std::string>().find("statically_unstable"), std::string::npos);
   EXPECT_TRUE(us["lcoe_per_MWh"].is_null());
   EXPECT_EQ(testing::ReadFile(base + "/unstable/cases.csv"),
-            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s\n");
+            "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s,"
+            "replay_verdict,replay_avg_power_W,power_ceiling_W,above_ceiling\n");
 
   struct Case {
     std::string args, needle;
@@ -478,6 +570,75 @@ TEST(Cli, LpvCommandErrors) {
   for (const char* d : {"a", "b", "c", "d", "e", "f"}) {
     EXPECT_EQ(CountFiles(base + "/" + d), 0) << d;
   }
+}
+
+// lin/mat models are opened (the generator-torque feedback ServoDyn's law
+// left in A removed) by default and reported per wind; --torque-feedback=keep
+// reads them as they are; a model without the aerodynamic torque is refused
+// in one line naming the channel and the flag.
+TEST(Cli, TorqueFeedbackOfOpenFastModels) {
+  FOWTCCD_REQUIRE_SHARED(lin, "openfast-lin/iea15-umainesemi");
+  const std::string base = testing::TempDir("cli-torque");
+  auto eval = [&](const std::string& args, const std::string& dir) {
+    const CliRun r = Cli("lpv-eval " + args + " --out=" + base + "/" + dir);
+    EXPECT_EQ(r.code, 0) << args << " -> " << r.out;
+    return nlohmann::json::parse(testing::ReadFile(base + "/" + dir + "/lpv_model.json"));
+  };
+  // At a training wind (5 m/s) the opened speed row is the drivetrain's
+  // open loop: A[s, s] = c C_Q[s] with c = -B[s, tau] (direct drive).
+  const auto open = eval("--source=lin:" + lin + " --wind=5", "open");
+  const auto outputs = open["outputs"].get<std::vector<std::string>>();
+  const int iq = static_cast<int>(std::find(outputs.begin(), outputs.end(), "rotor_torque_Nm") -
+                                  outputs.begin());
+  ASSERT_LT(iq, static_cast<int>(outputs.size()));
+  const double a_ss = open["A"][4][4], b_s = open["B"][4][1], cq_s = open["C"][iq][4];
+  EXPECT_NEAR(a_ss, -b_s * cq_s, 1e-3 * std::abs(a_ss));
+  EXPECT_EQ(open["torque_feedback"]["mode"], "remove");
+  ASSERT_EQ(open["torque_feedback"]["removed"].size(), 20u);
+  EXPECT_EQ(open["torque_feedback"]["removed"][0]["wind_mps"], 5.0);
+  const double k5 = open["torque_feedback"]["removed"][0]["gain_Nm_s_per_rad"];
+  EXPECT_NEAR(a_ss + b_s * k5, eval("--source=lin:" + lin + " --wind=5 --torque-feedback=keep",
+                                    "keep")["A"][4][4].get<double>(),
+              1e-9 * std::abs(b_s * k5));
+  const auto kept = nlohmann::json::parse(testing::ReadFile(base + "/keep/lpv_model.json"));
+  EXPECT_EQ(kept["torque_feedback"], nlohmann::json({{"mode", "keep"}}));
+
+  const CliRun v = Cli("validate-lpv --source=lin:" + lin + " --out=" + base + "/v");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("torque feedback removed at 20 winds"), std::string::npos) << v.out;
+  const std::string csv = testing::ReadFile(base + "/v/torque_feedback.csv");
+  EXPECT_EQ(csv.rfind("wind_mps,gain_Nm_s_per_rad,drivetrain_mismatch\n5,", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+  const CliRun vk = Cli("validate-lpv --torque-feedback=keep --source=lin:" + lin + " --out=" +
+                        base + "/vk");
+  ASSERT_EQ(vk.code, 0) << vk.out;
+  EXPECT_FALSE(fs::exists(base + "/vk/torque_feedback.csv"));
+
+  // Two files whose aerodynamic torque channel is renamed away.
+  const std::string bare = base + "/bare";
+  fs::create_directories(bare);
+  for (const char* f : {"lin_00.1.lin", "lin_01.1.lin"}) {
+    testing::WriteFile(bare + "/" + f,
+                       testing::Edited(testing::ReadFile(lin + "/" + f),
+                                       {{"AD RtAeroMxh, (N-m)", "AD RtAeroMxX, (N-m)"}}));
+  }
+  const CliRun missing =
+      Cli("lpv-eval --source=lin:" + bare + " --wind=5.5 --out=" + base + "/m");
+  EXPECT_EQ(missing.code, 1) << missing.out;  // InputError (usage errors exit 2)
+  EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
+  EXPECT_NE(missing.out.find(bare + ": no aerodynamic rotor torque output 'AD RtAeroMxh'"),
+            std::string::npos)
+      << missing.out;
+  EXPECT_NE(missing.out.find("--torque-feedback=keep"), std::string::npos) << missing.out;
+  EXPECT_FALSE(fs::exists(base + "/m"));
+  const auto as_is = eval("--source=lin:" + bare + " --wind=5.5 --torque-feedback=keep", "k");
+  const auto as_is_outputs = as_is["outputs"].get<std::vector<std::string>>();
+  EXPECT_EQ(std::count(as_is_outputs.begin(), as_is_outputs.end(), "rotor_torque_Nm"), 0);
+
+  // The ROM is open loop: the report says so, and the flag, which would
+  // have no effect, is refused (BadFlagValuesNameTheFlag).
+  EXPECT_EQ(eval("--source=rom --wind=8", "rom")["torque_feedback"]["mode"],
+            "not applicable (the ROM is open loop)");
 }
 
 }  // namespace

@@ -104,6 +104,8 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
   };
   const std::string table = testing::ReadFile(DataDir() + "/iea15_rotor_performance.txt");
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);
+  const std::string schedule = testing::ReadFile(DataDir() + "/iea15_peak_shaving.txt");
+  testing::WriteFile(dir + "/iea15_peak_shaving.txt", schedule);
   const std::string ref = text_of("ref", base);
   EXPECT_EQ(text_of("layout", "# another comment\n" +
                                   Edited(base, {{"{min: 36.0, max: 78.0, count: 7}",
@@ -115,6 +117,10 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
   EXPECT_NE(text_of("value", Edited(base, {{"horizon_s: 600.0", "horizon_s: 60.0"}})), ref);
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table + "\n");
   EXPECT_NE(text_of("table", base), ref);
+  testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);
+  EXPECT_EQ(text_of("table_back", base), ref);
+  testing::WriteFile(dir + "/iea15_peak_shaving.txt", schedule + "\n");
+  EXPECT_NE(text_of("schedule", base), ref);
   EXPECT_THROW(CanonicalSettingsText(dir + "/missing.yaml"), InputError);
 }
 
@@ -194,18 +200,22 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
       {"sweep --config=" + config + " --grid=2x2 --theta-max-deg=6,-1",
        "--theta-max-deg: expected"},
       {args + "--cost-factors=0,1", "--cost-factors: expected FS,FD"},
+      {args + "--cost-factors=1e308,1", "--cost-factors: expected FS,FD in (0, 100]"},
+      {"sweep --config=" + config + " --grid=10000x10000 --theta-max-deg=6",
+       "--grid: a sweep holds at most 1e+06 plant evaluations"},
       {args + "--omega-max-radps=0", "--omega-max-radps: expected a positive"},
       {"sweep --config=" + other + " --grid=2x2 --theta-max-deg=6", "results.sqlite"},
   };
   for (const Case& b : bad) {
     const CliRun e = Cli(b.args + " --out=" + dir);
-    EXPECT_EQ(e.code, 1) << b.args;
+    // Flag errors are usage errors (exit 2), the store's other input errors 1.
+    EXPECT_EQ(e.code, b.needle.rfind("--", 0) == 0 ? 2 : 1) << b.args;
     EXPECT_NE(e.out.find(b.needle), std::string::npos) << b.args << " -> " << e.out;
     EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
     EXPECT_EQ(FolderBytes(dir), before) << b.args;
   }
   const CliRun f = Cli(args + "--out=" + foreign);
-  EXPECT_EQ(f.code, 1);
+  EXPECT_EQ(f.code, 2);
   EXPECT_NE(f.out.find("--out: " + foreign + " holds notes.txt"), std::string::npos) << f.out;
   EXPECT_EQ(FolderBytes(foreign).size(), 1u);
 

@@ -34,6 +34,11 @@ DEFINE_string(extrapolation, "linear",
               "outside the training winds: linear, pchip, clamp or error (default: linear)");
 DEFINE_string(plant_interp, "linear",
               "over the plant grid, with --cs/--cd: linear or cubic (default: linear)");
+DEFINE_string(torque_feedback, "remove",
+              "lin:DIR and mat:FILE: remove the generator-torque feedback ServoDyn's "
+              "law left in A (the open-loop model power is booked on), or keep the "
+              "model as the file holds it (closed loop: wrong for power); not for rom, "
+              "which is open loop (default: remove)");
 DEFINE_string(reduction, "truncate",
               "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
               "(default: truncate)");
@@ -126,8 +131,8 @@ std::string FlagName(const std::string& gflags_name) {
   return s;
 }
 
-InputError FlagError(const char* name, const std::string& message) {
-  return InputError(FlagName(name) + ": " + message);
+UsageError FlagError(const char* name, const std::string& message) {
+  return UsageError(FlagName(name) + ": " + message);
 }
 
 LpvOptions LpvOptionsFromFlags() {
@@ -191,6 +196,14 @@ SourceOptions SourceOptionsFromFlags(const StudyConfig& config, const LpvSource&
   }
   o.plant_interpolation =
       ForFlag("plant_interp", [] { return ParsePlantInterpolation(FLAGS_plant_interp); });
+  if (FlagGiven("torque_feedback") && source.kind == LpvSource::Kind::kRom) {
+    // A flag given where it has no effect is an error (as --reduction).
+    throw FlagError("torque_feedback",
+                    "applies to lin:DIR and mat:FILE sources (OpenFAST linearizations); "
+                    "the ROM is open loop");
+  }
+  o.torque_feedback = ForFlag("torque_feedback",
+                              [] { return ParseTorqueFeedbackMode(FLAGS_torque_feedback); });
   if (FlagGiven("reduction") && source.kind != LpvSource::Kind::kLin) {
     throw FlagError("reduction", "applies to lin:DIR sources only, not " + source.Describe());
   }
@@ -284,8 +297,32 @@ StudyConfig CostedFromFlags(const StudyConfig& config) {
   if (FlagGiven("cost_factors")) {
     std::tie(costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor) =
         PositivePair("cost_factors", "FS,FD, both > 0");
+    for (double f : {costed.cost.spacing_cost_factor, costed.cost.diameter_cost_factor}) {
+      if (!(f <= kMaxCostFactor)) {
+        throw FlagError("cost_factors", "expected FS,FD in (0, " + Num(kMaxCostFactor) +
+                                            "], got '" + FLAGS_cost_factors + "'");
+      }
+    }
   }
   return costed;
+}
+
+nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& options,
+                                  const TorqueFeedbackReport& removed) {
+  if (source.kind == LpvSource::Kind::kRom) {
+    return {{"mode", "not applicable (the ROM is open loop)"}};
+  }
+  nlohmann::json j = {{"mode", TorqueFeedbackModeName(options.torque_feedback)}};
+  if (options.torque_feedback == TorqueFeedbackMode::kRemove) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const TorqueFeedbackPoint& p : removed.points) {
+      rows.push_back({{"wind_mps", p.wind_mps},
+                      {"gain_Nm_s_per_rad", p.gain_Nm_s_per_rad},
+                      {"drivetrain_mismatch", p.drivetrain_mismatch}});
+    }
+    j["removed"] = rows;
+  }
+  return j;
 }
 
 }  // namespace fowtccd::cli

@@ -29,7 +29,7 @@ namespace fowtccd {
 
 // Bump when a code change alters stored results (solves or records): the
 // store then keeps the old plants invisible instead of reusing them.
-constexpr int kResultsVersion = 1;
+constexpr int kResultsVersion = 2;  // 2: solves keep their replay and power ceiling
 
 // The settings text above for the config loaded from `config_path`.
 std::string OuterLoopSettingsText(const std::string& config_path, const StudyConfig& config);
