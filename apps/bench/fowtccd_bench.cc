@@ -158,10 +158,9 @@ void BenchReplay(const fowtccd::StudyConfig& config) {
   const FowtModel rom(config, LoadRotorPerformance(config),
                       config.platform.nominal_column_spacing_m,
                       config.platform.nominal_column_diameter_m);
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   const double cp_max = CpMax(rom.rotor()).cp;
-  const double cp_max_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cp_max_s = Seconds(t0);
   double solve_total = 0, replay_total = 0, worst = 0;
   for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
     const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));

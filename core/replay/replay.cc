@@ -1,13 +1,13 @@
 #include "core/replay/replay.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "core/model/trim.h"
+#include "core/util/clock.h"
 #include "core/util/error.h"
 
 namespace fowtccd {
@@ -256,7 +256,7 @@ void Judge(const OcpProblem& problem, const ReplayOptions& options, ReplayResult
 ReplayResult ReplaySolution(const FowtModel& model, const OcpProblem& problem,
                             const std::vector<double>& z, bool plant_is_source,
                             const ReplayOptions& options) {
-  const auto t_start = std::chrono::steady_clock::now();
+  const double t_start = SteadySeconds();
   std::string why;
   if (!options.IsValid(&why)) throw InputError("replay options: " + why);
   if (static_cast<int>(z.size()) != problem.num_vars()) {
@@ -295,8 +295,7 @@ ReplayResult ReplaySolution(const FowtModel& model, const OcpProblem& problem,
   r.trajectory = IntegrateReplay(model, in, options.max_step_s, oo.omega_max_radps,
                                  oo.theta_max_rad, oo.bounds_start_s);
   Judge(problem, options, &r);
-  r.replay_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  r.replay_time_s = SteadySeconds() - t_start;
   return r;
 }
 
