@@ -63,6 +63,31 @@ OcpOptions OcpOptionsFromFlags(const StudyConfig& config, std::vector<std::strin
   oo.output_bounds = kept;
   return oo;
 }
+
+// summary.json's "replay": the replay's verdict and measures, or why there
+// is none (no trim at the initial wind), and which ROM was replayed.
+nlohmann::json ReplayJson(const std::optional<ReplayResult>& rp, const TrimResult& start,
+                          bool plant_is_source) {
+  nlohmann::json replay;
+  if (rp) {
+    replay = {{"verdict", ReplayVerdictName(rp->verdict)},
+              {"reason", rp->reason},
+              {"avg_power_W", Finite(rp->avg_power_W)},
+              {"power_error", Finite(rp->power_error)},
+              {"max_platform_pitch_deg", Finite(rp->max_platform_pitch_deg)},
+              {"max_gen_speed_radps", Finite(rp->max_gen_speed_radps)},
+              {"min_gen_speed_radps", Finite(rp->min_gen_speed_radps)},
+              {"time_above_speed_s", Finite(rp->time_above_speed_s)},
+              {"time_above_pitch_s", Finite(rp->time_above_pitch_s)},
+              {"max_twr_bs_fxt_N", Finite(rp->max_twr_bs_fxt_N)},
+              {"max_twr_bs_myt_Nm", Finite(rp->max_twr_bs_myt_Nm)},
+              {"replay_time_s", rp->replay_time_s}};
+  } else {
+    replay = {{"verdict", nullptr}, {"reason", "not replayed: " + start.message}};
+  }
+  replay["model"] = plant_is_source ? "the solved plant's ROM" : "the nominal plant's ROM";
+  return replay;
+}
 }  // namespace
 
 int RunSolve() {
@@ -130,25 +155,8 @@ int RunSolve() {
   const TrimResult start = Trim(rom, problem.wind(0));
   std::optional<ReplayResult> rp;
   const PowerCeiling ceiling = ComputeCaseCeiling(rom.params(), CpMax(rom.rotor()).cp, problem);
-  nlohmann::json replay;
-  if (start.ok) {
-    rp = ReplaySolution(rom, problem, r.z, plant_is_source);
-    replay = {{"verdict", ReplayVerdictName(rp->verdict)},
-              {"reason", rp->reason},
-              {"avg_power_W", Finite(rp->avg_power_W)},
-              {"power_error", Finite(rp->power_error)},
-              {"max_platform_pitch_deg", Finite(rp->max_platform_pitch_deg)},
-              {"max_gen_speed_radps", Finite(rp->max_gen_speed_radps)},
-              {"min_gen_speed_radps", Finite(rp->min_gen_speed_radps)},
-              {"time_above_speed_s", Finite(rp->time_above_speed_s)},
-              {"time_above_pitch_s", Finite(rp->time_above_pitch_s)},
-              {"max_twr_bs_fxt_N", Finite(rp->max_twr_bs_fxt_N)},
-              {"max_twr_bs_myt_Nm", Finite(rp->max_twr_bs_myt_Nm)},
-              {"replay_time_s", rp->replay_time_s}};
-  } else {
-    replay = {{"verdict", nullptr}, {"reason", "not replayed: " + start.message}};
-  }
-  replay["model"] = plant_is_source ? "the solved plant's ROM" : "the nominal plant's ROM";
+  if (start.ok) rp = ReplaySolution(rom, problem, r.z, plant_is_source);
+  const nlohmann::json replay = ReplayJson(rp, start, plant_is_source);
   const bool above_ceiling = s.avg_power_W > ceiling.total_W();
   nlohmann::json j = {
       {"status", OcpStatusName(s.status)},
