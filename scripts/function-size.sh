@@ -24,9 +24,9 @@ PY
 done
 report=$(pmccabe "$tmp"/*.cc | sed "s#$tmp/##")
 echo "largest by lines (complexity, -, statements, first line, lines, function):"
-echo "$report" | sort -k5 -n -r | head -5
+echo "$report" | sort -k5 -n -r | sed -n 1,5p  # sed reads all: no SIGPIPE under pipefail
 echo "largest by cyclomatic complexity:"
-echo "$report" | sort -k2 -n -r | head -5
+echo "$report" | sort -k2 -n -r | sed -n 1,5p
 if echo "$report" | awk '$5 > 120 || $2 > 30 { bad = 1 } END { exit !bad }'; then
   echo "a function is above 120 lines or a complexity of 30" >&2
   exit 1
