@@ -1,6 +1,5 @@
 #include "apps/mpi/distributed_sweep.h"
 
-#include <chrono>
 #include <memory>
 #include <stdexcept>
 

@@ -1,7 +1,6 @@
 #include "core/outer/sweep.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
