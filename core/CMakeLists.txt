@@ -2,7 +2,7 @@
 # includes directly (cmake/FowtccdLayers.cmake checks that at build time).
 
 fowtccd_add_layer(util DIR core/util
-  SOURCES util/error.cc util/staged_output.cc util/paths.cc util/text.cc)
+  SOURCES util/error.cc util/staged_output.cc util/paths.cc util/text.cc util/clock.cc)
 target_compile_definitions(fowtccd_util PRIVATE
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -72,6 +72,8 @@ fowtccd_add_layer(economics DIR core/economics
 fowtccd_add_layer(outer DIR core/outer
   SOURCES outer/plant_evaluation.cc outer/results_store.cc
           outer/sweep.cc outer/warm_starts.cc outer/progress.cc outer/optimizer.cc
+          outer/internal/optimizer_steps.cc outer/outer_loop_policy.cc
+          outer/plant_problem.cc
   PUBLIC config economics ocp wind
   PRIVATE linear lpv model replay util surrogate)
 target_link_libraries(fowtccd_outer PRIVATE Threads::Threads SQLite::SQLite3)

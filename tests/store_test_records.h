@@ -34,13 +34,13 @@ inline PlantRecord StoreTestPlant(int i, int solves) {
     SolveRecord v;
     v.wind_case = c;
     v.wind_mean_mps = 2.0 + 2.0 * c;
-    v.status = (i + c) % 9 == 0 ? "infeasible" : "optimal";
+    v.status = (i + c) % 9 == 0 ? OcpStatus::kInfeasible : OcpStatus::kOptimal;
     v.avg_power_W = 1.5e7 / (1.0 + i + c / 7.0);
     v.objective = -v.avg_power_W / 3.0 + 1e-9 * i;
     v.iterations = 10 + (i * 7 + c) % 40;
     v.solve_time_s = 0.01 * c + 1e-5 * i;
     const char* verdicts[] = {"consistent", "drifted", "stalled", "diverged"};
-    const bool optimal = v.status == "optimal";
+    const bool optimal = v.status == OcpStatus::kOptimal;
     v.replay_verdict = optimal ? verdicts[(i + c) % 4] : "none";
     v.replay_avg_power_W = optimal ? v.avg_power_W * (1 + 1e-3 / c) : std::nan("");
     v.power_ceiling_W = 2e7 / 3.0 * c + 1e-7 * i;

@@ -5,7 +5,6 @@
 // trim + linearization. Compare ratios measured in one run: machines are noisy.
 #include <gflags/gflags.h>
 
-#include <chrono>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -32,6 +31,7 @@
 #include <utility>
 #include <fstream>
 #include <sys/resource.h>
+#include "core/util/clock.h"
 #include "core/util/paths.h"
 
 DEFINE_string(config, "", "study YAML (default: the shipped default)");
@@ -48,10 +48,8 @@ DEFINE_double(cd, 0, "ocp suite: outer column diameter of the plant, m (0: the n
 
 namespace {
 
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-      .count();
-}
+// Seconds since t0 (SteadySeconds).
+double Seconds(double t0) { return fowtccd::SteadySeconds() - t0; }
 
 long PeakRssKb() {
   std::ifstream in("/proc/self/status");
@@ -160,10 +158,9 @@ void BenchReplay(const fowtccd::StudyConfig& config) {
   const FowtModel rom(config, LoadRotorPerformance(config),
                       config.platform.nominal_column_spacing_m,
                       config.platform.nominal_column_diameter_m);
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   const double cp_max = CpMax(rom.rotor()).cp;
-  const double cp_max_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cp_max_s = Seconds(t0);
   double solve_total = 0, replay_total = 0, worst = 0;
   for (int c = 1; c <= std::min(11, FLAGS_cases); ++c) {
     const WindSeries w = GenerateRotorEffectiveWind(WindCaseOptions(config, c));
@@ -334,7 +331,7 @@ nlohmann::json PlantLine(const char* what, const fowtccd::PlantEvaluation& e) {
   nlohmann::json statuses = nlohmann::json::array(), starts = nlohmann::json::array(),
                  times = nlohmann::json::array();
   for (size_t k = 0; k < e.record.solves.size(); ++k) {
-    statuses.push_back(e.record.solves[k].status);
+    statuses.push_back(OcpStatusName(e.record.solves[k].status));
     starts.push_back(CaseStartName(e.starts[k]));
     times.push_back(e.record.solves[k].solve_time_s);
   }
@@ -372,7 +369,7 @@ int RunPlantSuite() {
   for (size_t k = 0; k < warm.record.solves.size(); ++k) {
     const SolveRecord &a = warm.record.solves[k], &b = check.record.solves[k];
     same_status &= a.status == b.status;
-    if (a.status == "optimal" && b.status == "optimal") {
+    if (a.status == OcpStatus::kOptimal && b.status == OcpStatus::kOptimal) {
       power_rel = std::max(power_rel, std::abs(a.avg_power_W / b.avg_power_W - 1));
     }
   }
@@ -462,7 +459,7 @@ int DoMain() {
     double best = 1e300;
     int models = 0;
     for (int r = 0; r < FLAGS_repeats; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = fowtccd::SteadySeconds();
       db = fowtccd::BuildModelDatabase(config, rotor, {threads});
       best = std::min(best, Seconds(t0));
       models = db.CountModels();
@@ -480,10 +477,10 @@ int DoMain() {
   }
   // Writing and reading the database file (JSON), which dominates the
   // `fowtccd linearize` command's wall time.
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = fowtccd::SteadySeconds();
   const std::string text = fowtccd::ModelDatabaseToJson(db);
   const double write_s = Seconds(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = fowtccd::SteadySeconds();
   const fowtccd::ModelDatabase back =
       fowtccd::ModelDatabaseFromJson(text, "bench");
   const double read_s = Seconds(t0);
@@ -503,7 +500,7 @@ int DoMain() {
     fowtccd::LpvBatch batch;
     double best = 1e300;
     for (int r = 0; r < 20 * FLAGS_repeats; ++r) {
-      const auto t = std::chrono::steady_clock::now();
+      const double t = fowtccd::SteadySeconds();
       lpv.EvaluateBatch(w, &batch);
       best = std::min(best, Seconds(t));
     }
@@ -525,7 +522,7 @@ int DoMain() {
     double best = 1e300;
     int models = 0;
     for (int r = 0; r < FLAGS_repeats; ++r) {
-      const auto t = std::chrono::steady_clock::now();
+      const double t = fowtccd::SteadySeconds();
       models = static_cast<int>(
           fowtccd::ReadLinFolder(lin, fowtccd::LinSelection::PaperDefault()).points.size());
       best = std::min(best, Seconds(t));

@@ -1,18 +1,15 @@
 #include "apps/fowtccd/cli_common.h"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <sys/wait.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
-#include "core/config/canonical_settings.h"
 #include "core/io/openfast_lin.h"
-#include "core/outer/plant_evaluation.h"
+#include "core/outer/outer_loop_policy.h"
 #include "core/util/paths.h"
 #include "core/util/text.h"
 
@@ -149,8 +146,7 @@ StudyConfig LoadConfigFromFlags() {
   if (FlagGiven("config") && FLAGS_config.empty()) {
     throw FlagError("config", "expected a study YAML file, got an empty path");
   }
-  return LoadStudyConfig(FLAGS_config.empty() ? DefaultConfigPath()
-                                              : FLAGS_config);
+  return LoadStudyConfig(ConfigPathFromFlags());
 }
 
 void PlantFromFlags(const StudyConfig& config, double* cs, double* cd) {
@@ -258,22 +254,6 @@ std::vector<std::string> SplitComma(const std::string& s) {
   }
 }
 
-// Bump when a code change alters stored results (solves or records): the
-// store then keeps the old plants invisible instead of reusing them.
-constexpr int kResultsVersion = 2;  // 2: solves keep their replay and power ceiling
-
-bool OuterLoopOwnFile(const std::string& name) {
-  const auto ends = [&](const std::string& s) {
-    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-  };
-  for (const char* own : {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm",
-                          "results.sqlite-journal", "lcoe.csv", "history.csv", "summary.json",
-                          "surrogate_map.csv", "stored_plants.csv"}) {
-    if (name == own || name == "." + std::string(own) + ".tmp") return true;
-  }
-  return ends(".png") || name.find(".png.tmp") != std::string::npos;  // the plot scripts
-}
-
 }  // namespace
 
 std::pair<double, double> PositivePair(const char* flag, const std::string& what) {
@@ -287,32 +267,29 @@ std::pair<double, double> PositivePair(const char* flag, const std::string& what
   return {a, b};
 }
 
-std::string OuterLoopSettingsText(const StudyConfig& config) {
-  const std::string config_path = FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
-  return CanonicalSettingsText(config_path) + "plant_model=" +
-         PlantModelName(PlantModel::kDirect) +
-         "\nsolver_backend=" + config.solver.backend +
-         "\nnodes=" + std::to_string(config.solver.nodes) +
-         "\nresults_version=" + std::to_string(kResultsVersion) + "\n";
+void RunPlotScript(const std::string& command, const std::string& script,
+                   const std::string& written) {
+  const int status = std::system(command.c_str());
+  std::string how;
+  if (status == -1) {
+    how = "could not be started";
+  } else if (WIFEXITED(status)) {
+    if (WEXITSTATUS(status) == 0) return;
+    how = "exit status " + std::to_string(WEXITSTATUS(status));
+  } else if (WIFSIGNALED(status)) {
+    how = "killed by signal " + std::to_string(WTERMSIG(status));
+  } else {
+    how = "wait status " + std::to_string(status);
+  }
+  throw FlagError("plot", script + " failed (" + how + "); " + written + " are written");
 }
 
-void PrepareOuterLoopFolder(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (fs::exists(dir)) {
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      if (!OuterLoopOwnFile(name)) {
-        throw FlagError("out", dir + " holds " + name +
-                                   ", not a file of sweep or optimize (results.sqlite, "
-                                   "lcoe.csv, history.csv, summary.json, plots): use a new "
-                                   "folder or one of theirs");
-      }
-    }
-    return;
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw FlagError("out", dir + ": cannot create: " + ec.message());
+std::string ConfigPathFromFlags() {
+  return FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
+}
+
+void PrepareOuterLoopFolderForFlag(const std::string& dir) {
+  ForFlag("out", [&] { PrepareOuterLoopFolder(dir); });
 }
 
 StudyConfig CostedFromFlags(const StudyConfig& config) {
@@ -328,44 +305,6 @@ StudyConfig CostedFromFlags(const StudyConfig& config) {
     }
   }
   return costed;
-}
-
-std::vector<CaseResult> CaseResults(const PlantRecord& record) {
-  std::vector<CaseResult> cases;
-  for (const SolveRecord& r : record.solves) {
-    const bool ok = r.status == "optimal";
-    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
-  }
-  return cases;
-}
-
-void WriteAtomically(const std::string& dir, const std::string& name, const std::string& text) {
-  namespace fs = std::filesystem;
-  const std::string final_path = (fs::path(dir) / name).string();
-  const std::string tmp = (fs::path(dir) / ("." + name + ".tmp")).string();
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(tmp + ": cannot write: " + std::strerror(errno));
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError(tmp + ": cannot write: " + std::strerror(err));
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0 || ::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(final_path + ": cannot write: " + std::strerror(err));
-  }
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
 }
 
 nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& options,

@@ -49,8 +49,8 @@ int RunEvaluate() {
   o.threads = ThreadsFromFlags(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   o.on_case_done = [](int, const SolveRecord& r) {
     std::cerr << "fowtccd evaluate: case " << r.wind_case << " (" << Num(r.wind_mean_mps)
-              << " m/s): " << r.status;
-    if (r.status == "optimal") {
+              << " m/s): " << OcpStatusName(r.status);
+    if (r.status == OcpStatus::kOptimal) {
       std::cerr << ", " << Fixed(r.avg_power_W / 1e6, 4) << " MW, replay " << r.replay_verdict;
       if (std::isfinite(r.replay_avg_power_W)) {
         std::cerr << " " << Fixed(r.replay_avg_power_W / 1e6, 4) << " MW";
@@ -69,13 +69,13 @@ int RunEvaluate() {
   int not_consistent = 0, above_ceiling = 0;
   for (size_t k = 0; k < rec.solves.size(); ++k) {
     const SolveRecord& r = rec.solves[k];
-    const bool optimal = r.status == "optimal";
+    const bool optimal = r.status == OcpStatus::kOptimal;
     const bool above = optimal && r.avg_power_W > r.power_ceiling_W;
     not_consistent += optimal && r.replay_verdict != "consistent";
     above_ceiling += above;
     csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
-        << "," << r.status << "," << (optimal ? Csv(r.avg_power_W) : "") << "," << r.iterations
-        << "," << Csv(r.solve_time_s) << "," << r.replay_verdict << ","
+        << "," << OcpStatusName(r.status) << "," << (optimal ? Csv(r.avg_power_W) : "") << ","
+        << r.iterations << "," << Csv(r.solve_time_s) << "," << r.replay_verdict << ","
         << CsvOrEmpty(std::isfinite(r.replay_avg_power_W), r.replay_avg_power_W) << ","
         << Csv(r.power_ceiling_W) << ","
         << (optimal ? (above ? "true" : "false") : "") << "\n";

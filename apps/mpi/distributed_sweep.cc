@@ -1,20 +1,15 @@
 #include "apps/mpi/distributed_sweep.h"
 
-#include <chrono>
 #include <memory>
 #include <stdexcept>
 
 #include "apps/mpi/plant_pool.h"
 #include "core/outer/warm_starts.h"
+#include "core/util/clock.h"
 
 namespace fowtccd {
 
 namespace {
-
-double Seconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
 
 // One process's evaluations and warm starts, fed plants by their position
 // in `pending` (ascending: the pool hands them out in order).
@@ -36,9 +31,9 @@ class LocalEvaluator {
     seen_ = n + 1;
     const std::size_t i = pending_[n];
     const EvaluatedPlant* neighbour = warm_.Start(i);
-    const double t0 = Seconds();
+    const double t0 = SteadySeconds();
     EvaluatedPlant e = evaluate_(order_[i], neighbour);
-    PlantMessage m{n, e.record, e.summary, Seconds() - t0};
+    PlantMessage m{n, e.record, e.summary, SteadySeconds() - t0};
     results_[i] = std::make_unique<EvaluatedPlant>(std::move(e));
     warm_.Returned(i);
     return m;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -15,7 +14,10 @@
 #include "core/model/trim.h"
 #include "core/ocp/ocp_problem.h"
 #include "core/ocp/infeasibility_certificate.h"
+#include "core/outer/outer_loop_policy.h"
+#include "core/outer/warm_starts.h"
 #include "core/replay/replay.h"
+#include "core/util/clock.h"
 #include "core/util/error.h"
 #include "core/wind/turbulence.h"
 
@@ -23,9 +25,7 @@ namespace fowtccd {
 
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+double SecondsSince(double t0) { return SteadySeconds() - t0; }
 
 bool Inside(const AxisGrid& axis, double q) {
   const double tol = 1e-9 * std::max(1.0, std::abs(q));
@@ -56,7 +56,7 @@ CaseSolve SolveCase(const OcpProblem& problem, const CeresOcpOptions& options,
     if (s.result.summary.status == OcpStatus::kOptimal) return s;
     s.start = CaseStart::kWarmThenCold;
   } else if (before == OcpStatus::kInfeasible) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = SteadySeconds();
     InfeasibilityCertificate cert = CertifyInfeasible(
         problem, previous->lambda_defect, OutputBoundMultipliers(problem, previous->lambda_hinge));
     std::string from = "the neighbour's multipliers";
@@ -163,7 +163,7 @@ PlantEvaluator::~PlantEvaluator() = default;
 
 PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
                                          const PlantEvaluation* neighbour) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = SteadySeconds();
   if (!(cs > 0 && std::isfinite(cs)) || !(cd > 0 && std::isfinite(cd))) {
     throw InputError("plant evaluation: expected a positive, finite design, got c_s=" + Num(cs) +
                      " m, c_d=" + Num(cd) + " m");
@@ -231,7 +231,7 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
         SolveRecord& r = rec.solves[k];
         r.wind_case = k + 1;
         r.wind_mean_mps = config_.wind_cases.mean_speeds_mps[k];
-        r.status = OcpStatusName(s.result.summary.status);
+        r.status = s.result.summary.status;
         r.avg_power_W = s.result.summary.avg_power_W;
         r.objective = s.result.summary.objective / problem.horizon();
         r.iterations = s.iterations;
@@ -268,13 +268,8 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
     if (e) std::rethrow_exception(e);
   }
 
-  // 4. Economics: a case that is not optimal earns nothing.
-  std::vector<CaseResult> cases;
-  for (const SolveRecord& r : rec.solves) {
-    const bool ok = r.status == OcpStatusName(OcpStatus::kOptimal);
-    cases.push_back({r.wind_mean_mps, ok ? r.avg_power_W : 0.0, ok});
-  }
-  ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, cases);
+  // 4. Economics: a case that is not optimal earns nothing (outer_loop_policy.h).
+  ev.economics = EvaluatePlantEconomics(config_, capital_, cs, cd, CaseResults(rec));
   rec.elapsed_s = SecondsSince(t0);
   return ev;
 }
@@ -290,14 +285,14 @@ void CheckInsidePlantGrid(const PlantGridConfig& grid, double cs, double cd) {
 
 const PlantEvaluation* NearestEvaluated(const std::vector<PlantEvaluation>& done,
                                         const PlantGridConfig& grid, double cs, double cd) {
-  const double ss = std::max(grid.column_spacing_m.max - grid.column_spacing_m.min, 1e-12);
-  const double sd = std::max(grid.column_diameter_m.max - grid.column_diameter_m.min, 1e-12);
+  const double ss = grid.column_spacing_m.max - grid.column_spacing_m.min;
+  const double sd = grid.column_diameter_m.max - grid.column_diameter_m.min;
+  const PlantKey at{cs, cd, 0, 0};
   const PlantEvaluation* best = nullptr;
   double best_d2 = 0;
   for (const PlantEvaluation& e : done) {
     if (!e.record.design_feasible || e.results.empty()) continue;
-    const double a = (e.record.key.cs_m - cs) / ss, b = (e.record.key.cd_m - cd) / sd;
-    const double d2 = a * a + b * b;
+    const double d2 = PlantDistanceSquared(at, e.record.key, ss, sd);
     if (!best || d2 < best_d2) best = &e, best_d2 = d2;
   }
   return best;
