@@ -132,7 +132,9 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   RecordProperty("seeded_stop_reason", s3["stop_reason"].get<std::string>());
   EXPECT_GE(infill, 1) << seeded.out;
   EXPECT_LE(infill, 3) << seeded.out;
-  if (infill < 3) EXPECT_NE(s3["stop_reason"].get<std::string>(), "budget") << seeded.out;
+  if (infill < 3) {
+    EXPECT_NE(s3["stop_reason"].get<std::string>(), "budget") << seeded.out;
+  }
   EXPECT_GE(s3["reused"].get<long long>(), stable);
   EXPECT_EQ(s3["inner_solves"].get<long long>(),
             11 * (stable + infill - s3["reused"].get<long long>()));
