@@ -251,6 +251,114 @@ TEST(ResultsStore, FormatDocQuotesTheSchema) {
   fs::remove_all(dir);
 }
 
+// ---- Damaged stores: never a silently different plant ----
+
+// A plant with three solve rows deleted behind the store's back is refused
+// by its design (it was reused with 8 of 11 solves, its LCOE wrong).
+TEST(DamagedStores, DeletedSolveRowsAreRefusedByDesign) {
+  const std::string dir = testing::TempDir("store-deleted");
+  const std::string path = MakeStore(dir, 6);
+  RawSql(path, "DELETE FROM solves WHERE plant_id = 3 AND wind_case IN (5, 6, 7)");
+  ResultsStore store = ResultsStore::Open(path, kSettingsA);
+  const PlantKey damaged = StoreTestPlant(2, 11).key;  // the third plant stored
+  const std::string needle = "cd=" + Num(damaged.cd_m) + " m";
+  EXPECT_TRUE(ThrowsWith([&] { store.FindPlant(store.hash(), damaged); },
+                         "is damaged (it holds 8 of its 11 solves)"));
+  EXPECT_TRUE(ThrowsWith([&] { store.FindPlant(store.hash(), damaged); }, needle));
+  EXPECT_TRUE(ThrowsWith([&] { store.FindSummary(store.hash(), damaged); }, "is damaged"));
+  EXPECT_TRUE(ThrowsWith([&] { store.Plants(store.hash()); }, "DELETE FROM plants WHERE id = 3"));
+  // The other plants read as stored.
+  const auto other = store.FindPlant(store.hash(), StoreTestPlant(4, 11).key);
+  ASSERT_TRUE(other.has_value());
+  EXPECT_TRUE(SamePlant(*other, StoreTestPlant(4, 11)));
+}
+
+// A value changed in place (a stored power became 1.6e-241, status still
+// optimal) is caught by the plant's digest.
+TEST(DamagedStores, AValueChangedInPlaceIsRefused) {
+  const std::string dir = testing::TempDir("store-changed");
+  const std::string path = MakeStore(dir, 6);
+  RawSql(path, "UPDATE solves SET avg_power_W = 1.6e-241 WHERE plant_id = 2 AND wind_case = 4");
+  ResultsStore store = ResultsStore::Open(path, kSettingsA);
+  EXPECT_TRUE(ThrowsWith([&] { store.FindPlant(store.hash(), StoreTestPlant(1, 11).key); },
+                         "its rows do not match the digest stored with them"));
+  RawSql(path, "UPDATE plants SET lcoe_per_MWh = 80 WHERE id = 4");
+  EXPECT_TRUE(ThrowsWith([&] { store.FindSummary(store.hash(), StoreTestPlant(3, 11).key); },
+                         "do not match the digest"));
+}
+
+// 16 bytes overwritten at each of many offsets of a real store file: every
+// damaged copy is refused (SQLite's quick check, a read error, or a plant's
+// digest) or reads back exactly the plants that were stored.
+TEST(DamagedStores, OverwrittenBytesAreRefusedOrHarmless) {
+  const std::string dir = testing::TempDir("store-bytes");
+  const int n = 40;
+  const std::string path = MakeStore(dir, n);
+  std::vector<PlantRecord> original;
+  for (int i = 0; i < n; ++i) original.push_back(StoreTestPlant(i, 11));
+  const std::string bytes = testing::ReadFile(path);
+  ASSERT_FALSE(fs::exists(path + "-wal") && fs::file_size(path + "-wal") > 0)
+      << "the test needs the store checkpointed into its main file";
+  int refused = 0, harmless = 0;
+  unsigned seed = 12345;
+  for (size_t at = 100; at + 16 < bytes.size(); at += 397) {
+    std::string copy = bytes;
+    for (int k = 0; k < 16; ++k) {
+      seed = seed * 1103515245u + 12345u;
+      copy[at + k] = static_cast<char>(seed >> 16);
+    }
+    const std::string damaged_dir = dir + "/at" + std::to_string(at);
+    fs::create_directories(damaged_dir);
+    const std::string damaged = damaged_dir + "/results.sqlite";
+    testing::WriteFile(damaged, copy);
+    try {
+      ResultsStore store = ResultsStore::Open(damaged, kSettingsA);
+      int same = 0;
+      for (const PlantRecord& p : original) {
+        const auto found = store.FindPlant(store.hash(), p.key);
+        // A plant may be missing (it is then evaluated again); one that is
+        // there must be the plant that was stored.
+        if (found) {
+          ASSERT_TRUE(SamePlant(*found, p)) << "offset " << at;
+          ++same;
+        }
+      }
+      for (const PlantRecord& p : store.Plants(store.hash())) {
+        bool known = false;
+        for (const PlantRecord& q : original) known |= static_cast<bool>(SamePlant(p, q));
+        ASSERT_TRUE(known) << "offset " << at << ": a plant that was never stored";
+      }
+      ++harmless;
+    } catch (const InputError&) {
+      ++refused;
+    }
+    fs::remove_all(damaged_dir);
+  }
+  std::printf("%d damaged copies refused, %d read back unchanged\n", refused, harmless);
+  EXPECT_GT(refused, 0);
+}
+
+// A version 2 store (no digests) is migrated when opened: its plants read
+// back unchanged, and from then on verified.
+TEST(DamagedStores, VersionTwoStoresAreMigrated) {
+  const std::string dir = testing::TempDir("store-migrate");
+  const std::string path = MakeStore(dir, 5);
+  RawSql(path, "ALTER TABLE plants DROP COLUMN digest; PRAGMA user_version = 2");
+  {
+    ResultsStore store = ResultsStore::Open(path, kSettingsA);
+    const std::vector<PlantRecord> plants = store.Plants(store.hash());
+    ASSERT_EQ(plants.size(), 5u);
+    for (int i = 0; i < 5; ++i) {
+      const auto found = store.FindPlant(store.hash(), StoreTestPlant(i, 11).key);
+      ASSERT_TRUE(found.has_value());
+      EXPECT_TRUE(SamePlant(*found, StoreTestPlant(i, 11)));
+    }
+  }
+  RawSql(path, "UPDATE solves SET iterations = iterations + 1 WHERE plant_id = 1 AND wind_case = 1");
+  ResultsStore store = ResultsStore::Open(path, kSettingsA);
+  EXPECT_TRUE(ThrowsWith([&] { store.Plants(store.hash()); }, "is damaged"));
+}
+
 TEST(ResultsStore, PutPlantIsAtomic) {
   const std::string dir = testing::TempDir("store-atomic");
   const std::string path = MakeStore(dir, 2);

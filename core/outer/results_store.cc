@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/util/error.h"
 #include "core/util/text.h"
@@ -18,7 +19,9 @@ namespace {
 // PRAGMA application_id of a fowtccd store ("FOWT") and the schema version
 // in PRAGMA user_version this code reads and writes.
 constexpr int kApplicationId = 0x464F5754;
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
+// The previous version, migrated on open (it lacks plants.digest).
+constexpr int kMigratableVersion = 2;
 constexpr int kBusyTimeoutMs = 5000;
 
 // docs/store-format.md quotes this schema; keep the two in step.
@@ -42,6 +45,7 @@ CREATE TABLE plants (
   capital_per_kw REAL,
   lcoe_per_MWh REAL,
   infeasible_cases INTEGER NOT NULL CHECK (infeasible_cases >= 0),
+  digest TEXT CHECK (length(digest) = 16),
   UNIQUE (settings_hash, cs_m, cd_m, theta_max_deg, omega_max_radps),
   CHECK (design_feasible = 1 OR n_solves = 0)
 ) STRICT;
@@ -70,7 +74,8 @@ CREATE VIEW solve_rows AS
 
 constexpr const char* kPlantColumns =
     "id, cs_m, cd_m, theta_max_deg, omega_max_radps, design_feasible, "
-    "reason, elapsed_s";
+    "reason, elapsed_s, n_solves, aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
+    "infeasible_cases, digest";
 constexpr const char* kKeyMatch =
     "settings_hash = ?1 AND cs_m = ?2 AND cd_m = ?3 AND theta_max_deg = ?4 "
     "AND omega_max_radps = ?5";
@@ -107,6 +112,54 @@ std::string KeyText(const PlantKey& k) {
   return "plant (cs=" + Num(k.cs_m) + " m, cd=" + Num(k.cd_m) +
          " m, theta_max=" + Num(k.theta_max_deg) +
          " deg, omega_max=" + Num(k.omega_max_radps) + " rad/s)";
+}
+
+// The digest of a plant as stored (plants.digest): FNV-1a 64 of a canonical
+// text of its key, row, summary and every solve row in case order, numbers
+// as %.17g (NaN, which the store keeps as NULL, as "nan"; -0.0, which it
+// reads back as 0.0, as "0"). Reading recomputes it: a row deleted, added or
+// changed in place since the plant was stored (a damaged file whose pages
+// SQLite's own checks still accept) no longer matches.
+std::string PlantDigest(const PlantRecord& r, const PlantSummary& m) {
+  std::string t;
+  char b[32];
+  auto num = [&](double v) {
+    if (std::isnan(v)) {
+      t += "nan";
+    } else if (v == 0) {
+      t += "0";
+    } else {
+      std::snprintf(b, sizeof(b), "%.17g", v);
+      t += b;
+    }
+    t += ';';
+  };
+  auto text = [&](const std::string& v) { t += std::to_string(v.size()) + ":" + v + ";"; };
+  num(r.key.cs_m);
+  num(r.key.cd_m);
+  num(r.key.theta_max_deg);
+  num(r.key.omega_max_radps);
+  t += r.design_feasible ? "1;" : "0;";
+  text(r.reason);
+  num(r.elapsed_s);
+  t += std::to_string(r.solves.size()) + ";";
+  num(m.aep_net_MWh);
+  num(m.capital_per_kw);
+  num(m.lcoe_per_MWh);
+  t += std::to_string(m.infeasible_cases) + ";";
+  for (const SolveRecord& v : r.solves) {
+    t += std::to_string(v.wind_case) + ";";
+    num(v.wind_mean_mps);
+    text(OcpStatusName(v.status));
+    num(v.avg_power_W);
+    num(v.objective);
+    t += std::to_string(v.iterations) + ";";
+    num(v.solve_time_s);
+    text(v.replay_verdict);
+    num(v.replay_avg_power_W);
+    num(v.power_ceiling_W);
+  }
+  return Fnv1a64Hex(t);
 }
 
 // A short, one-line excerpt of `text` around position `at`.
@@ -269,6 +322,118 @@ std::string SettingsHash(const std::string& canonical_text) {
   return Fnv1a64Hex(canonical_text);
 }
 
+namespace {
+
+// A plant as stored: its record and the summary of the run that stored it.
+struct StoredPlant {
+  PlantRecord record;
+  PlantSummary summary;
+};
+
+// The plant row at the statement's current row (columns kPlantColumns) and
+// its solves. With `verify`, its rows must be what was stored: as many
+// solves as n_solves, in case order 1..n, and the digest of the whole
+// (PlantDigest) equal to the stored one; else an InputError naming the
+// design and how to remove it so that it is evaluated again.
+StoredPlant ReadPlant(sqlite3* db, const std::string& path, const Statement& row,
+                      bool verify = true) {
+  StoredPlant out;
+  PlantRecord& r = out.record;
+  const long long id = row.ColumnInt(0);
+  r.key.cs_m = row.ColumnReal(1);
+  r.key.cd_m = row.ColumnReal(2);
+  r.key.theta_max_deg = row.ColumnReal(3);
+  r.key.omega_max_radps = row.ColumnReal(4);
+  r.design_feasible = row.ColumnInt(5) != 0;
+  r.reason = row.ColumnText(6);
+  r.elapsed_s = row.ColumnReal(7);
+  const long long n_solves = row.ColumnInt(8);
+  out.summary.aep_net_MWh = row.ColumnReal(9);
+  out.summary.capital_per_kw = row.ColumnReal(10);
+  out.summary.lcoe_per_MWh = row.ColumnReal(11);
+  out.summary.infeasible_cases = static_cast<int>(row.ColumnInt(12));
+  const std::string digest = row.ColumnText(13);
+  auto damaged = [&](const std::string& why) {
+    return InputError(path + ": " + KeyText(r.key) + " is damaged (" + why +
+                      "); remove it to have it evaluated again: sqlite3 " + path +
+                      " 'PRAGMA foreign_keys = ON; DELETE FROM plants WHERE id = " +
+                      std::to_string(id) + "'");
+  };
+  Statement s(db,
+              "SELECT wind_case, wind_mean_mps, status, avg_power_W, "
+              "objective, iterations, solve_time_s, replay_verdict, "
+              "replay_avg_power_W, power_ceiling_W FROM solves "
+              "WHERE plant_id = ?1 ORDER BY wind_case",
+              path);
+  s.Int(1, id);
+  while (s.Step("reading the solves")) {
+    SolveRecord v;
+    v.wind_case = static_cast<int>(s.ColumnInt(0));
+    v.wind_mean_mps = s.ColumnReal(1);
+    const std::string status = s.ColumnText(2);
+    const std::optional<OcpStatus> parsed = OcpStatusFromName(status);
+    if (!parsed) throw damaged("a solve's status is '" + status + "'");
+    v.status = *parsed;
+    v.avg_power_W = s.ColumnReal(3);
+    v.objective = s.ColumnReal(4);
+    v.iterations = static_cast<int>(s.ColumnInt(5));
+    v.solve_time_s = s.ColumnReal(6);
+    v.replay_verdict = s.ColumnText(7);
+    v.replay_avg_power_W = s.ColumnReal(8);
+    v.power_ceiling_W = s.ColumnReal(9);
+    r.solves.push_back(std::move(v));
+  }
+  if (!verify) return out;
+  if (static_cast<long long>(r.solves.size()) != n_solves) {
+    throw damaged("it holds " + std::to_string(r.solves.size()) + " of its " +
+                  std::to_string(n_solves) + " solves");
+  }
+  for (size_t i = 0; i < r.solves.size(); ++i) {
+    if (r.solves[i].wind_case != static_cast<int>(i + 1)) {
+      throw damaged("its solves are not wind cases 1.." + std::to_string(n_solves));
+    }
+  }
+  if (digest != PlantDigest(r, out.summary)) {
+    throw damaged("its rows do not match the digest stored with them");
+  }
+  return out;
+}
+
+// Store version 2 -> 3: adds plants.digest, computed from the rows as they
+// are (the file has passed SQLite's quick check; what version 2 stored
+// cannot be verified further). In the caller's transaction.
+void MigrateAddDigest(sqlite3* db, const std::string& path) {
+  Exec(db, path, "ALTER TABLE plants ADD COLUMN digest TEXT CHECK (length(digest) = 16)",
+       "adding the plant digests");
+  std::vector<std::pair<long long, std::string>> digests;
+  {
+    Statement q(db, std::string("SELECT ") + kPlantColumns + " FROM plants", path);
+    while (q.Step("reading the plants")) {
+      const StoredPlant p = ReadPlant(db, path, q, false);
+      digests.emplace_back(q.ColumnInt(0), PlantDigest(p.record, p.summary));
+    }
+  }
+  Statement u(db, "UPDATE plants SET digest = ?2 WHERE id = ?1", path);
+  for (const auto& [id, d] : digests) {
+    u.Reset();
+    u.Int(1, id).Text(2, d).Run("adding the plant digests");
+  }
+  Exec(db, path, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str(),
+       "adding the plant digests");
+}
+
+// SQLite's quick check of the whole file ("ok", or what is wrong).
+void QuickCheck(sqlite3* db, const std::string& path) {
+  Statement q(db, "PRAGMA quick_check(1)", path);
+  const std::string result = q.Step("checking the store") ? q.ColumnText(0) : "";
+  if (result != "ok") {
+    throw InputError(path + ": the results store is damaged (SQLite quick_check: " + result +
+                     "); move it away to start a new one");
+  }
+}
+
+}  // namespace
+
 ResultsStore ResultsStore::Open(const std::string& path,
                                 const std::string& canonical_settings,
                                 OtherSettings other) {
@@ -298,7 +463,7 @@ ResultsStore ResultsStore::Open(const std::string& path,
                      "results store (application_id " +
                      std::to_string(app_id) + ")");
   }
-  if (!fresh && version != kSchemaVersion) {
+  if (!fresh && version != kSchemaVersion && version != kMigratableVersion) {
     throw InputError(path + ": results store of schema version " +
                      std::to_string(version) + "; this fowtccd reads version " +
                      std::to_string(kSchemaVersion));
@@ -322,12 +487,15 @@ ResultsStore ResultsStore::Open(const std::string& path,
   }
   Exec(db, path, "PRAGMA synchronous = FULL", "setting synchronous");
   Exec(db, path, "PRAGMA foreign_keys = ON", "enabling foreign keys");
+  if (!fresh) QuickCheck(db, path);
 
   const std::string hash = SettingsHash(canonical_settings);
   Exec(db, path, "BEGIN IMMEDIATE", "opening the store for writing");
   try {
     // Another process may have created the schema since the check above.
-    if (QueryInt(db, path, "PRAGMA user_version", "reading the store") == 0) {
+    const long long now = QueryInt(db, path, "PRAGMA user_version", "reading the store");
+    if (now == kMigratableVersion) MigrateAddDigest(db, path);
+    if (now == 0) {
       Exec(db, path, kSchema, "creating the store");
       Exec(db, path,
            ("PRAGMA application_id = " + std::to_string(kApplicationId) +
@@ -373,52 +541,6 @@ bool ResultsStore::HasPlant(const std::string& hash,
   return s.Key(hash, key).Step("reading a plant");
 }
 
-namespace {
-
-// The plant row at the statement's current row (columns kPlantColumns) and
-// its solves.
-PlantRecord ReadPlant(sqlite3* db, const std::string& path,
-                      const Statement& row) {
-  PlantRecord r;
-  r.key.cs_m = row.ColumnReal(1);
-  r.key.cd_m = row.ColumnReal(2);
-  r.key.theta_max_deg = row.ColumnReal(3);
-  r.key.omega_max_radps = row.ColumnReal(4);
-  r.design_feasible = row.ColumnInt(5) != 0;
-  r.reason = row.ColumnText(6);
-  r.elapsed_s = row.ColumnReal(7);
-  Statement s(db,
-              "SELECT wind_case, wind_mean_mps, status, avg_power_W, "
-              "objective, iterations, solve_time_s, replay_verdict, "
-              "replay_avg_power_W, power_ceiling_W FROM solves "
-              "WHERE plant_id = ?1 ORDER BY wind_case",
-              path);
-  s.Int(1, row.ColumnInt(0));
-  while (s.Step("reading the solves")) {
-    SolveRecord v;
-    v.wind_case = static_cast<int>(s.ColumnInt(0));
-    v.wind_mean_mps = s.ColumnReal(1);
-    const std::string status = s.ColumnText(2);
-    const std::optional<OcpStatus> parsed = OcpStatusFromName(status);
-    if (!parsed) {
-      throw InputError(path + ": a solve's status is '" + status +
-                       "', expected optimal, infeasible or failed");
-    }
-    v.status = *parsed;
-    v.avg_power_W = s.ColumnReal(3);
-    v.objective = s.ColumnReal(4);
-    v.iterations = static_cast<int>(s.ColumnInt(5));
-    v.solve_time_s = s.ColumnReal(6);
-    v.replay_verdict = s.ColumnText(7);
-    v.replay_avg_power_W = s.ColumnReal(8);
-    v.power_ceiling_W = s.ColumnReal(9);
-    r.solves.push_back(std::move(v));
-  }
-  return r;
-}
-
-}  // namespace
-
 std::optional<PlantRecord> ResultsStore::FindPlant(const std::string& hash,
                                                    const PlantKey& key) const {
   Statement s(db_,
@@ -426,23 +548,17 @@ std::optional<PlantRecord> ResultsStore::FindPlant(const std::string& hash,
                   kKeyMatch,
               path_);
   if (!s.Key(hash, key).Step("reading a plant")) return std::nullopt;
-  return ReadPlant(db_, path_, s);
+  return ReadPlant(db_, path_, s).record;
 }
 
 std::optional<PlantSummary> ResultsStore::FindSummary(
     const std::string& hash, const PlantKey& key) const {
   Statement s(db_,
-              std::string("SELECT aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
-                          "infeasible_cases FROM plants WHERE ") +
+              std::string("SELECT ") + kPlantColumns + " FROM plants WHERE " +
                   kKeyMatch,
               path_);
   if (!s.Key(hash, key).Step("reading a plant")) return std::nullopt;
-  PlantSummary m;
-  m.aep_net_MWh = s.ColumnReal(0);
-  m.capital_per_kw = s.ColumnReal(1);
-  m.lcoe_per_MWh = s.ColumnReal(2);
-  m.infeasible_cases = static_cast<int>(s.ColumnInt(3));
-  return m;
+  return ReadPlant(db_, path_, s).summary;
 }
 
 void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
@@ -454,8 +570,8 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
                 "INSERT INTO plants (settings_hash, cs_m, cd_m, theta_max_deg, "
                 "omega_max_radps, design_feasible, reason, n_solves, "
                 "elapsed_s, aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
-                "infeasible_cases) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
-                "?9, ?10, ?11, ?12, ?13)",
+                "infeasible_cases, digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+                "?9, ?10, ?11, ?12, ?13, ?14)",
                 path_);
     p.Key(hash, record.key)
         .Int(6, record.design_feasible ? 1 : 0)
@@ -465,7 +581,8 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
         .Real(10, summary.aep_net_MWh)
         .Real(11, summary.capital_per_kw)
         .Real(12, summary.lcoe_per_MWh)
-        .Int(13, summary.infeasible_cases);
+        .Int(13, summary.infeasible_cases)
+        .Text(14, PlantDigest(record, summary));
     const int rc = p.TryStep();
     if (rc == SQLITE_CONSTRAINT_UNIQUE) {
       throw InputError(path_ + ": " + what +
@@ -510,7 +627,7 @@ std::vector<PlantRecord> ResultsStore::Plants(const std::string& hash) const {
               path_);
   s.Text(1, hash);
   std::vector<PlantRecord> out;
-  while (s.Step("reading the plants")) out.push_back(ReadPlant(db_, path_, s));
+  while (s.Step("reading the plants")) out.push_back(ReadPlant(db_, path_, s).record);
   return out;
 }
 
