@@ -338,6 +338,17 @@ TEST(DamagedStores, OverwrittenBytesAreRefusedOrHarmless) {
   EXPECT_GT(refused, 0);
 }
 
+// An existing empty file is not taken as a new store (it may be a store that
+// was truncated): refused, untouched.
+TEST(DamagedStores, AnEmptyFileIsRefused) {
+  const std::string dir = testing::TempDir("store-empty");
+  const std::string path = dir + "/results.sqlite";
+  testing::WriteFile(path, "");
+  EXPECT_TRUE(ThrowsWith([&] { ResultsStore::Open(path, kSettingsA); },
+                         "an empty file (0 bytes), not a results store"));
+  EXPECT_EQ(fs::file_size(path), 0u);
+}
+
 // A version 2 store (no digests) is migrated when opened: its plants read
 // back unchanged, and from then on verified.
 TEST(DamagedStores, VersionTwoStoresAreMigrated) {

@@ -194,6 +194,11 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
       {args + "--cs-range=50,40", "--cs-range: expected MIN < MAX"},
       {args + "--cd-range=10,10", "--cd-range: expected MIN < MAX"},
       {args + "--cs-range=40", "--cs-range: expected MIN,MAX"},
+      // Beyond the plant grid the capital cost would be extrapolated (and
+      // c_d = 80 m has no geometry at c_s = 40 m): refused before any plant.
+      {args + "--cs-range=40,200", "--cs-range: expected a range inside the config's plant grid"},
+      {"sweep --config=" + config + " --grid=1x3 --cs-range=40,40 --cd-range=6,80 --theta-max-deg=6",
+       "--cd-range: expected a range inside the config's plant grid [6, 24] m"},
       {"sweep --config=" + config + " --grid=0x2", "--grid: expected NSxND"},
       {"sweep --config=" + config + " --grid=2", "--grid: expected NSxND"},
       {"sweep --config=" + config + " --grid=2x2 --theta-max-deg=0", "--theta-max-deg: expected"},

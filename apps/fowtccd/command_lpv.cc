@@ -36,8 +36,11 @@ int RunLpvEval() {
   const LpvSource src = SourceFromFlags();
   StagedOutput out(OutFromFlags());
   if (!FlagGiven("wind")) throw InputError("--wind=W (m/s) is required");
-  if (!(FLAGS_wind > 0) || !std::isfinite(FLAGS_wind)) {
-    throw FlagError("wind", "expected a positive speed in m/s, got " + Num(FLAGS_wind));
+  // The config's linearization winds are at most 80 m/s; a wind far beyond
+  // the models' range is no question an LPV model answers (1e308 gave ~1e307).
+  constexpr double kMaxWindMps = 80;
+  if (!(FLAGS_wind > 0) || !(FLAGS_wind <= kMaxWindMps)) {
+    throw FlagError("wind", "expected a speed in (0, " + Num(kMaxWindMps) + "] m/s, got " + Num(FLAGS_wind));
   }
   const SourceOptions so = SourceOptionsFromFlags(config, src);
   const LpvOptions lo = LpvOptionsFromFlags();

@@ -73,6 +73,15 @@ AxisSpec Axis(const char* flag, const AxisGrid& fallback, int count) {
   if (!(a.min < a.max) && !(count == 1 && a.min == a.max)) {
     throw FlagError(flag, "expected MIN < MAX, got " + Num(a.min) + "," + Num(a.max));
   }
+  // The capital cost model is calibrated on the config's plant grid (its
+  // corners); a range beyond it would extrapolate the cost (and reach
+  // designs whose geometry does not exist).
+  if (a.min < fallback.min || a.max > fallback.max) {
+    throw FlagError(flag, "expected a range inside the config's plant grid [" + Num(fallback.min) +
+                              ", " + Num(fallback.max) +
+                              "] m, where the capital cost model is calibrated; got " +
+                              Num(a.min) + "," + Num(a.max));
+  }
   return a;
 }
 

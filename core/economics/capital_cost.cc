@@ -84,7 +84,19 @@ double CapitalCostModel::PerKw(double cs, double cd) const {
          slope_ * (SteelMassKg(cs, cd) - mass_lower_kg_);
 }
 
+void CapitalCostModel::CheckInBox(double cs, double cd) const {
+  const bool inside = cs >= lower_.column_spacing_m && cs <= upper_.column_spacing_m &&
+                      cd >= lower_.column_diameter_m && cd <= upper_.column_diameter_m;
+  if (inside) return;
+  throw InputError("plant design c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
+                   " m is outside the capital cost model's box [" +
+                   Num(lower_.column_spacing_m) + ", " + Num(upper_.column_spacing_m) + "] x [" +
+                   Num(lower_.column_diameter_m) + ", " + Num(upper_.column_diameter_m) +
+                   "] m (the plant grid, whose corners calibrate it): refused, not extrapolated");
+}
+
 CapitalCostSplit CapitalCostModel::Split(double cs, double cd) const {
+  CheckInBox(cs, cd);
   const double cs0 = lower_.column_spacing_m, cd0 = lower_.column_diameter_m;
   CapitalCostSplit s;
   s.base_per_kw = lower_.capital_per_kw;

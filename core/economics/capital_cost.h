@@ -70,6 +70,11 @@ class CapitalCostModel {
   double SteelMassKg(double column_spacing_m, double column_diameter_m) const;
   // C at F = (1, 1).
   double PerKw(double column_spacing_m, double column_diameter_m) const;
+  // Throws InputError naming the design unless it lies in the box spanned
+  // by the two corners, where the model is calibrated (outside it the line
+  // through the corners would be extrapolated).
+  void CheckInBox(double column_spacing_m, double column_diameter_m) const;
+  // The split at a design in the box (CheckInBox).
   CapitalCostSplit Split(double column_spacing_m,
                          double column_diameter_m) const;
   // C_F.

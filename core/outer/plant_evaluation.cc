@@ -169,6 +169,7 @@ PlantEvaluation PlantEvaluator::Evaluate(double cs, double cd,
                      " m, c_d=" + Num(cd) + " m");
   }
   if (options_.plant_model == PlantModel::kGrid) CheckInsidePlantGrid(config_.plant_grid, cs, cd);
+  capital_.CheckInBox(cs, cd);  // before any solve: the economics need it
   PlantEvaluation ev;
   PlantRecord& rec = ev.record;
   rec.key = {cs, cd, theta_max_deg_, omega_max_radps_};

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
@@ -437,6 +438,16 @@ void QuickCheck(sqlite3* db, const std::string& path) {
 ResultsStore ResultsStore::Open(const std::string& path,
                                 const std::string& canonical_settings,
                                 OtherSettings other) {
+  // An existing empty file is not a new store: SQLite would take it as an
+  // empty database and fowtccd would start over, silently, on a store that
+  // was truncated.
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec) {
+      throw InputError(path + ": an empty file (0 bytes), not a results store; remove it to "
+                              "start a new one");
+    }
+  }
   Handle h;
   const int rc = sqlite3_open_v2(
       path.c_str(), &h.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
