@@ -2,7 +2,8 @@
 # includes directly (cmake/FowtccdLayers.cmake checks that at build time).
 
 fowtccd_add_layer(util DIR core/util
-  SOURCES util/error.cc util/staged_output.cc util/paths.cc util/text.cc util/clock.cc)
+  SOURCES util/error.cc util/staged_output.cc util/paths.cc util/text.cc util/clock.cc
+          util/folder_lock.cc)
 target_compile_definitions(fowtccd_util PRIVATE
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

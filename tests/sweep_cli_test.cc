@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config/canonical_settings.h"
+#include "core/util/folder_lock.h"
 #include "core/util/paths.h"
 #include "tests/store_count.h"
 #include "tests/test_util.h"
@@ -85,10 +86,13 @@ nlohmann::json Summary(const std::string& dir) {
 
 using testing::StoreCount;
 
+// The folder's files and their bytes; the lock file only by name (it holds
+// the pid of the last run that took it).
 std::map<std::string, std::string> FolderBytes(const std::string& dir) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::directory_iterator(dir)) {
-    m[e.path().filename().string()] = testing::ReadFile(e.path().string());
+    const std::string name = e.path().filename().string();
+    m[name] = name == FolderLock::kFileName ? "" : testing::ReadFile(e.path().string());
   }
   return m;
 }
@@ -252,8 +256,11 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   }
   const auto ro_before = FolderBytes(ro);
   const CliRun w = Cli(args + "--out=" + ro, root ? as_nobody : "");
-  EXPECT_EQ(w.code, 1) << w.out;
-  EXPECT_NE(w.out.find(ro + "/results.sqlite: "), std::string::npos) << w.out;
+  // Refused at the folder's lock, before SQLite touches the store (so no
+  // -wal or -shm file is left behind).
+  EXPECT_EQ(w.code, 2) << w.out;
+  EXPECT_NE(w.out.find(ro + "/.fowtccd.lock: cannot create the folder's lock"), std::string::npos)
+      << w.out;
   EXPECT_EQ(std::count(w.out.begin(), w.out.end(), '\n'), 1) << w.out;
   EXPECT_EQ(FolderBytes(ro), ro_before);
   fs::permissions(ro, fs::perms::owner_write, std::filesystem::perm_options::add);
@@ -261,6 +268,52 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
 
 // kill -9 in the middle of a 3 x 3 sweep, then a rerun: the same lcoe.csv as
 // an uninterrupted sweep, and every solve stored exactly once.
+// Two runs in one folder at once (both only reusing a finished store): one
+// writer per folder. Each pair leaves lcoe.csv and summary.json of one
+// complete run (never a mix), the loser exits non-zero naming the folder and
+// the other run, and every exit 0 wrote its files.
+TEST(SweepCli, ConcurrentRunsInOneFolderNeverMix) {
+  const std::string base = testing::TempDir("sweep_cli") + "/concurrent";
+  const std::string config = ShortConfig(base);
+  const std::string dir = base + "/a";
+  const std::string args = "sweep --config=" + config + " --theta-max-deg=6 --out=" + dir;
+  ASSERT_EQ(Cli(args + " --grid=3x3 --threads=2").code, 0);
+  std::map<std::string, std::string> reference;  // grid -> its lcoe.csv
+  for (const std::string g : {"2x2", "3x3"}) {
+    const CliRun r = Cli(args + " --grid=" + g);
+    ASSERT_EQ(r.code, 0) << r.out;
+    reference[g] = testing::ReadFile(dir + "/lcoe.csv");
+  }
+  ASSERT_NE(reference["2x2"], reference["3x3"]);
+  const std::string bin = FOWTCCD_CLI_PATH;
+  int lost = 0;
+  for (int pair = 0; pair < 25; ++pair) {
+    const std::string cmd = "(" + bin + " " + args + " --grid=2x2 > " + base + "/a.out 2>&1; echo $? > " +
+                            base + "/a.rc) & (" + bin + " " + args + " --grid=3x3 > " + base +
+                            "/b.out 2>&1; echo $? > " + base + "/b.rc) & wait";
+    ASSERT_EQ(testing::RunCommand(cmd).code, 0);
+    const std::string csv = testing::ReadFile(dir + "/lcoe.csv");
+    const bool is2 = csv == reference["2x2"], is3 = csv == reference["3x3"];
+    ASSERT_TRUE(is2 || is3) << "pair " << pair << ": lcoe.csv is neither run's:\n" << csv;
+    const nlohmann::json j = Summary(dir);
+    EXPECT_EQ(j["plants"].get<int>(), is2 ? 4 : 9) << "pair " << pair << ": summary.json of the other run";
+    for (const char* who : {"a", "b"}) {
+      const int rc = std::stoi(testing::ReadFile(base + "/" + who + ".rc"));
+      const std::string out = testing::ReadFile(base + "/" + who + ".out");
+      if (rc != 0) {
+        ++lost;
+        EXPECT_NE(out.find(dir + " is in use by another fowtccd run (pid "), std::string::npos)
+            << out;
+      }
+    }
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_EQ(name.find(".tmp"), std::string::npos) << "pair " << pair << ": " << name << " left";
+    }
+  }
+  RecordProperty("runs_refused", lost);
+}
+
 TEST(SweepCli, ResumesAfterKill9) {
   const std::string base = testing::TempDir("sweep_cli") + "/kill";
   const std::string config = ShortConfig(base);

@@ -288,8 +288,8 @@ std::string ConfigPathFromFlags() {
   return FLAGS_config.empty() ? DefaultConfigPath() : FLAGS_config;
 }
 
-void PrepareOuterLoopFolderForFlag(const std::string& dir) {
-  ForFlag("out", [&] { PrepareOuterLoopFolder(dir); });
+FolderLock PrepareOuterLoopFolderForFlag(const std::string& dir) {
+  return ForFlag("out", [&] { return PrepareOuterLoopFolder(dir); });
 }
 
 StudyConfig CostedFromFlags(const StudyConfig& config) {

@@ -19,6 +19,7 @@
 #include "core/economics/aep.h"
 #include "core/lpv/lpv_model.h"
 #include "core/outer/plant_record.h"
+#include "core/util/folder_lock.h"
 #include "core/util/error.h"
 
 DECLARE_string(config);
@@ -124,8 +125,9 @@ void RunPlotScript(const std::string& command, const std::string& script,
 std::string ConfigPathFromFlags();
 // The outer loop's commands (sweep, optimize) share a folder and its store
 // (core/outer/outer_loop_policy.h). PrepareOuterLoopFolder(dir) with its
-// error as FlagError("out").
-void PrepareOuterLoopFolderForFlag(const std::string& dir);
+// error as FlagError("out"); the caller keeps the returned lock while it
+// writes the folder.
+[[nodiscard]] FolderLock PrepareOuterLoopFolderForFlag(const std::string& dir);
 // `config` with --cost-factors=FS,FD applied (when given).
 StudyConfig CostedFromFlags(const StudyConfig& config);
 

@@ -104,6 +104,7 @@ struct Setup {
   int threads = 1;
   Eigen::Vector2d lo, hi;
   std::shared_ptr<const RotorPerformance> rotor;
+  std::optional<FolderLock> lock;     // rank 0: the one writer of the folder
   std::optional<ResultsStore> store;  // rank 0
 };
 
@@ -145,7 +146,7 @@ void OpenStoreAndInitial(Setup* s) {
                                    " does not exist (sweep into this --out first)");
   }
   const auto open = [&] {
-    PrepareOuterLoopFolderForFlag(s->dir);
+    s->lock.emplace(PrepareOuterLoopFolderForFlag(s->dir));
     s->store.emplace(
         ResultsStore::Open(store_path, OuterLoopSettingsText(ConfigPathFromFlags(), s->config)));
   };

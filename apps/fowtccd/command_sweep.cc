@@ -102,6 +102,7 @@ struct Setup {
   double omega = 0;
   int threads = 1;
   std::vector<PlantKey> order;
+  std::optional<FolderLock> lock;     // rank 0: the one writer of the folder
   std::optional<ResultsStore> store;  // rank 0
 };
 
@@ -124,7 +125,7 @@ void SetUpFromFlags(const MpiSession& mpi, Setup* s) {
   }
   s->order = ForFlag("grid", [&] { return fowtccd::SweepOrder(s->grid, s->thetas, {s->omega}); });
   if (mpi.rank() != 0) return;
-  PrepareOuterLoopFolderForFlag(s->dir);
+  s->lock.emplace(PrepareOuterLoopFolderForFlag(s->dir));
   s->store.emplace(ResultsStore::Open((fs::path(s->dir) / "results.sqlite").string(),
                                       OuterLoopSettingsText(ConfigPathFromFlags(), s->config)));
 }

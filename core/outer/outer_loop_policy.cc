@@ -7,6 +7,7 @@
 #include "core/config/canonical_settings.h"
 #include "core/outer/plant_evaluation.h"
 #include "core/util/error.h"
+#include "core/util/folder_lock.h"
 
 namespace fowtccd {
 
@@ -25,14 +26,21 @@ bool IsOuterLoopFile(const std::string& name) {
   for (const char* own : {"results.sqlite", "results.sqlite-wal", "results.sqlite-shm",
                           "results.sqlite-journal", "lcoe.csv", "history.csv", "summary.json",
                           "surrogate_map.csv", "stored_plants.csv"}) {
-    if (name == own || name == "." + std::string(own) + ".tmp") return true;
+    const std::string tmp = "." + std::string(own) + ".tmp";
+    if (name == own || name == tmp) return true;
+    // ReplaceFileDurably's temporaries: ".NAME.tmp-XXXXXX".
+    if (name.size() == tmp.size() + 7 && name.compare(0, tmp.size() + 1, tmp + "-") == 0) {
+      return true;
+    }
   }
+  if (name == FolderLock::kFileName) return true;
   return ends(".png") || name.find(".png.tmp") != std::string::npos;  // the plot scripts
 }
 
-void PrepareOuterLoopFolder(const std::string& dir) {
+FolderLock PrepareOuterLoopFolder(const std::string& dir) {
   namespace fs = std::filesystem;
-  if (fs::exists(dir)) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
       if (!IsOuterLoopFile(name)) {
@@ -42,11 +50,21 @@ void PrepareOuterLoopFolder(const std::string& dir) {
                          "folder or one of theirs");
       }
     }
-    return;
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(dir + ": cannot create: " + ec.message());
   }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create: " + ec.message());
+  FolderLock lock = FolderLock::Acquire(dir);
+  // Temporaries of a killed run (".NAME.tmp-XXXXXX", ".NAME.tmp"): nobody
+  // else writes here while the lock is held.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos &&
+        IsOuterLoopFile(name)) {
+      fs::remove(e.path(), ec);
+    }
+  }
+  return lock;
 }
 
 std::vector<CaseResult> CaseResults(const PlantRecord& record) {

@@ -24,6 +24,7 @@
 #include "core/economics/lcoe.h"
 #include "core/outer/plant_record.h"
 #include "core/outer/results_store.h"
+#include "core/util/folder_lock.h"
 
 namespace fowtccd {
 
@@ -36,12 +37,16 @@ std::string OuterLoopSettingsText(const std::string& config_path, const StudyCon
 
 // Whether `name` is a file of sweep or optimize: results.sqlite and its
 // journals, lcoe.csv, history.csv, summary.json, surrogate_map.csv,
-// stored_plants.csv, their temporaries ".NAME.tmp", and plots (*.png).
+// stored_plants.csv, their temporaries (".NAME.tmp", ".NAME.tmp-XXXXXX"),
+// the folder's lock (.fowtccd.lock) and plots (*.png).
 bool IsOuterLoopFile(const std::string& name);
 
-// Creates `dir` or checks that it holds only outer-loop files; InputError
-// "DIR holds NAME, not a file of sweep or optimize ..." otherwise.
-void PrepareOuterLoopFolder(const std::string& dir);
+// Creates `dir` or checks that it holds only outer-loop files (InputError
+// "DIR holds NAME, not a file of sweep or optimize ..." otherwise), then
+// takes the folder's lock (one writer per folder: a second run gets an
+// InputError naming the folder and the holder's pid) and removes the
+// temporaries a killed run left. The caller holds the lock while it writes.
+[[nodiscard]] FolderLock PrepareOuterLoopFolder(const std::string& dir);
 
 // The AEP's inputs from a stored plant (the earnings rule above), in case
 // order.

@@ -24,10 +24,9 @@ constexpr const char* kManifestHeader = "fowtccd output 1";
 
 std::string ErrnoText(int e) { return std::strerror(e); }
 
-// Writes `content` to a new file `path` and fsyncs it; returns 0 or errno.
-int WriteDurably(const fs::path& path, const std::string& content) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) return errno;
+// Writes `content` to the open file `fd`, fsyncs and closes it; returns 0
+// or errno (the descriptor closed either way).
+int WriteDurablyTo(int fd, const std::string& content) {
   size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
@@ -45,6 +44,13 @@ int WriteDurably(const fs::path& path, const std::string& content) {
     return e;
   }
   return ::close(fd) == 0 ? 0 : errno;
+}
+
+// Writes `content` to a new file `path` and fsyncs it; returns 0 or errno.
+int WriteDurably(const fs::path& path, const std::string& content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) return errno;
+  return WriteDurablyTo(fd, content);
 }
 
 // fsyncs a folder (its entries); returns 0 or errno.
@@ -180,9 +186,16 @@ void StagedOutput::Commit() {
 void ReplaceFileDurably(const std::string& dir, const std::string& name,
                         const std::string& text) {
   const fs::path final_path = fs::path(dir) / name;
-  const fs::path tmp = fs::path(dir) / ("." + name + ".tmp");
-  ::unlink(tmp.c_str());  // a temporary left by a killed run
-  int e = WriteDurably(tmp, text);
+  // A name of its own (mkstemp): two writers never share a temporary.
+  std::string tmp_name = (fs::path(dir) / ("." + name + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(tmp_name.data());
+  if (fd < 0) {
+    throw InputError(final_path.string() + ": cannot write: " + ErrnoText(errno));
+  }
+  // mkstemp creates it 0600; the file is the user's result, readable by all.
+  ::fchmod(fd, 0644);
+  const fs::path tmp = tmp_name;
+  int e = WriteDurablyTo(fd, text);
   if (e == 0 && ::rename(tmp.c_str(), final_path.c_str()) != 0) e = errno;
   if (e != 0) {
     ::unlink(tmp.c_str());

@@ -60,7 +60,8 @@ class StagedOutput {
 };
 
 // One file replaced in place, for folders whose other files outlive a run
-// (the outer loop's store): `text` is written to dir/.NAME.tmp and fsynced,
+// (the outer loop's store): `text` is written to a temporary of its own,
+// dir/.NAME.tmp-XXXXXX (mkstemp), and fsynced,
 // renamed over dir/NAME, and the folder fsynced, so a reader sees the old
 // file or the new one, never a partial one. Throws InputError naming the
 // path on failure (the temporary removed, dir/NAME as before).
