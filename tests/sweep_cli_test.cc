@@ -119,6 +119,21 @@ TEST(CanonicalSettings, IgnoresLayoutAndCostButNotValuesOrTheTable) {
                                            "spacing_cost_factor: 0.8"}})),
             ref);
   EXPECT_NE(text_of("value", Edited(base, {{"horizon_s: 600.0", "horizon_s: 60.0"}})), ref);
+  // Numbers compare as numbers; the name, the thread count and the tables'
+  // paths (their contents are hashed) cannot change a result.
+  EXPECT_EQ(text_of("digits", Edited(base, {{"horizon_s: 600.0", "horizon_s: 6.0e2"},
+                                            {"gen_speed_max_radps: 0.7850",
+                                             "gen_speed_max_radps: 0.785"}})),
+            ref);
+  EXPECT_EQ(text_of("name", Edited(base, {{"name: IEA-15MW on VolturnUS-S (fowtccd default)",
+                                           "name: another study"},
+                                          {"threads: 0", "threads: 2"}})),
+            ref);
+  fs::create_directories(dir + "/tables");
+  testing::WriteFile(dir + "/tables/rotor.txt", table);
+  EXPECT_EQ(text_of("moved", Edited(base, {{"performance_table: iea15_rotor_performance.txt",
+                                            "performance_table: tables/rotor.txt"}})),
+            ref);
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table + "\n");
   EXPECT_NE(text_of("table", base), ref);
   testing::WriteFile(dir + "/iea15_rotor_performance.txt", table);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -17,10 +18,20 @@ namespace fowtccd {
 
 namespace {
 
+// A number as its value (%.17g of the double: 0.785 and 0.7850 are one
+// setting), any other scalar as written.
+std::string CanonicalScalar(const std::string& s) {
+  double v = 0;
+  if (!ParseDouble(s, &v) || !std::isfinite(v)) return s;
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.17g", v == 0 ? 0.0 : v);
+  return b;
+}
+
 void EmitSorted(YAML::Emitter& e, const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Scalar:
-      e << n.Scalar();
+      e << CanonicalScalar(n.Scalar());
       break;
     case YAML::NodeType::Sequence:
       e << YAML::BeginSeq;
@@ -58,12 +69,20 @@ std::string CanonicalSettingsText(const std::string& config_path) {
     throw InputError(Located(config_path, e.mark.line + 1, e.msg));
   }
   if (!root.IsMap()) throw InputError(config_path + ": expected a YAML map");
+  // What cannot change a result: the economics (recomputed from the stored
+  // solves), the study's name, the linearization's thread count, and the
+  // tables' paths (their contents are hashed below).
   root.remove("cost");
+  root.remove("name");
+  const YAML::Node table = YAML::Clone(root["turbine"]["rotor"]["performance_table"]);
+  const YAML::Node ps = YAML::Clone(root["turbine"]["schedule"]["peak_shaving_table"]);
+  if (root["linearization"].IsMap()) root["linearization"].remove("threads");
+  if (root["turbine"]["rotor"].IsMap()) root["turbine"]["rotor"].remove("performance_table");
+  if (root["turbine"]["schedule"].IsMap()) root["turbine"]["schedule"].remove("peak_shaving_table");
   YAML::Emitter e;
   EmitSorted(e, root);
   std::string text = std::string(e.c_str()) + "\n";
 
-  const YAML::Node table = root["turbine"]["rotor"]["performance_table"];
   if (!table || !table.IsScalar()) {
     throw InputError(config_path + ": turbine.rotor.performance_table: expected a file name");
   }
@@ -73,7 +92,6 @@ std::string CanonicalSettingsText(const std::string& config_path) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text += "rotor_table_fnv1a=" + Fnv1a64Hex(bytes) + "\n";
   text += "rotor_table_bytes=" + std::to_string(bytes.size()) + "\n";
-  const YAML::Node ps = root["turbine"]["schedule"]["peak_shaving_table"];
   if (!ps || !ps.IsScalar()) {
     throw InputError(
         config_path +

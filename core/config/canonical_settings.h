@@ -2,10 +2,13 @@
 // under which the results store keeps a sweep's plants
 // (core/outer/results_store.h).
 //
-// Text. The YAML file re-read, its `cost` section removed (economics are
-// post-processing, recomputed from stored solves), emitted with every map's
-// keys sorted recursively (YAML::Emitter, block style): comments, blank
-// lines and key order do not change it; any value outside `cost` does.
+// Text. The YAML file re-read without what cannot change a result (the
+// `cost` section: economics are recomputed from stored solves; `name`;
+// `linearization.threads`; the two tables' paths, whose contents are hashed
+// below), emitted with every map's keys sorted recursively (YAML::Emitter,
+// block style) and every number as its value (%.17g: `0.785` and `0.7850`
+// are one setting): comments, blank lines, key order and how a number is
+// written do not change it; any other value does.
 // Then two lines for the rotor-performance table the config names
 // (turbine.rotor.performance_table, resolved relative to the config file):
 //   rotor_table_fnv1a=<16 hex digits>   FNV-1a 64 of the file's bytes
