@@ -278,8 +278,11 @@ TEST(PlantEvaluation, GridModelAgreesWithDirectAtAGridNode) {
   EXPECT_NEAR(g.economics->lcoe_per_MWh / d.economics->lcoe_per_MWh, 1, 1e-9);
   EXPECT_TRUE(testing::ThrowsWith([&] { grid.Evaluate(80, 15); },
                                   "outside the plant grid [36, 78] x [6, 24] m"));
-  // The direct model has no box: the same plant is evaluated.
-  EXPECT_NO_THROW(Evaluator().Evaluate(80, 15));
+  // The direct model needs no grid, but the capital cost is calibrated on
+  // the grid's box: outside it the plant is refused, named, before a solve.
+  EXPECT_TRUE(testing::ThrowsWith([&] { Evaluator().Evaluate(80, 15); },
+                                  "plant design c_s=80 m, c_d=15 m is outside the capital cost "
+                                  "model's box"));
 }
 
 TEST(PlantEvaluation, NearestEvaluatedSkipsInfeasibleDesigns) {

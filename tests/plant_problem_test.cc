@@ -166,17 +166,32 @@ TEST(OuterLoopPolicy, NotOptimalEarnsNothing) {
 
 TEST(OuterLoopPolicy, FolderHoldsOnlyOuterLoopFiles) {
   for (const char* own : {"results.sqlite", "results.sqlite-wal", ".history.csv.tmp",
-                          "summary.json", "lcoe_map.png", "stored_plants.csv"}) {
+                          ".lcoe.csv.tmp-a1B2c3", ".fowtccd.lock", "summary.json",
+                          "lcoe_map.png", "stored_plants.csv"}) {
     EXPECT_TRUE(IsOuterLoopFile(own)) << own;
   }
-  for (const char* other : {"notes.txt", "results.sqlite.bak", "history.csv~"}) {
+  for (const char* other : {"notes.txt", "results.sqlite.bak", "history.csv~",
+                            ".lcoe.csv.tmp-toolong"}) {
     EXPECT_FALSE(IsOuterLoopFile(other)) << other;
   }
   const std::string dir = testing::TempDir("outer_loop_folder");
-  PrepareOuterLoopFolder(dir + "/new");
-  EXPECT_TRUE(std::filesystem::is_directory(dir + "/new"));
+  {
+    const FolderLock lock = PrepareOuterLoopFolder(dir + "/new");
+    EXPECT_TRUE(std::filesystem::is_directory(dir + "/new"));
+    // One writer: a second preparation while the lock is held is refused.
+    EXPECT_TRUE(testing::ThrowsWith([&] { (void)PrepareOuterLoopFolder(dir + "/new"); },
+                                    dir + "/new is in use by another fowtccd run (pid "));
+  }
+  // A killed run's temporaries are removed once the lock is taken.
+  testing::WriteFile(dir + "/new/.summary.json.tmp-x1Y2z3", "partial");
+  testing::WriteFile(dir + "/new/.history.csv.tmp", "partial");
+  testing::WriteFile(dir + "/new/summary.json", "kept");
+  (void)PrepareOuterLoopFolder(dir + "/new");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/new/.summary.json.tmp-x1Y2z3"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/new/.history.csv.tmp"));
+  EXPECT_EQ(testing::ReadFile(dir + "/new/summary.json"), "kept");
   testing::WriteFile(dir + "/new/notes.txt", "mine");
-  EXPECT_TRUE(testing::ThrowsWith([&] { PrepareOuterLoopFolder(dir + "/new"); },
+  EXPECT_TRUE(testing::ThrowsWith([&] { (void)PrepareOuterLoopFolder(dir + "/new"); },
                                   dir + "/new holds notes.txt"));
 }
 

@@ -174,10 +174,13 @@ TEST(StagedOutput, BadNamesAreProgrammerErrors) {
 TEST(ReplaceFileDurably, ReplacesOneFileAndLeavesNoTemporary) {
   const std::string dir = testing::TempDir("replace_file");
   testing::WriteFile(dir + "/results.sqlite", "store");
+  // A killed run's temporary is not this call's to remove (the folder's
+  // owner does, under its lock: PrepareOuterLoopFolder); its own is gone.
   testing::WriteFile(dir + "/.summary.json.tmp", "stale");
   ReplaceFileDurably(dir, "summary.json", "one");
   ReplaceFileDurably(dir, "summary.json", "two");
-  const std::map<std::string, std::string> want = {{"results.sqlite", "store"},
+  const std::map<std::string, std::string> want = {{".summary.json.tmp", "stale"},
+                                                   {"results.sqlite", "store"},
                                                    {"summary.json", "two"}};
   EXPECT_EQ(Snapshot(dir), want);
   EXPECT_TRUE(testing::ThrowsWith([&] { ReplaceFileDurably(dir + "/missing", "a.csv", "x"); },
