@@ -346,13 +346,13 @@ TEST(Lcoe, PlantEconomicsOfAHandPlant) {
   const double gross = 8760 * 10 * (wb.Pdf(6) + wb.Pdf(8)) / S;  // MWh
   const double net = (1 - 0.15) * gross;
   EXPECT_NEAR(e.aep_gross_MWh, gross, 1e-9 * gross);
-  EXPECT_NEAR(e.aep_net_MWh, net, 1e-9 * net);
+  EXPECT_NEAR(e.aep_MWh, net, 1e-9 * net);
   EXPECT_NEAR(e.weight_sum, 1.0, 1e-12);
   EXPECT_EQ(e.infeasible_cases, 1);
   ASSERT_EQ(e.cases.size(), 3u);
   EXPECT_FALSE(e.cases[2].feasible);
   EXPECT_EQ(e.cases[2].energy_MWh, 0.0);
-  EXPECT_EQ(e.capital_per_kw, 5000);
+  EXPECT_EQ(e.capex_per_kW, 5000);
   EXPECT_EQ(e.opex_per_kw_yr, 137);
   EXPECT_NEAR(e.lcoe_per_MWh, (0.056 * 5000 + 137) * 15000 / net,
               1e-9 * e.lcoe_per_MWh);
@@ -361,7 +361,7 @@ TEST(Lcoe, PlantEconomicsOfAHandPlant) {
   const PlantEconomics none = ComputePlantEconomics(
       cost, 15e6, 5000, {{6, 0.0, false}, {8, 0.0, false}});
   EXPECT_EQ(none.infeasible_cases, 2);
-  EXPECT_EQ(none.aep_net_MWh, 0.0);
+  EXPECT_EQ(none.aep_MWh, 0.0);
   EXPECT_TRUE(std::isinf(none.lcoe_per_MWh));
 }
 
@@ -375,10 +375,10 @@ TEST(Lcoe, EvaluatePlantUsesTheConfigsFactorsAndRating) {
   const CapitalCostSplit s = m.Split(51.75, 12.5);
   const double capex = s.base_per_kw + 0.8 * s.spacing_per_kw +
                        1.2 * s.diameter_per_kw + s.interaction_per_kw;
-  EXPECT_NEAR(e.capital_per_kw, capex, 1e-9);
+  EXPECT_NEAR(e.capex_per_kW, capex, 1e-9);
   EXPECT_NEAR(
       e.lcoe_per_MWh,
-      (0.056 * capex + 137) * (c.schedule.rated_power_W / 1e3) / e.aep_net_MWh,
+      (0.056 * capex + 137) * (c.schedule.rated_power_W / 1e3) / e.aep_MWh,
       1e-9 * e.lcoe_per_MWh);
 }
 

@@ -256,8 +256,8 @@ TEST(PlantEvaluation, LcoeIsThatOfItsOwnRecords) {
       capital.ScaledPerKw(51.75, 12.5, ConfiguredCostFactors(c.cost)), cases);
   ASSERT_TRUE(e.economics.has_value());
   EXPECT_DOUBLE_EQ(e.economics->lcoe_per_MWh, ref.lcoe_per_MWh);
-  EXPECT_DOUBLE_EQ(e.economics->aep_net_MWh, ref.aep_net_MWh);
-  EXPECT_DOUBLE_EQ(e.economics->capital_per_kw, ref.capital_per_kw);
+  EXPECT_DOUBLE_EQ(e.economics->aep_MWh, ref.aep_MWh);
+  EXPECT_DOUBLE_EQ(e.economics->capex_per_kW, ref.capex_per_kW);
   EXPECT_EQ(e.economics->infeasible_cases, zero);
   EXPECT_GE(zero, 1);
 }

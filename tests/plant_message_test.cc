@@ -64,8 +64,8 @@ TEST(PlantMessage, RoundTripIsBitExact) {
     EXPECT_TRUE(SameBits(y.power_ceiling_W, x.power_ceiling_W));
   }
   EXPECT_TRUE(SameBits(b.record.elapsed_s, a.record.elapsed_s));
-  EXPECT_TRUE(SameBits(b.summary.aep_net_MWh, a.summary.aep_net_MWh));
-  EXPECT_TRUE(SameBits(b.summary.capital_per_kw, a.summary.capital_per_kw));
+  EXPECT_TRUE(SameBits(b.summary.aep_MWh, a.summary.aep_MWh));
+  EXPECT_TRUE(SameBits(b.summary.capex_per_kW, a.summary.capex_per_kW));
   EXPECT_TRUE(SameBits(b.summary.lcoe_per_MWh, a.summary.lcoe_per_MWh));
   EXPECT_EQ(b.summary.infeasible_cases, a.summary.infeasible_cases);
   EXPECT_TRUE(SameBits(b.evaluate_s, a.evaluate_s));

@@ -190,8 +190,8 @@ TEST(ResultsStore, RoundTripsEveryValueExactlyAcrossOpens) {
   EXPECT_TRUE(SamePlant(*found, odd));
   const auto s = store.FindSummary(store.hash(), odd.key);
   ASSERT_TRUE(s.has_value());
-  EXPECT_TRUE(SameBits(s->aep_net_MWh, summary.aep_net_MWh));
-  EXPECT_TRUE(SameBits(s->capital_per_kw, summary.capital_per_kw));
+  EXPECT_TRUE(SameBits(s->aep_MWh, summary.aep_MWh));
+  EXPECT_TRUE(SameBits(s->capex_per_kW, summary.capex_per_kW));
   EXPECT_TRUE(SameBits(s->lcoe_per_MWh, summary.lcoe_per_MWh));
   EXPECT_EQ(s->infeasible_cases, summary.infeasible_cases);
 
@@ -354,7 +354,11 @@ TEST(DamagedStores, AnEmptyFileIsRefused) {
 TEST(DamagedStores, VersionTwoStoresAreMigrated) {
   const std::string dir = testing::TempDir("store-migrate");
   const std::string path = MakeStore(dir, 5);
-  RawSql(path, "ALTER TABLE plants DROP COLUMN digest; PRAGMA user_version = 2");
+  RawSql(path,
+         "ALTER TABLE plants DROP COLUMN digest; "
+         "ALTER TABLE plants RENAME COLUMN aep_MWh TO aep_net_MWh; "
+         "ALTER TABLE plants RENAME COLUMN capex_per_kW TO capital_per_kw; "
+         "PRAGMA user_version = 2");
   {
     ResultsStore store = ResultsStore::Open(path, kSettingsA);
     const std::vector<PlantRecord> plants = store.Plants(store.hash());

@@ -52,8 +52,8 @@ inline PlantRecord StoreTestPlant(int i, int solves) {
 
 inline PlantSummary StoreTestSummary(int i) {
   PlantSummary s;
-  s.aep_net_MWh = 6.0e4 + i / 3.0;
-  s.capital_per_kw = 3.9e3 + i / 7.0;
+  s.aep_MWh = 6.0e4 + i / 3.0;
+  s.capex_per_kW = 3.9e3 + i / 7.0;
   s.lcoe_per_MWh = 95.0 + i / 11.0;
   s.infeasible_cases = i % 3;
   return s;

@@ -71,8 +71,8 @@ EvaluatedPlant FakeEvaluation(const PlantKey& k) {
     e.record.solves.push_back(s);
   }
   e.record.elapsed_s = k.cs_m / 1000;
-  e.summary.aep_net_MWh = 6e4 + k.cs_m;
-  e.summary.capital_per_kw = 3.9e3 + k.cd_m;
+  e.summary.aep_MWh = 6e4 + k.cs_m;
+  e.summary.capex_per_kW = 3.9e3 + k.cd_m;
   e.summary.lcoe_per_MWh = 90 + k.theta_max_deg;
   e.summary.infeasible_cases = infeasible;
   e.warm_start = std::make_shared<const PlantKey>(k);

@@ -100,7 +100,7 @@ int RunEvaluate() {
                       {"n_cases_above_ceiling", nullptr},
                       {"elapsed_s", rec.elapsed_s}};
   if (e.economics) {
-    j["aep_MWh"] = e.economics->aep_net_MWh;
+    j["aep_MWh"] = e.economics->aep_MWh;
     j["lcoe_per_MWh"] = Finite(e.economics->lcoe_per_MWh);
     j["n_infeasible_cases"] = e.economics->infeasible_cases;
     j["n_replays_not_consistent"] = not_consistent;
@@ -117,7 +117,7 @@ int RunEvaluate() {
     return 0;
   }
   std::cerr << "LCOE " << Fixed(e.economics->lcoe_per_MWh, 2) << " $/MWh, AEP "
-            << Fixed(e.economics->aep_net_MWh, 0) << " MWh, capex " << Fixed(capex, 1)
+            << Fixed(e.economics->aep_MWh, 0) << " MWh, capex " << Fixed(capex, 1)
             << " $/kW, " << e.economics->infeasible_cases << " of " << rec.solves.size()
             << " cases infeasible, " << Fixed(rec.elapsed_s, 2) << " s\n";
   return 0;

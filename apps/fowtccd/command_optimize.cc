@@ -221,8 +221,8 @@ nlohmann::json SummaryJson(const Setup& s, const OptimizerResult& r, const Plant
     j["cs_m"] = r.x(0);
     j["cd_m"] = r.x(1);
     j["lcoe_per_MWh"] = e->lcoe_per_MWh;
-    j["aep_MWh"] = e->aep_net_MWh;
-    j["capex_per_kW"] = e->capital_per_kw;
+    j["aep_MWh"] = e->aep_MWh;
+    j["capex_per_kW"] = e->capex_per_kW;
   }
   j["plant_evaluations"] = r.history.size();
   j["inner_solves"] = plants.inner_solves();

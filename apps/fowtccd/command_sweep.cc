@@ -219,8 +219,8 @@ nlohmann::json Optima(const std::vector<double>& thetas, const std::vector<Row>&
       o["cs_m"] = best->key.cs_m;
       o["cd_m"] = best->key.cd_m;
       o["lcoe_per_MWh"] = best->economics.lcoe_per_MWh;
-      o["aep_MWh"] = best->economics.aep_net_MWh;
-      o["capex_per_kW"] = best->economics.capital_per_kw;
+      o["aep_MWh"] = best->economics.aep_MWh;
+      o["capex_per_kW"] = best->economics.capex_per_kW;
       char buf[160];
       std::snprintf(buf, sizeof(buf), "optimum %.2f $/MWh at c_s %.3f m, c_d %.3f m\n",
                     best->economics.lcoe_per_MWh, best->key.cs_m, best->key.cd_m);
@@ -240,8 +240,8 @@ std::string LcoeCsv(const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     const PlantEconomics& e = r.economics;
     csv << Csv(r.key.cs_m) << "," << Csv(r.key.cd_m) << "," << Csv(r.key.theta_max_deg) << ","
-        << (r.feasible ? 1 : 0) << "," << CsvOrEmpty(r.feasible, e.aep_net_MWh) << ","
-        << CsvOrEmpty(r.feasible, e.capital_per_kw) << ","
+        << (r.feasible ? 1 : 0) << "," << CsvOrEmpty(r.feasible, e.aep_MWh) << ","
+        << CsvOrEmpty(r.feasible, e.capex_per_kW) << ","
         << CsvOrEmpty(r.feasible, e.lcoe_per_MWh) << ","
         << (r.feasible ? std::to_string(e.infeasible_cases) : "") << "\n";
   }

@@ -93,8 +93,8 @@ std::string PackPlantMessage(const PlantMessage& m) {
     w.Put(s.power_ceiling_W);
   }
   w.Put(r.elapsed_s);
-  w.Put(m.summary.aep_net_MWh);
-  w.Put(m.summary.capital_per_kw);
+  w.Put(m.summary.aep_MWh);
+  w.Put(m.summary.capex_per_kW);
   w.Put(m.summary.lcoe_per_MWh);
   w.Put(static_cast<std::int32_t>(m.summary.infeasible_cases));
   w.Put(m.evaluate_s);
@@ -136,8 +136,8 @@ PlantMessage UnpackPlantMessage(const std::string& bytes) {
     s.power_ceiling_W = rd.Get<double>();
   }
   r.elapsed_s = rd.Get<double>();
-  m.summary.aep_net_MWh = rd.Get<double>();
-  m.summary.capital_per_kw = rd.Get<double>();
+  m.summary.aep_MWh = rd.Get<double>();
+  m.summary.capex_per_kW = rd.Get<double>();
   m.summary.lcoe_per_MWh = rd.Get<double>();
   m.summary.infeasible_cases = rd.Get<std::int32_t>();
   m.evaluate_s = rd.Get<double>();

@@ -9,8 +9,8 @@
 //     (i32 wind_case, f64 wind_mean_mps, str status, f64 avg_power_W,
 //      f64 objective, i32 iterations, f64 solve_time_s, str replay_verdict,
 //      f64 replay_avg_power_W, f64 power_ceiling_W)
-//   | f64 record.elapsed_s | PlantSummary (f64 aep_net_MWh,
-//     f64 capital_per_kw, f64 lcoe_per_MWh, i32 infeasible_cases)
+//   | f64 record.elapsed_s | PlantSummary (f64 aep_MWh,
+//     f64 capex_per_kW, f64 lcoe_per_MWh, i32 infeasible_cases)
 //   | f64 evaluate_s (wall clock of the evaluate call)
 // with str = u32 length and the bytes.
 #ifndef FOWTCCD_APPS_MPI_PLANT_MESSAGE_H_

@@ -34,12 +34,12 @@ double CapitalCostSplit::Scaled(const CostFactors& f) const {
 CapitalCostModel::CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower,
                                    Corner upper)
     : steel_mass_kg_(std::move(steel_mass_kg)), lower_(lower), upper_(upper) {
-  if (!(std::isfinite(lower.capital_per_kw) &&
-        std::isfinite(upper.capital_per_kw))) {
+  if (!(std::isfinite(lower.capex_per_kW) &&
+        std::isfinite(upper.capex_per_kW))) {
     throw InputError(
         "capital cost calibration: corner costs must be finite, "
         "got " +
-        Num(lower.capital_per_kw) + " and " + Num(upper.capital_per_kw) +
+        Num(lower.capex_per_kW) + " and " + Num(upper.capex_per_kW) +
         " $/kW");
   }
   mass_lower_kg_ = SteelMassKg(lower.column_spacing_m, lower.column_diameter_m);
@@ -53,7 +53,7 @@ CapitalCostModel::CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower,
         At(lower.column_spacing_m, lower.column_diameter_m) + ", " +
         Num(mass_lower_kg_) + " kg");
   }
-  slope_ = (upper.capital_per_kw - lower.capital_per_kw) /
+  slope_ = (upper.capex_per_kW - lower.capex_per_kW) /
            (mass_upper_kg - mass_lower_kg_);
 }
 
@@ -80,7 +80,7 @@ double CapitalCostModel::SteelMassKg(double cs, double cd) const {
 }
 
 double CapitalCostModel::PerKw(double cs, double cd) const {
-  return lower_.capital_per_kw +
+  return lower_.capex_per_kW +
          slope_ * (SteelMassKg(cs, cd) - mass_lower_kg_);
 }
 
@@ -99,7 +99,7 @@ CapitalCostSplit CapitalCostModel::Split(double cs, double cd) const {
   CheckInBox(cs, cd);
   const double cs0 = lower_.column_spacing_m, cd0 = lower_.column_diameter_m;
   CapitalCostSplit s;
-  s.base_per_kw = lower_.capital_per_kw;
+  s.base_per_kw = lower_.capex_per_kW;
   s.spacing_per_kw = PerKw(cs, cd0) - s.base_per_kw;
   s.diameter_per_kw = PerKw(cs0, cd) - s.base_per_kw;
   s.interaction_per_kw =

@@ -56,7 +56,7 @@ class CapitalCostModel {
   struct Corner {
     double column_spacing_m;
     double column_diameter_m;
-    double capital_per_kw;
+    double capex_per_kW;
   };
 
   // Throws InputError unless m is finite at both corners and
@@ -83,7 +83,7 @@ class CapitalCostModel {
 
   // a [$/kW] and b [$/kW per kg of hull steel].
   double intercept_per_kw() const {
-    return lower_.capital_per_kw - slope_ * mass_lower_kg_;
+    return lower_.capex_per_kW - slope_ * mass_lower_kg_;
   }
   double per_kg_per_kw() const { return slope_; }
   const Corner& lower() const { return lower_; }

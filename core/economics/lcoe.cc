@@ -21,40 +21,40 @@ void RequireNonNegative(double v, const char* what) {
 
 }  // namespace
 
-double LcoePerMWh(double capital_per_kw, double opex_per_kw_yr,
+double LcoePerMWh(double capex_per_kW, double opex_per_kw_yr,
                   double fixed_charge_rate, double rated_power_W,
-                  double aep_net_MWh) {
-  RequireNonNegative(capital_per_kw, "capital cost [$/kW]");
+                  double aep_MWh) {
+  RequireNonNegative(capex_per_kW, "capital cost [$/kW]");
   RequireNonNegative(opex_per_kw_yr, "opex [$/kW/yr]");
   RequireNonNegative(fixed_charge_rate, "fixed charge rate");
-  RequireNonNegative(aep_net_MWh, "net AEP [MWh]");
+  RequireNonNegative(aep_MWh, "net AEP [MWh]");
   if (!(std::isfinite(rated_power_W) && rated_power_W > 0)) {
     throw InputError("LCOE: rated power must be finite and > 0 W, got " +
                      Num(rated_power_W));
   }
   const double annual_cost =
-      (fixed_charge_rate * capital_per_kw + opex_per_kw_yr) * rated_power_W *
+      (fixed_charge_rate * capex_per_kW + opex_per_kw_yr) * rated_power_W *
       1e-3;
-  if (aep_net_MWh == 0) return std::numeric_limits<double>::infinity();
-  return annual_cost / aep_net_MWh;
+  if (aep_MWh == 0) return std::numeric_limits<double>::infinity();
+  return annual_cost / aep_MWh;
 }
 
 PlantEconomics ComputePlantEconomics(const CostConfig& cost,
                                      double rated_power_W,
-                                     double capital_per_kw,
+                                     double capex_per_kW,
                                      const std::vector<CaseResult>& cases) {
   const Weibull weibull(cost.weibull_shape, cost.weibull_scale_mps);
   Aep aep =
       ComputeAep(cases, weibull, cost.aep_weighting, cost.wake_loss_factor);
   PlantEconomics e;
   e.lcoe_per_MWh =
-      LcoePerMWh(capital_per_kw, cost.opex_per_kw_yr, cost.fixed_charge_rate,
+      LcoePerMWh(capex_per_kW, cost.opex_per_kw_yr, cost.fixed_charge_rate,
                  rated_power_W, aep.net_MWh);
   e.cases = std::move(aep.cases);
   e.weight_sum = aep.weight_sum;
   e.aep_gross_MWh = aep.gross_MWh;
-  e.aep_net_MWh = aep.net_MWh;
-  e.capital_per_kw = capital_per_kw;
+  e.aep_MWh = aep.net_MWh;
+  e.capex_per_kW = capex_per_kW;
   e.opex_per_kw_yr = cost.opex_per_kw_yr;
   e.infeasible_cases = aep.infeasible_cases;
   return e;
@@ -65,10 +65,10 @@ PlantEconomics EvaluatePlantEconomics(const StudyConfig& config,
                                       double column_spacing_m,
                                       double column_diameter_m,
                                       const std::vector<CaseResult>& cases) {
-  const double capital_per_kw = capital.ScaledPerKw(
+  const double capex_per_kW = capital.ScaledPerKw(
       column_spacing_m, column_diameter_m, ConfiguredCostFactors(config.cost));
   return ComputePlantEconomics(config.cost, config.schedule.rated_power_W,
-                               capital_per_kw, cases);
+                               capex_per_kW, cases);
 }
 
 }  // namespace fowtccd

@@ -21,16 +21,16 @@ namespace fowtccd {
 
 // Throws InputError unless capex, opex, fcr and the rating are finite and
 // >= 0 (rating > 0) and the net AEP is finite and >= 0.
-double LcoePerMWh(double capital_per_kw, double opex_per_kw_yr,
+double LcoePerMWh(double capex_per_kW, double opex_per_kw_yr,
                   double fixed_charge_rate, double rated_power_W,
-                  double aep_net_MWh);
+                  double aep_MWh);
 
 struct PlantEconomics {
   std::vector<CaseEnergy> cases;  // weight, energy, feasible flag per case
   double weight_sum = 0;
   double aep_gross_MWh = 0;
-  double aep_net_MWh = 0;
-  double capital_per_kw = 0;
+  double aep_MWh = 0;
+  double capex_per_kW = 0;
   double opex_per_kw_yr = 0;
   double lcoe_per_MWh = 0;
   int infeasible_cases = 0;
@@ -41,7 +41,7 @@ struct PlantEconomics {
 // rated power P_rated. Throws InputError as ComputeAep and LcoePerMWh.
 PlantEconomics ComputePlantEconomics(const CostConfig& cost,
                                      double rated_power_W,
-                                     double capital_per_kw,
+                                     double capex_per_kW,
                                      const std::vector<CaseResult>& cases);
 
 // The same for the design (c_s, c_d) of a study: capital cost C_F from

@@ -82,7 +82,7 @@ PlantSummary StoredSummary(const std::optional<PlantEconomics>& economics) {
     s.lcoe_per_MWh = std::numeric_limits<double>::infinity();
     return s;
   }
-  return {economics->aep_net_MWh, economics->capital_per_kw, economics->lcoe_per_MWh,
+  return {economics->aep_MWh, economics->capex_per_kW, economics->lcoe_per_MWh,
           economics->infeasible_cases};
 }
 

@@ -73,11 +73,11 @@ PlantProblem::PlantProblem(const StudyConfig& config, const StudyConfig& costed,
   all_unit_ = unit_cases(-1);
   problem_.numerator = [this](const Eigen::VectorXd& x) {
     const PlantEconomics e = EvaluatePlantEconomics(costed_, capital_, x(0), x(1), all_unit_);
-    return e.lcoe_per_MWh * e.aep_net_MWh;
+    return e.lcoe_per_MWh * e.aep_MWh;
   };
   for (size_t k = 0; k < means.size(); ++k) {
     problem_.case_weights.push_back(
-        EvaluatePlantEconomics(costed_, capital_, lo(0), lo(1), unit_cases(k)).aep_net_MWh);
+        EvaluatePlantEconomics(costed_, capital_, lo(0), lo(1), unit_cases(k)).aep_MWh);
   }
   problem_.admissible = [this](const Eigen::VectorXd& x) {
     return DesignAdmissible(config_, rotor_, x(0), x(1));

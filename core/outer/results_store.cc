@@ -42,8 +42,8 @@ CREATE TABLE plants (
   reason TEXT NOT NULL,
   n_solves INTEGER NOT NULL CHECK (n_solves >= 0),
   elapsed_s REAL,
-  aep_net_MWh REAL,
-  capital_per_kw REAL,
+  aep_MWh REAL,
+  capex_per_kW REAL,
   lcoe_per_MWh REAL,
   infeasible_cases INTEGER NOT NULL CHECK (infeasible_cases >= 0),
   digest TEXT CHECK (length(digest) = 16),
@@ -75,7 +75,7 @@ CREATE VIEW solve_rows AS
 
 constexpr const char* kPlantColumns =
     "id, cs_m, cd_m, theta_max_deg, omega_max_radps, design_feasible, "
-    "reason, elapsed_s, n_solves, aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
+    "reason, elapsed_s, n_solves, aep_MWh, capex_per_kW, lcoe_per_MWh, "
     "infeasible_cases, digest";
 constexpr const char* kKeyMatch =
     "settings_hash = ?1 AND cs_m = ?2 AND cd_m = ?3 AND theta_max_deg = ?4 "
@@ -144,8 +144,8 @@ std::string PlantDigest(const PlantRecord& r, const PlantSummary& m) {
   text(r.reason);
   num(r.elapsed_s);
   t += std::to_string(r.solves.size()) + ";";
-  num(m.aep_net_MWh);
-  num(m.capital_per_kw);
+  num(m.aep_MWh);
+  num(m.capex_per_kW);
   num(m.lcoe_per_MWh);
   t += std::to_string(m.infeasible_cases) + ";";
   for (const SolveRecord& v : r.solves) {
@@ -349,8 +349,8 @@ StoredPlant ReadPlant(sqlite3* db, const std::string& path, const Statement& row
   r.reason = row.ColumnText(6);
   r.elapsed_s = row.ColumnReal(7);
   const long long n_solves = row.ColumnInt(8);
-  out.summary.aep_net_MWh = row.ColumnReal(9);
-  out.summary.capital_per_kw = row.ColumnReal(10);
+  out.summary.aep_MWh = row.ColumnReal(9);
+  out.summary.capex_per_kW = row.ColumnReal(10);
   out.summary.lcoe_per_MWh = row.ColumnReal(11);
   out.summary.infeasible_cases = static_cast<int>(row.ColumnInt(12));
   const std::string digest = row.ColumnText(13);
@@ -400,10 +400,16 @@ StoredPlant ReadPlant(sqlite3* db, const std::string& path, const Statement& row
   return out;
 }
 
-// Store version 2 -> 3: adds plants.digest, computed from the rows as they
+// Store version 2 -> 3: renames aep_net_MWh and capital_per_kw to aep_MWh and
+// capex_per_kW and adds plants.digest, computed from the rows as they
 // are (the file has passed SQLite's quick check; what version 2 stored
 // cannot be verified further). In the caller's transaction.
 void MigrateAddDigest(sqlite3* db, const std::string& path) {
+  // Version 3 also names the economics columns as every output file does.
+  Exec(db, path,
+       "ALTER TABLE plants RENAME COLUMN aep_net_MWh TO aep_MWh; "
+       "ALTER TABLE plants RENAME COLUMN capital_per_kw TO capex_per_kW",
+       "renaming the economics columns");
   Exec(db, path, "ALTER TABLE plants ADD COLUMN digest TEXT CHECK (length(digest) = 16)",
        "adding the plant digests");
   std::vector<std::pair<long long, std::string>> digests;
@@ -580,7 +586,7 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
     Statement p(db_,
                 "INSERT INTO plants (settings_hash, cs_m, cd_m, theta_max_deg, "
                 "omega_max_radps, design_feasible, reason, n_solves, "
-                "elapsed_s, aep_net_MWh, capital_per_kw, lcoe_per_MWh, "
+                "elapsed_s, aep_MWh, capex_per_kW, lcoe_per_MWh, "
                 "infeasible_cases, digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
                 "?9, ?10, ?11, ?12, ?13, ?14)",
                 path_);
@@ -589,8 +595,8 @@ void ResultsStore::PutPlant(const std::string& hash, const PlantRecord& record,
         .Text(7, record.reason)
         .Int(8, static_cast<long long>(record.solves.size()))
         .Real(9, record.elapsed_s)
-        .Real(10, summary.aep_net_MWh)
-        .Real(11, summary.capital_per_kw)
+        .Real(10, summary.aep_MWh)
+        .Real(11, summary.capex_per_kW)
         .Real(12, summary.lcoe_per_MWh)
         .Int(13, summary.infeasible_cases)
         .Text(14, PlantDigest(record, summary));

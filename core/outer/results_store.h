@@ -50,8 +50,8 @@ std::string SettingsHash(const std::string& canonical_text);
 // kept beside the plant for inspection; a recompute with other cost
 // settings reads the solves instead.
 struct PlantSummary {
-  double aep_net_MWh = 0;     // net annual energy production
-  double capital_per_kw = 0;  // capital cost C_F [$/kW]
+  double aep_MWh = 0;     // net annual energy production
+  double capex_per_kW = 0;  // capital cost C_F [$/kW]
   double lcoe_per_MWh = 0;    // +infinity when no case is feasible
   int infeasible_cases = 0;   // cases whose solve was not optimal
 };
