@@ -13,4 +13,4 @@ cmake --build build-asan -j"$(nproc)" --target unit_tests
 cd build-asan
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --output-on-failure -j"$(nproc)" -E "^(Cli|SweepCli|OptimizeCli|Mpi|MpiSweep|MpiOptimize)\.|^include_layering$|^plot_sweep$"
+ctest --output-on-failure -j"$(nproc)" -E "^(Cli|SweepCli|OptimizeCli|Mpi|MpiSweep|MpiOptimize)\.|^include_layering$|^plot_sweep$|_NOT_BUILT$"
