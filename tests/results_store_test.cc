@@ -542,8 +542,21 @@ TEST(ResultsStore, ReadOnlyFileOrFolderIsAOneLineErrorAndUntouched) {
     EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
     if (c.existing) {
       EXPECT_EQ(ReadBytes(path), before);
+      // Refused before SQLite opened it: no read-only -wal or -shm left,
+      // so once the permission is fixed the same user's run works.
+      EXPECT_FALSE(fs::exists(path + "-wal"));
+      EXPECT_FALSE(fs::exists(path + "-shm"));
+      ASSERT_EQ(chmod(path.c_str(), 0666), 0);
+      ASSERT_EQ(chmod(dir.c_str(), 0777), 0);
+      const std::string fixed = InChild(
+          [&] {
+            ResultsStore s = ResultsStore::Open(path, kSettingsA);
+            s.PutPlant(s.hash(), StoreTestPlant(3, 11), StoreTestSummary(3));
+          },
+          /*as_nobody=*/true);
+      EXPECT_EQ(fixed, "OK") << fixed;
       ResultsStore s = ResultsStore::Open(path, kSettingsA);
-      EXPECT_EQ(s.CountSolves(s.hash()), 33);
+      EXPECT_EQ(s.CountSolves(s.hash()), 44);
     } else {
       EXPECT_FALSE(fs::exists(path));
     }

@@ -1,6 +1,7 @@
 #include "core/outer/results_store.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -452,6 +453,27 @@ ResultsStore ResultsStore::Open(const std::string& path,
     if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) == 0 && !ec) {
       throw InputError(path + ": an empty file (0 bytes), not a results store; remove it to "
                               "start a new one");
+    }
+    // A read-only store is refused before SQLite opens it: opened, it would
+    // leave -wal and -shm files as read-only as the store, and the next run
+    // would fail on them after the user fixed the store's permission.
+    if (std::filesystem::exists(path, ec) && ::access(path.c_str(), W_OK) != 0) {
+      throw InputError(path + ": cannot write the results store (read-only file or folder)");
+    }
+    // Such files left by an earlier run: the shared-memory index is rebuilt
+    // from the log, and an empty log holds nothing; the caller holds the
+    // folder's lock, so no other run has them open. A log with content is
+    // not touched.
+    for (const char* suffix : {"-shm", "-wal"}) {
+      const std::string side = path + suffix;
+      if (!std::filesystem::exists(side, ec) || ::access(side.c_str(), W_OK) == 0) continue;
+      const bool empty_log = std::string(suffix) == "-wal" && std::filesystem::file_size(side, ec) == 0;
+      if (std::string(suffix) == "-shm" || empty_log) {
+        std::filesystem::remove(side, ec);
+      } else {
+        throw InputError(side + ": read-only and not empty; make it writable (it holds results "
+                                "not yet in " + path + ")");
+      }
     }
   }
   Handle h;
