@@ -178,6 +178,9 @@ TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
       {"--initial=store", "--initial"},  // no store in the folder
       {"--initial=8x8", "--budget"},     // more admissible plants than 40
       {"--budget=0", "--budget"},
+      {"--budget=100000", "--budget: expected 1..2000 plant evaluations"},
+      {"--initial=9999x9999", "--initial: '9999x9999' has 99980001 points, more than the largest budget"},
+      {"--initial=lhs:5000", "--initial: 'lhs:5000' has 5000 points"},
       {"--batch=0", "--batch"},
       {"--tolerance=0", "--tolerance"},
       {"--tolerance=2", "--tolerance"},

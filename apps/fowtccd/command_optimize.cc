@@ -43,7 +43,8 @@ DEFINE_string(initial, "4x4",
               "optimize: initial design, NSxND grid over the plant box, lhs:N (a Latin "
               "hypercube of N points, fixed seed) or store (every plant stored in "
               "--out's results.sqlite at these limits, e.g. a coarse sweep's) (default: 4x4)");
-DEFINE_int32(budget, 40, "optimize: plant evaluations, the initial design included (default: 40)");
+DEFINE_int32(budget, 40,
+             "optimize: plant evaluations, the initial design included, 1..2000 (default: 40)");
 DEFINE_int32(batch, 1,
              "optimize: plants proposed per iteration, q >= 1 (default: the number of MPI "
              "processes, 1 without mpirun)");
@@ -61,6 +62,10 @@ namespace fs = std::filesystem;
 // The Latin hypercube's seed: fixed, so that a rerun asks for the same plants
 // (and finds them in the store).
 constexpr std::uint64_t kLatinHypercubeSeed = 20240613;
+// The largest --budget: every surrogate holds n x n matrices of the n
+// plants evaluated (2,000: 32 MB each, one per wind case and classifier),
+// and the studies need dozens; 100,000 would need 80 GB a matrix.
+constexpr int kMaxBudget = 2000;
 // The plot's surrogate map: points per axis of the plant box.
 constexpr int kMapPoints = 61;
 
@@ -75,12 +80,23 @@ Eigen::MatrixXd InitialFromFlags(const Eigen::VectorXd& lo, const Eigen::VectorX
     return true;
   };
   int a = 0, b = 0;
+  // No design larger than the largest budget is built (9999x9999 would be
+  // 10^8 points before the budget check refuses it).
+  const auto bounded = [&](long long points) {
+    if (points > kMaxBudget) {
+      throw FlagError("initial", "'" + v + "' has " + std::to_string(points) +
+                                     " points, more than the largest budget (" +
+                                     std::to_string(kMaxBudget) + ")");
+    }
+  };
   if (v.rfind("lhs:", 0) == 0 && count(v.substr(4), &a) && a >= 2) {
+    bounded(a);
     return LatinHypercube(lo, hi, a, kLatinHypercubeSeed);
   }
   const size_t x = v.find('x');
   if (x != std::string::npos && count(v.substr(0, x), &a) && count(v.substr(x + 1), &b) &&
       a >= 1 && b >= 1) {
+    bounded(static_cast<long long>(a) * b);
     return GridDesign(lo, hi, a, b);
   }
   throw FlagError("initial",
@@ -117,9 +133,9 @@ void OptionsFromFlags(int ranks, int local_ranks, Setup* s) {
     throw FlagError("model", "expected cases or lcoe, got '" + FLAGS_model + "'");
   }
   o.model = FLAGS_model == "cases" ? OptimizerModel::kCases : OptimizerModel::kSingle;
-  if (FLAGS_budget < 1 || FLAGS_budget > 100000) {
-    throw FlagError("budget", "expected 1..100000 plant evaluations, got " +
-                                  std::to_string(FLAGS_budget));
+  if (FLAGS_budget < 1 || FLAGS_budget > kMaxBudget) {
+    throw FlagError("budget", "expected 1.." + std::to_string(kMaxBudget) +
+                                  " plant evaluations, got " + std::to_string(FLAGS_budget));
   }
   o.budget = FLAGS_budget;
   // Default: one plant per process, so every process has work.

@@ -33,7 +33,9 @@
 #include "core/util/staged_output.h"
 #include "core/util/text.h"
 
-DEFINE_string(grid, "", "sweep: plants per axis, NSxND (default: the config's plant_grid counts)");
+DEFINE_string(grid, "",
+              "sweep: plants per axis, NSxND, at most 10^6 plants with the pitch limits "
+              "(default: the config's plant_grid counts)");
 DEFINE_string(cs_range, "",
               "sweep: column spacing range MIN,MAX in m (default: the config's plant_grid)");
 DEFINE_string(cd_range, "",
