@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -18,13 +19,18 @@ namespace fowtccd {
 
 namespace {
 
-// A number as its value (%.17g of the double: 0.785 and 0.7850 are one
-// setting), any other scalar as written.
+// A number as its value (the double's shortest round-trip text: 0.785 and
+// 0.7850 are one setting), any other scalar as written.
 std::string CanonicalScalar(const std::string& s) {
   double v = 0;
   if (!ParseDouble(s, &v) || !std::isfinite(v)) return s;
+  // The shortest of %.15g, %.16g, %.17g that reads back as v (0.3948, not
+  // 0.39479999999999998; the same double, so the same text, either way).
   char b[32];
-  std::snprintf(b, sizeof(b), "%.17g", v == 0 ? 0.0 : v);
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof(b), "%.*g", digits, v == 0 ? 0.0 : v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
   return b;
 }
 

@@ -6,8 +6,8 @@
 // `cost` section: economics are recomputed from stored solves; `name`;
 // `linearization.threads`; the two tables' paths, whose contents are hashed
 // below), emitted with every map's keys sorted recursively (YAML::Emitter,
-// block style) and every number as its value (%.17g: `0.785` and `0.7850`
-// are one setting): comments, blank lines, key order and how a number is
+// block style) and every number as its value (the shortest text that reads
+// back as the same double: `0.785` and `0.7850` are one setting): comments, blank lines, key order and how a number is
 // written do not change it; any other value does.
 // Then two lines for the rotor-performance table the config names
 // (turbine.rotor.performance_table, resolved relative to the config file):
