@@ -59,9 +59,9 @@
 //               or Theta_p > Theta_max + 0.5 deg;
 //   consistent  otherwise.
 // The margins are measured: the open-loop replays of the ROM's own 6 deg
-// optima at the nominal plant exceed omega_max by at most 1.7 % (case 5)
-// and Theta_max by at most 0.08 deg (case 4), with power within 1.2 % for
-// cases 2-11; case 1 (4 m/s) replays 4.4 % above its optimum (model error:
+// optima at the nominal plant exceed omega_max by at most 1.4 % (case 5;
+// 1.7 % before the schedule's peak shaving) and stay below Theta_max, with
+// power within 0.9 % for cases 2-11; case 1 (4 m/s) replays 4.4 % above its optimum (model error:
 // the optimum runs the rotor ~30 % below the operating point its linear
 // models are taken at). Nothing feeds back in an open-loop replay; a
 // tracking replay (torque and blade pitch proportional to the speed error
