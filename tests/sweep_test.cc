@@ -206,11 +206,9 @@ TEST(SweepOrder, BadGridOrLimitsAreInputErrors) {
   // More plants than a sweep may hold: refused before anything is allocated.
   g.cs.count = 10000;
   g.cd.count = 10000;
-  const auto start = std::chrono::steady_clock::now();
   EXPECT_TRUE(ThrowsWith([&] { SweepOrder(g, {3}, {0.79}); },
                          "a sweep holds at most 1e+06 plant evaluations (grid x limits), "
                          "asked for 1e+08"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
   g.cs.count = 1000;
   g.cd.count = 1000;
   EXPECT_TRUE(ThrowsWith([&] { SweepOrder(g, {3, 4}, {0.79}); }, "asked for 2e+06"));

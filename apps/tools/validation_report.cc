@@ -106,21 +106,6 @@ WindOnMesh CaseMesh(const StudyConfig& config, int index) {
   return ResampleWind(wind, config.solver.nodes, horizon, wind.t_s.front());
 }
 
-// eta 1/2 rho A Cp_max <w^3> over the mesh (trapezoid), W: the most power
-// the rotor takes from the wind in steady operation.
-double RotorCeiling(const StudyConfig& config, const RotorPerformance& rotor,
-                    const WindOnMesh& mesh) {
-  double w3 = 0;
-  for (int k = 0; k + 1 < mesh.w_mps.size(); ++k) {
-    w3 += 0.5 * (std::pow(mesh.w_mps(k), 3) + std::pow(mesh.w_mps(k + 1), 3)) *
-          (mesh.t_s(k + 1) - mesh.t_s(k));
-  }
-  w3 /= mesh.t_s(mesh.t_s.size() - 1) - mesh.t_s(0);
-  const double r = config.rotor.tip_radius_m;
-  return config.drivetrain.generator_efficiency * 0.5 * config.environment.air_density_kgpm3 *
-         M_PI * r * r * rotor.cp_table().maxCoeff() * w3;
-}
-
 // A model set as the file holds it, opened, and the gains removed.
 struct OpenFastModels {
   LinearModelSet shipped, opened;
@@ -135,7 +120,7 @@ OpenFastModels ReadOpenFast(const std::string& spec, const StudyConfig& config,
   return m;
 }
 
-std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& rotor,
+std::string OpenLoopSection(const StudyConfig& config, const FowtModel& nominal_rom,
                             const LinearModelSet& rom, const OpenFastModels& mat,
                             const OpenFastModels& lin) {
   const TorqueFeedbackReport &km = mat.removed, &kl = lin.removed;
@@ -192,7 +177,7 @@ std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& r
        "Problem (OC), nominal plant, Theta_max = 6 deg, no output bounds, the "
        "generated wind of each case; average generator power, MW. The ceiling "
        "is eta 1/2 rho A Cp_max <w^3> over the case's wind (Cp_max of the rotor "
-       "table); the rotor's kinetic energy at the speed bound adds at most "
+       "table's interpolant, core/replay/replay.h); the rotor's kinetic energy at the speed bound adds at most "
        "~0.16 MW over 600 s.\n\n"
        "| case (mean wind) | ROM | SS2py opened | SS2py as shipped | .lin opened | .lin as shipped | rotor ceiling |\n"
        "|---|---|---|---|---|---|---|\n";
@@ -202,7 +187,10 @@ std::string OpenLoopSection(const StudyConfig& config, const RotorPerformance& r
     for (const LinearModelSet* s : {&rom, &mat.opened, &mat.shipped, &lin.opened, &lin.shipped}) {
       o << F(CasePower(*s, config, mesh) / 1e6, 3) << " | ";
     }
-    o << F(RotorCeiling(config, rotor, mesh) / 1e6, 3) << " |\n";
+    const PowerCeiling ceiling = ComputePowerCeiling(
+        nominal_rom.params(), CpMax(nominal_rom.rotor()).cp, mesh.w_mps,
+        mesh.t_s(1) - mesh.t_s(0), 0.0);
+    o << F(ceiling.aero_W / 1e6, 3) << " |\n";
   }
   o << "\nCommands (with `--torque-feedback=keep` for \"as shipped\"):\n\n"
        "```\n"
@@ -385,7 +373,7 @@ int DoMain() {
     << " over the four channels. The paper reports ~1e-5 dB for its OpenFAST "
        "grid; the ROM's pitch mode moves more with c_d across a 3 m cell, so its "
        "bilinear error is larger; `--plant-interp=cubic` is the smooth option.\n\n";
-  o << OpenLoopSection(config, *rotor, rom_set, mat_models, lin_models);
+  o << OpenLoopSection(config, rom, rom_set, mat_models, lin_models);
 
   // The optima replayed on the nonlinear ROM (docs/ocp.md, "Replay").
   const OcpOptions oo = OcpOptionsFromConfig(config);
