@@ -118,10 +118,12 @@ SweepWriter::SweepWriter(const std::vector<PlantKey>& order, ResultsStore* store
       pending_.push_back(i);
       continue;
     }
+    // One verified read of the plant; its infeasible cases are those of its
+    // solves that are not optimal (what the stored summary counts).
     const std::optional<PlantRecord> rec = store_->FindPlant(hash_, order[i]);
-    const std::optional<PlantSummary> sum = store_->FindSummary(hash_, order[i]);
     const bool feasible = rec->design_feasible;
-    const int cases = sum->infeasible_cases;
+    int cases = 0;
+    for (const SolveRecord& v : rec->solves) cases += v.status == OcpStatus::kOptimal ? 0 : 1;
     ++summary_.reused;
     if (!feasible) ++summary_.infeasible_designs;
     summary_.infeasible_cases += cases;
