@@ -3,11 +3,14 @@
 #include "core/config/study_config.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 
+#include "core/config/canonical_settings.h"
+#include "core/config/yaml_section.h"
 #include "core/ocp/ocp_problem.h"
 #include "core/util/paths.h"
 #include "tests/test_util.h"
@@ -16,6 +19,7 @@ namespace fowtccd {
 namespace {
 
 using testing::ThrowsWith;
+namespace fs = std::filesystem;
 
 std::string DefaultText() { return testing::ReadFile(DefaultConfigPath()); }
 
@@ -356,6 +360,219 @@ TEST(StudyConfig, OcpOptionsAreTheConfigValues) {
   EXPECT_DOUBLE_EQ(given.theta_max_rad, 4.0 * M_PI / 180);
   EXPECT_EQ(given.omega_max_radps, 0.7);
   EXPECT_FALSE(OcpOptionsFromConfig(c, std::nullopt, 0.0).IsValid(nullptr));
+}
+
+// --- base: inheritance (core/config/yaml_section.h) ---
+
+// Whether two YAML trees hold the same values: mappings as unordered sets of
+// keys, lists in order, scalars as written.
+::testing::AssertionResult SameTree(const YAML::Node& a, const YAML::Node& b,
+                                    const std::string& path = "") {
+  if (a.Type() != b.Type()) return ::testing::AssertionFailure() << path << ": types differ";
+  if (a.IsScalar() && a.Scalar() != b.Scalar()) {
+    return ::testing::AssertionFailure() << path << ": " << a.Scalar() << " vs " << b.Scalar();
+  }
+  if (a.IsSequence() || a.IsMap()) {
+    if (a.size() != b.size()) return ::testing::AssertionFailure() << path << ": sizes differ";
+  }
+  if (a.IsSequence()) {
+    for (size_t i = 0; i < a.size(); ++i) {
+      auto r = SameTree(a[i], b[i], path + "[" + std::to_string(i) + "]");
+      if (!r) return r;
+    }
+  }
+  if (a.IsMap()) {
+    for (const auto& kv : a) {
+      const std::string k = kv.first.Scalar();
+      if (!b[k]) return ::testing::AssertionFailure() << path << "." << k << ": only in one";
+      auto r = SameTree(kv.second, b[k], path + "." + k);
+      if (!r) return r;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// A base study (the default text, `edits` applied) with its two tables in
+// dir/base/, and a variant folder dir/variant/ beside it without tables.
+struct Chain {
+  std::string dir, base, variant_dir;
+  std::string base_text;
+};
+Chain MakeChain(const std::string& tag,
+                const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+  Chain c;
+  c.dir = testing::TempDir(tag);
+  fs::create_directories(c.dir + "/base");
+  fs::create_directories(c.dir + "/variant");
+  for (const char* t : {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt"}) {
+    fs::copy_file(DataDir() + "/" + t, c.dir + "/base/" + t);
+  }
+  c.base_text = testing::Edited(DefaultText(), edits);
+  c.base = c.dir + "/base/study.yaml";
+  testing::WriteFile(c.base, c.base_text);
+  c.variant_dir = c.dir + "/variant";
+  return c;
+}
+
+std::string WriteVariant(const Chain& c, const std::string& text,
+                         const std::string& name = "v.yaml") {
+  const std::string path = c.variant_dir + "/" + name;
+  testing::WriteFile(path, text);
+  return path;
+}
+
+const char* kVariant =
+    "schema_version: 1\n"
+    "base: ../base/study.yaml\n"
+    "solver:\n"
+    "  nodes: 241\n"
+    "linearization:\n"
+    "  wind_speeds_mps: [3, 11, 25]\n";
+
+// A variant overriding one scalar and one list is the base with exactly
+// those two changed (the merged tree equals the edited full copy's), and the
+// base's relative table paths resolve against the base's folder although
+// the variant is in another folder.
+TEST(StudyInheritance, OverridesOneScalarAndOneListAndKeepsTheRest) {
+  const Chain c = MakeChain("inherit");
+  const std::string v = WriteVariant(c, kVariant);
+  const std::string full = c.dir + "/base/full.yaml";
+  testing::WriteFile(full, testing::Edited(c.base_text,
+                                           {{"  nodes: 2500", "  nodes: 241"},
+                                            {"wind_speeds_mps: [3, 4, 5, 6, 7, 8, 9, 10, 11, "
+                                             "12, 13, 14, 15, 16, 17, 18, 19,\n"
+                                             "                    20, 21, 22, 23, 24, 25]",
+                                             "wind_speeds_mps: [3, 11, 25]"}}));
+  EXPECT_TRUE(SameTree(YamlSection::LoadFile(v).Tree(), YamlSection::LoadFile(full).Tree()));
+  EXPECT_FALSE(SameTree(YamlSection::LoadFile(v).Tree(), YamlSection::LoadFile(c.base).Tree()));
+  // The store's key is the merged YAML's: the variant shares the full copy's.
+  EXPECT_EQ(CanonicalSettingsText(v), CanonicalSettingsText(full));
+  EXPECT_NE(CanonicalSettingsText(v), CanonicalSettingsText(c.base));
+
+  const StudyConfig sv = LoadStudyConfig(v), sb = LoadStudyConfig(c.base);
+  EXPECT_EQ(sv.solver.nodes, 241);
+  EXPECT_EQ(sv.linearization.wind_speeds_mps, (std::vector<double>{3, 11, 25}));
+  EXPECT_EQ(sb.solver.nodes, 2500);
+  EXPECT_EQ(sv.solver.backend, sb.solver.backend);
+  EXPECT_EQ(sv.wind_cases.seeds, sb.wind_cases.seeds);
+  EXPECT_EQ(sv.constraints.gen_speed_max_radps, sb.constraints.gen_speed_max_radps);
+  EXPECT_EQ(sv.cost.capital_at_max_plant_per_kw, sb.cost.capital_at_max_plant_per_kw);
+  EXPECT_EQ(sv.name, sb.name);
+  EXPECT_EQ(sv.source_file, v);
+  // Both tables are named in the base only: they resolve in dir/base/.
+  EXPECT_EQ(fs::path(sv.rotor.performance_table).lexically_normal(),
+            fs::path(c.dir + "/base/iea15_rotor_performance.txt").lexically_normal());
+  EXPECT_EQ(sv.schedule.peak_shaving.wind_mps, sb.schedule.peak_shaving.wind_mps);
+  // One the variant names resolves in the variant's folder.
+  fs::create_directories(c.variant_dir + "/tables");
+  testing::WriteFile(c.variant_dir + "/tables/ps.txt", "4 0.1 0.5\n6 0.3 0.7\n");
+  const std::string own = WriteVariant(
+      c, std::string(kVariant) + "turbine:\n  schedule:\n    peak_shaving_table: tables/ps.txt\n",
+      "own.yaml");
+  const StudyConfig so = LoadStudyConfig(own);
+  EXPECT_EQ(so.schedule.peak_shaving.wind_mps, (std::vector<double>{4, 6}));
+  EXPECT_EQ(fs::path(so.rotor.performance_table).lexically_normal(),
+            fs::path(c.dir + "/base/iea15_rotor_performance.txt").lexically_normal());
+}
+
+// Bases chain; the nearest file wins.
+TEST(StudyInheritance, BasesChain) {
+  const Chain c = MakeChain("inherit_chain");
+  WriteVariant(c, kVariant, "middle.yaml");
+  const std::string top = WriteVariant(
+      c, "schema_version: 1\nbase: middle.yaml\nsolver:\n  backend: ipopt\n", "top.yaml");
+  const StudyConfig s = LoadStudyConfig(top);
+  EXPECT_EQ(s.solver.nodes, 241);  // from middle.yaml
+  EXPECT_EQ(s.solver.backend, "ipopt");
+  EXPECT_EQ(s.linearization.wind_speeds_mps.size(), 3u);
+  EXPECT_EQ(s.wind_cases.mean_speeds_mps.size(), 11u);  // from the base
+}
+
+// An error names the file and line the value was written in: the derived
+// file's for its own values, the base's for inherited ones.
+TEST(StudyInheritance, ErrorsNameTheFileTheValueWasWrittenIn) {
+  const Chain c = MakeChain("inherit_errors");
+  const std::string v = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nsolver:\n  nodes: 1000000\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(v); },
+                         v + ":4: solver.nodes: value 1000000 is out of range"));
+  const std::string list = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nwind_cases:\n  mean_speeds_mps:\n"
+         "    [4, x, 8, 10, 12, 14, 16, 18, 20, 22, 24]\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(list); },
+                         list + ":5: wind_cases.mean_speeds_mps[1]: expected a number"));
+  // A cross-field rule broken by the derived value names it.
+  const std::string cross = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nturbine:\n  schedule:\n"
+         "    min_gen_speed_radps: 0.9\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(cross); },
+                         cross + ":5: turbine.schedule.min_gen_speed_radps: must be below"));
+  const std::string unknown = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nconstraints:\n  gen_speed_max_radps: 0.9\n"
+         "  gen_speed_max_typo: 0.9\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(unknown); },
+                         unknown + ":5: constraints.gen_speed_max_typo: unknown key"));
+  const std::string top_unknown =
+      WriteVariant(c, "schema_version: 1\nbase: ../base/study.yaml\nsolvers: {}\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(top_unknown); },
+                         top_unknown + ":3: solvers: unknown key"));
+
+  // A bad value the variant inherits names the base's line.
+  const Chain bad = MakeChain("inherit_errors_base", {{"  nodes: 2500", "  nodes: 1000000"}});
+  const std::string ok = WriteVariant(bad, kVariant);
+  const std::string inherits = WriteVariant(
+      bad, "schema_version: 1\nbase: ../base/study.yaml\nsolver:\n  backend: ipopt\n",
+      "inherits.yaml");
+  EXPECT_EQ(LoadStudyConfig(ok).solver.nodes, 241);  // overridden: no error
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(inherits); },
+                         bad.base + ":" + std::to_string(LineOf(bad.base_text, "  nodes: 1000000")) +
+                             ": solver.nodes: value 1000000 is out of range"));
+  const Chain typo = MakeChain("inherit_errors_typo",
+                               {{"  backend: ceres", "  backend: ceres\n  backend_typo: 1"}});
+  const std::string v2 = WriteVariant(typo, kVariant);
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(v2); },
+                         typo.base + ":" +
+                             std::to_string(LineOf(typo.base_text, "  backend_typo")) +
+                             ": solver.backend_typo: unknown key"));
+  // A missing key names the mapping where it should be.
+  const Chain missing = MakeChain("inherit_errors_missing", {{"  backend: ceres\n", ""}});
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(WriteVariant(missing, kVariant)); },
+                         "solver: missing key 'backend'"));
+}
+
+// The strict rules hold in every file of a chain; bases that cannot be read
+// or close a cycle, and schema versions that differ, are refused.
+TEST(StudyInheritance, RefusesBadChains) {
+  const Chain c = MakeChain("inherit_refused");
+  const std::string dup = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nsolver:\n  nodes: 241\n  nodes: 242\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(dup); },
+                         dup + ":5: solver.nodes: key given twice"));
+  const std::string anchor = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\nsolver:\n  nodes: &n 241\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(anchor); }, anchor + ":4: YAML anchors"));
+  const std::string gone = WriteVariant(c, "schema_version: 1\nbase: nowhere.yaml\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(gone); },
+                         gone + ":2: base: cannot open the base study file"));
+  const std::string list = WriteVariant(c, "schema_version: 1\nbase: [a.yaml]\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(list); },
+                         list + ":2: base: expected the file name"));
+  // Cycles, of one file and of two.
+  const std::string self = WriteVariant(c, "schema_version: 1\nbase: self.yaml\n", "self.yaml");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(self); },
+                         self + ":2: base: the chain of bases is a cycle: " + self + " -> "));
+  const std::string a = WriteVariant(c, "schema_version: 1\nbase: b.yaml\n", "a.yaml");
+  const std::string b = WriteVariant(c, "schema_version: 1\nbase: a.yaml\n", "b.yaml");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(a); },
+                         "base: the chain of bases is a cycle: " + a + " -> " + b + " -> "));
+  // schema_version: in every file, the same.
+  const std::string none = WriteVariant(c, "base: ../base/study.yaml\nsolver:\n  nodes: 241\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(none); },
+                         none + ":1: top level: missing key 'schema_version'"));
+  const std::string two = WriteVariant(c, "schema_version: 2\nbase: ../base/study.yaml\n");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(two); },
+                         two + ":1: schema_version: 2 differs from the base's 1 (" + c.base +
+                             ":" + std::to_string(LineOf(c.base_text, "schema_version")) + ")"));
 }
 
 // OcpOptions has no values of its own: every member left unset is invalid.

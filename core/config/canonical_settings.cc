@@ -11,9 +11,9 @@
 #include <iterator>
 #include <vector>
 
+#include "core/config/yaml_section.h"
 #include "core/util/error.h"
 #include "core/util/text.h"
-#include "core/util/paths.h"
 
 namespace fowtccd {
 
@@ -63,55 +63,39 @@ void EmitSorted(YAML::Emitter& e, const YAML::Node& n) {
   }
 }
 
+// "<name>_fnv1a=<hash>\n<name>_bytes=<size>\n" of the file at `path`.
+std::string TableLines(const std::string& name, const std::string& path,
+                       const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the " + what);
+  const std::string bytes((std::istreambuf_iterator<char>(in)),
+                          std::istreambuf_iterator<char>());
+  return name + "_fnv1a=" + Fnv1a64Hex(bytes) + "\n" + name +
+         "_bytes=" + std::to_string(bytes.size()) + "\n";
+}
+
 }  // namespace
 
 std::string CanonicalSettingsText(const std::string& config_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(config_path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(config_path + ": cannot read the study config");
-  } catch (const YAML::Exception& e) {
-    throw InputError(Located(config_path, e.mark.line + 1, e.msg));
-  }
-  if (!root.IsMap()) throw InputError(config_path + ": expected a YAML map");
+  // The study file merged over its bases, as LoadStudyConfig reads it.
+  const YamlSection file = YamlSection::LoadFile(config_path);
+  const YamlSection turbine = file.Section("turbine");
+  const std::string table = turbine.Section("rotor").PathValue("performance_table");
+  const std::string ps = turbine.Section("schedule").PathValue("peak_shaving_table");
+  YAML::Node root = YAML::Clone(file.Tree());
   // What cannot change a result: the economics (recomputed from the stored
   // solves), the study's name, the linearization's thread count, and the
   // tables' paths (their contents are hashed below).
   root.remove("cost");
   root.remove("name");
-  const YAML::Node table = YAML::Clone(root["turbine"]["rotor"]["performance_table"]);
-  const YAML::Node ps = YAML::Clone(root["turbine"]["schedule"]["peak_shaving_table"]);
   if (root["linearization"].IsMap()) root["linearization"].remove("threads");
-  if (root["turbine"]["rotor"].IsMap()) root["turbine"]["rotor"].remove("performance_table");
-  if (root["turbine"]["schedule"].IsMap()) root["turbine"]["schedule"].remove("peak_shaving_table");
+  root["turbine"]["rotor"].remove("performance_table");
+  root["turbine"]["schedule"].remove("peak_shaving_table");
   YAML::Emitter e;
   EmitSorted(e, root);
-  std::string text = std::string(e.c_str()) + "\n";
-
-  if (!table || !table.IsScalar()) {
-    throw InputError(config_path + ": turbine.rotor.performance_table: expected a file name");
-  }
-  const std::string path = ResolveRelative(table.Scalar(), config_path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the rotor performance table");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text += "rotor_table_fnv1a=" + Fnv1a64Hex(bytes) + "\n";
-  text += "rotor_table_bytes=" + std::to_string(bytes.size()) + "\n";
-  if (!ps || !ps.IsScalar()) {
-    throw InputError(
-        config_path +
-        ": turbine.schedule.peak_shaving_table: expected a file name");
-  }
-  const std::string ps_path = ResolveRelative(ps.Scalar(), config_path);
-  std::ifstream ps_in(ps_path, std::ios::binary);
-  if (!ps_in)
-    throw InputError(ps_path + ": cannot read the peak-shaving table");
-  const std::string ps_bytes((std::istreambuf_iterator<char>(ps_in)),
-                             std::istreambuf_iterator<char>());
-  text += "peak_shaving_table_fnv1a=" + Fnv1a64Hex(ps_bytes) + "\n";
-  text += "peak_shaving_table_bytes=" + std::to_string(ps_bytes.size()) + "\n";
-  return text;
+  return std::string(e.c_str()) + "\n" +
+         TableLines("rotor_table", table, "rotor performance table") +
+         TableLines("peak_shaving_table", ps, "peak-shaving table");
 }
 
 }  // namespace fowtccd

@@ -4,7 +4,6 @@
 
 #include "core/config/yaml_section.h"
 #include "core/util/error.h"
-#include "core/util/paths.h"
 
 namespace fowtccd {
 
@@ -67,8 +66,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   const YamlSection turbine = root.Section("turbine");
   {
     const YamlSection s = turbine.Section("rotor");
-    c.rotor.performance_table =
-        ResolveRelative(s.String("performance_table"), path);
+    c.rotor.performance_table = s.PathValue("performance_table");
     c.rotor.tip_radius_m = s.Number("tip_radius_m", Range::Closed(1, 500));
     c.rotor.hub_height_m = s.Number("hub_height_m", Range::Closed(1, 1000));
     c.rotor.shaft_tilt_deg = s.Number("shaft_tilt_deg", Range::Closed(0, 20));
@@ -94,8 +92,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     d.cut_in_wind_mps = s.Number("cut_in_wind_mps", kPos);
     d.cut_out_wind_mps = s.Number("cut_out_wind_mps", kPos);
     try {
-      d.peak_shaving = ReadPeakShavingTable(
-          ResolveRelative(s.String("peak_shaving_table"), path));
+      d.peak_shaving = ReadPeakShavingTable(s.PathValue("peak_shaving_table"));
     } catch (const InputError& e) {
       throw InputError(s.Where("peak_shaving_table", e.what()));
     }

@@ -4,7 +4,10 @@
 // All quantities are SI unless the field name says otherwise (`_deg`,
 // `_per_kw`). Parsing is strict: unknown keys, missing keys, wrong types and
 // out-of-range values are InputErrors naming the file, line and dotted key.
-// Paths inside the file are relative to the file's own folder.
+// A study file may name a `base:` file it overrides key by key
+// (core/config/yaml_section.h: deep merge, chains, errors naming the file a
+// value was written in). Paths inside a file are relative to that file's
+// own folder.
 #ifndef FOWTCCD_CORE_CONFIG_STUDY_CONFIG_H_
 #define FOWTCCD_CORE_CONFIG_STUDY_CONFIG_H_
 

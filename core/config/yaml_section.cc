@@ -3,6 +3,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "core/util/error.h"
+#include "core/util/paths.h"
 
 namespace fowtccd {
 
@@ -142,15 +144,10 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
     }
   }
 }
-}  // namespace
 
-YamlSection::YamlSection(std::unique_ptr<YAML::Node> node, std::string file,
-                         std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
-YamlSection::YamlSection(YamlSection&&) noexcept = default;
-YamlSection::~YamlSection() = default;
-
-YamlSection YamlSection::LoadFile(const std::string& path) {
+// One file, checked on its own (yaml_section.h): readable, one document
+// without anchors, aliases or tags, a mapping at the top, no key twice.
+YAML::Node LoadOne(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path + ": is a folder, expected a study YAML file");
@@ -173,8 +170,155 @@ YamlSection YamlSection::LoadFile(const std::string& path) {
     throw InputError(Located(path, 1, "expected a mapping at the top level"));
   }
   RejectDuplicateKeys(root, path, "", 0);
-  return YamlSection(std::make_unique<YAML::Node>(root), path, "");
+  return root;
 }
+
+using Origins = std::map<std::string, std::string>;
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// Records `file` for `path` and every mapping key below it (a list's items
+// share the list's file: a list is replaced whole).
+void Record(const YAML::Node& n, const std::string& path, const std::string& file,
+            Origins* origins) {
+  (*origins)[path] = file;
+  if (!n.IsMap()) return;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    Record(it->second, Join(path, it->first.Scalar()), file, origins);
+  }
+}
+
+// Forgets the paths strictly below `path` (a replaced value's old keys).
+void Forget(const std::string& path, Origins* origins) {
+  const std::string prefix = path + ".";
+  auto it = origins->lower_bound(prefix);
+  while (it != origins->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
+    it = origins->erase(it);
+  }
+}
+
+// Merges `over`, read from `file`, into the mapping `into` in place
+// (yaml_section.h): a mapping over a mapping merges key by key, anything
+// else replaces the base's value. The key and value nodes are moved over as
+// they were read, so their marks (lines) stay those of `file`.
+void MergeInto(YAML::Node into, const YAML::Node& over, const std::string& path,
+               const std::string& file, Origins* origins) {
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const std::string dotted = Join(path, key);
+    // The const lookup: a missing key is not added as a placeholder.
+    const YAML::Node found = static_cast<const YAML::Node&>(into)[key];
+    if (found && found.IsMap() && it->second.IsMap()) {
+      MergeInto(found, it->second, dotted, file, origins);
+      continue;
+    }
+    if (found) into.remove(key);
+    into.force_insert(it->first, it->second);
+    Forget(dotted, origins);
+    Record(it->second, dotted, file, origins);
+  }
+}
+
+// A file with a base states the base's schema_version (yaml_section.h).
+void CheckSchemaVersion(const YAML::Node& own, const std::string& file,
+                        const YAML::Node& base, const Origins& origins) {
+  const YAML::Node mine = own["schema_version"];
+  if (!mine) {
+    throw InputError(Located(file, LineOf(own),
+                             "top level: missing key 'schema_version' (a file "
+                             "with a base states the schema it was written for, "
+                             "the same as its base's)"));
+  }
+  const YAML::Node theirs = base["schema_version"];
+  if (!theirs) return;  // the base's own reading names it missing
+  long long a = 0, b = 0;
+  const bool same = mine.IsScalar() && theirs.IsScalar() &&
+                    (mine.Scalar() == theirs.Scalar() ||
+                     (ParseDecimalInt(mine.Scalar(), &a) &&
+                      ParseDecimalInt(theirs.Scalar(), &b) && a == b));
+  if (!same) {
+    throw InputError(Located(
+        file, LineOf(mine),
+        "schema_version: " + (mine.IsScalar() ? mine.Scalar() : "non-scalar") +
+            " differs from the base's " +
+            (theirs.IsScalar() ? theirs.Scalar() : "non-scalar") + " (" +
+            origins.at("schema_version") + ":" + std::to_string(LineOf(theirs)) +
+            "); every file of a chain states the same schema_version"));
+  }
+}
+
+struct Merged {
+  YAML::Node root;
+  Origins origins;
+};
+
+// `path` merged over its chain of bases. `chain` holds the files that
+// named it as their base, outermost first (for the cycle check).
+Merged LoadChain(const std::string& path, std::vector<std::string>* chain) {
+  YAML::Node own = LoadOne(path);
+  const YAML::Node base = static_cast<const YAML::Node&>(own)["base"];
+  if (!base) {
+    Merged m{own, {}};
+    Record(own, "", path, &m.origins);
+    return m;
+  }
+  if (!base.IsScalar() || base.Scalar().empty()) {
+    throw InputError(Located(path, LineOf(base),
+                             "base: expected the file name of the base study file"));
+  }
+  const std::string base_path = ResolveRelative(base.Scalar(), path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(base_path, ec)) {
+    throw InputError(Located(path, LineOf(base),
+                             "base: cannot open the base study file '" + base_path + "'"));
+  }
+  chain->push_back(path);
+  const auto same_file = [&](const std::string& other) {
+    return std::filesystem::equivalent(other, base_path, ec);
+  };
+  if (std::any_of(chain->begin(), chain->end(), same_file)) {
+    std::string cycle;
+    for (const std::string& f : *chain) cycle += f + " -> ";
+    throw InputError(Located(path, LineOf(base),
+                             "base: the chain of bases is a cycle: " + cycle + base_path));
+  }
+  Merged m = LoadChain(base_path, chain);
+  CheckSchemaVersion(own, path, m.root, m.origins);
+  own.remove("base");
+  MergeInto(m.root, own, "", path, &m.origins);
+  return m;
+}
+}  // namespace
+
+YamlSection::YamlSection(std::unique_ptr<YAML::Node> node, std::string path,
+                         std::shared_ptr<const Origins> origins)
+    : node_(std::move(node)), path_(std::move(path)), origins_(std::move(origins)) {
+  const auto it = origins_->find(path_);
+  file_ = it != origins_->end() ? it->second : origins_->at("");
+}
+
+YamlSection YamlSection::LoadFile(const std::string& path) {
+  std::vector<std::string> chain;
+  Merged m = LoadChain(path, &chain);
+  return YamlSection(std::make_unique<YAML::Node>(m.root), "",
+                     std::make_shared<const Origins>(std::move(m.origins)));
+}
+
+const std::string& YamlSection::FileOf(const std::string& key) const {
+  const auto it = origins_->find(KeyPath(key));
+  return it != origins_->end() && Has(key) ? it->second : file_;
+}
+
+std::string YamlSection::PathValue(const std::string& key) const {
+  return ResolveRelative(String(key), FileOf(key));
+}
+
+const YAML::Node& YamlSection::Tree() const { return *node_; }
+
+YamlSection::YamlSection(YamlSection&&) noexcept = default;
+YamlSection::~YamlSection() = default;
 
 std::string YamlSection::KeyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
@@ -187,7 +331,7 @@ std::string YamlSection::Where(const std::string& key,
     const YAML::Node v = (*node_)[key];
     if (v) line = LineOf(v);
   }
-  return Located(file_, line,
+  return Located(key.empty() ? file_ : FileOf(key), line,
                  (key.empty() ? path_ : KeyPath(key)) + ": " + message);
 }
 
@@ -301,7 +445,7 @@ std::vector<double> YamlSection::NumberList(const std::string& key,
     }
     if (!ok || !range.Contains(x)) {
       throw InputError(Located(
-          file_, LineOf(v[i]),
+          FileOf(key), LineOf(v[i]),
           KeyPath(key) + "[" + std::to_string(i) + "]: expected a number in " +
               range.Describe() + ", got '" +
               (v[i].IsScalar() ? v[i].Scalar() : "non-scalar") + "'"));
@@ -331,14 +475,14 @@ YamlSection YamlSection::Section(const std::string& key) const {
   if (!v.IsMap()) {
     throw InputError(Where(key, "expected a mapping (a block of key: value)"));
   }
-  return YamlSection(std::make_unique<YAML::Node>(v), file_, KeyPath(key));
+  return YamlSection(std::make_unique<YAML::Node>(v), KeyPath(key), origins_);
 }
 
 void YamlSection::Finish() const {
   for (auto it = node_->begin(); it != node_->end(); ++it) {
     const std::string k = it->first.Scalar();
     if (!used_.count(k)) {
-      throw InputError(Located(file_, LineOf(it->first),
+      throw InputError(Located(FileOf(k), LineOf(it->first),
                                KeyPath(k) + ": unknown key"));
     }
   }

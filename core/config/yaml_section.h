@@ -15,9 +15,25 @@
 // (`---` after the first: its keys would be ignored), a tag (`!!int`).
 // Integers are decimal (YAML 1.2's core schema): `0241` is 241, never the
 // octal 161 of YAML 1.1; `0x10`, `0o7`, `1_000` and `+` alone are errors.
+//
+// Inheritance. A file whose top level has `base: other.yaml` (relative to
+// the file's own folder) is read as that base file deep-merged with its own
+// keys: where both hold a mapping at a key the two merge key by key,
+// recursively; any other value the file gives (a scalar, a list, or a
+// mapping over a scalar) replaces the base's whole. Bases chain (a base may
+// have its own base); a cycle is an error naming the files. Every file of a
+// chain is checked as above, and every file with a base states the same
+// `schema_version` as its base (a variant says which schema it was written
+// for; a base moved to another schema is not silently reinterpreted). The
+// `base` key itself is no setting: it is not in the merged tree.
+// The merged tree remembers, per dotted key path, the file each value was
+// written in: an error names that file and line (a value inherited from the
+// base names the base's line, an overriding one the derived file's), and
+// PathValue resolves a file name against that file's folder.
 #ifndef FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 #define FOWTCCD_CORE_CONFIG_YAML_SECTION_H_
 
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -44,9 +60,11 @@ struct Range {
 
 class YamlSection {
  public:
-  // Loads a file; throws InputError if it cannot be read or parsed, if its
-  // top level is not a mapping, if any mapping in it repeats a key, or for
-  // an anchor, alias, tag or second document (above).
+  // Loads a file and its chain of bases, merged (above); throws InputError
+  // if a file cannot be read or parsed, if its top level is not a mapping,
+  // if any mapping in it repeats a key, for an anchor, alias, tag or second
+  // document, for a `base` that is not a readable file or closes a cycle,
+  // or for a schema_version that differs from (or is missing beside) a base.
   static YamlSection LoadFile(const std::string& path);
 
   YamlSection(const YamlSection&) = delete;
@@ -70,21 +88,36 @@ class YamlSection {
   // Throws for every key of this mapping that was not read.
   void Finish() const;
 
-  // "file:line: path.key: message" for the value at key (or the mapping).
+  // "file:line: path.key: message" for the value at key (or the mapping),
+  // file being the one the value was written in.
   std::string Where(const std::string& key, const std::string& message) const;
 
+  // The file the value at `key` was written in (this mapping's file when
+  // there is no such key).
+  const std::string& FileOf(const std::string& key) const;
+  // String(key) as a file name: relative to the folder of FileOf(key)
+  // unless absolute.
+  std::string PathValue(const std::string& key) const;
+
+  // The merged tree of this mapping, for a reader that walks it whole
+  // (core/config/canonical_settings.cc); marks no key as read.
+  const YAML::Node& Tree() const;
+
+  // The file this mapping's own node was written in.
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
 
  private:
-  YamlSection(std::unique_ptr<YAML::Node> node, std::string file,
-              std::string path);
+  using Origins = std::map<std::string, std::string>;  // dotted path -> file
+  YamlSection(std::unique_ptr<YAML::Node> node, std::string path,
+              std::shared_ptr<const Origins> origins);
   YAML::Node Get(const std::string& key) const;
   std::string KeyPath(const std::string& key) const;
 
   std::unique_ptr<YAML::Node> node_;
   std::string file_;
   std::string path_;
+  std::shared_ptr<const Origins> origins_;
   mutable std::set<std::string> used_;
 };
 
