@@ -99,6 +99,16 @@ platform:
   # fowtccd model-validity limit (not a design constraint): linear
   # hydrostatics and small-angle kinematics; steeper trims are rejected.
   max_static_pitch_deg: 15.0
+  # Where the hydrostatic pitch stiffness rho g (I_wp + V z_B) comes from
+  # (core/model/platform.h): `geometric`, each design's own waterplane and
+  # displaced volume (fowtccd's model; RAFT and FloatingSE's metacentric
+  # height agree: FACTS), or `nominal`, the WAMIT value below at every design
+  # (the paper's WEIS pipeline).
+  hydrostatics: geometric
+  # FACTS: the nominal hull's WAMIT C(5,5) = 2.182173e5 m^4, x rho g with
+  # this file's water_density_kgpm3 1025 and gravity_mps2 9.80665. Used only
+  # when hydrostatics is nominal (kept here with its source either way).
+  wamit_hydrostatic_pitch_stiffness_Nmprad: 2.19348e9
 
 mooring:
   pitch_stiffness_nominal_Nmprad: 2.6e8  # FACTS mooring pitch stiffness

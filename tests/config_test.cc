@@ -575,6 +575,22 @@ TEST(StudyInheritance, RefusesBadChains) {
                              ":" + std::to_string(LineOf(c.base_text, "schema_version")) + ")"));
 }
 
+// platform.hydrostatics is a required choice, geometric in the default
+// file, whose WAMIT stiffness is 2.182173e5 m^4 x rho g with its rho and g.
+TEST(StudyConfig, HydrostaticsSwitch) {
+  const StudyConfig& c = testing::DefaultConfig();
+  EXPECT_EQ(c.platform.hydrostatics, Hydrostatics::kGeometric);
+  EXPECT_NEAR(c.platform.wamit_hydrostatic_pitch_stiffness_Nmprad,
+              2.182173e5 * c.environment.water_density_kgpm3 * c.environment.gravity_mps2,
+              1e3);
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  hydrostatics: geometric", "  hydrostatics: wamit"); },
+                         "platform.hydrostatics: expected one of {geometric, nominal}"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  hydrostatics: geometric\n", ""); },
+                         "platform: missing key 'hydrostatics'"));
+  EXPECT_EQ(LoadEdited("  hydrostatics: geometric", "  hydrostatics: nominal").platform.hydrostatics,
+            Hydrostatics::kNominal);
+}
+
 // OcpOptions has no values of its own: every member left unset is invalid.
 TEST(StudyConfig, UnsetOcpOptionIsInvalid) {
   EXPECT_FALSE(OcpOptions{}.IsValid(nullptr));

@@ -1,12 +1,14 @@
 // Platform scaling with c_s and c_d: nominal calibration (by construction),
 // hand-checked hydrostatics at the nominal design and at (36, 24), external
-// references, the FACTS.md table, and trends.
+// references, the FACTS.md table, trends, and the hydrostatics switch
+// (geometric | nominal).
 #include "core/model/platform.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "core/model/fowt_model.h"
 #include "tests/test_util.h"
 
 namespace fowtccd {
@@ -154,6 +156,66 @@ TEST(Platform, TrendsWithPlantVariables) {
   }
   EXPECT_GT(ComputePlatform(C(), 70, 12.5).added_pitch_inertia_kgm2,
             ComputePlatform(C(), 40, 12.5).added_pitch_inertia_kgm2);
+}
+
+// platform.hydrostatics: nominal puts the WAMIT value in place of
+// rho g (I_wp + V z_B) at every design and changes nothing else; geometric
+// keeps each design's own term.
+TEST(Platform, NominalHydrostaticsIsTheWamitValueAtEveryDesign) {
+  StudyConfig nominal = C();
+  nominal.platform.hydrostatics = Hydrostatics::kNominal;
+  const double wamit = C().platform.wamit_hydrostatic_pitch_stiffness_Nmprad;
+  const double rho_g = C().environment.water_density_kgpm3 * C().environment.gravity_mps2;
+  const double designs[][2] = {{36, 6}, {36, 24}, {51.75, 12.5}, {60, 9}, {78, 6}, {78, 24}};
+  for (const auto& d : designs) {
+    const PlatformProperties g = ComputePlatform(C(), d[0], d[1]);
+    const PlatformProperties n = ComputePlatform(nominal, d[0], d[1]);
+    EXPECT_EQ(n.hydrostatic_pitch_stiffness_Nmprad, wamit) << d[0] << "," << d[1];
+    EXPECT_NEAR(g.hydrostatic_pitch_stiffness_Nmprad,
+                rho_g * (g.waterplane_inertia_m4 + g.displaced_volume_m3 * g.buoyancy_center_z_m),
+                1e-6 * wamit);
+    EXPECT_GT(std::abs(g.hydrostatic_pitch_stiffness_Nmprad - wamit), 0.01 * wamit);
+    // The geometry's: volume, masses, CG, inertias, gravity and mooring.
+    EXPECT_EQ(n.displaced_volume_m3, g.displaced_volume_m3);
+    EXPECT_EQ(n.mass_kg, g.mass_kg);
+    EXPECT_EQ(n.seawater_ballast_mass_kg, g.seawater_ballast_mass_kg);
+    EXPECT_EQ(n.cg_z_m, g.cg_z_m);
+    EXPECT_EQ(n.pitch_inertia_swl_kgm2, g.pitch_inertia_swl_kgm2);
+    EXPECT_EQ(n.added_pitch_inertia_kgm2, g.added_pitch_inertia_kgm2);
+    EXPECT_EQ(n.gravity_pitch_stiffness_Nmprad, g.gravity_pitch_stiffness_Nmprad);
+    EXPECT_EQ(n.mooring_pitch_stiffness_Nmprad, g.mooring_pitch_stiffness_Nmprad);
+    EXPECT_EQ(n.pitch_stiffness_Nmprad,
+              wamit + n.gravity_pitch_stiffness_Nmprad + n.mooring_pitch_stiffness_Nmprad);
+  }
+  // At the nominal design the two are close: the geometric model's
+  // 2.2288 GN m/rad is 1.6 % (35 MN m/rad) above WAMIT's 2.1935.
+  const double at_nominal = ComputePlatform(C(), 51.75, 12.5).hydrostatic_pitch_stiffness_Nmprad;
+  EXPECT_NEAR(at_nominal - wamit, 3.527e7, 0.001e7);
+  EXPECT_NEAR(at_nominal / wamit - 1, 0.0161, 0.0001);
+  EXPECT_NEAR(ComputePlatform(nominal, 51.75, 12.5).pitch_stiffness_Nmprad, 2.770e9, 0.001e9);
+  EXPECT_NEAR(ComputePlatform(C(), 51.75, 12.5).pitch_stiffness_Nmprad, 2.805e9, 0.001e9);
+}
+
+// The (36, 6) m design: no static pitch stability with its own waterplane
+// (C55 = -1.094 hydrostatic - 1.025 gravity + 0.118 mooring = -2.00 GN m/rad),
+// a design with the nominal WAMIT term (2.193 - 1.025 + 0.118 = 1.286 GN
+// m/rad; FACTS: C55 ~1.1-1.3 GN m/rad with gravity in the authors' pipeline).
+// The verdict is FowtModel's, which every stage of a study asks.
+TEST(Platform, SmallCornerStabilityFollowsTheHydrostaticsSwitch) {
+  StudyConfig nominal = C();
+  nominal.platform.hydrostatics = Hydrostatics::kNominal;
+  const auto rotor = LoadRotorPerformance(C());
+  std::string why;
+  const FowtModel geometric_model(C(), rotor, 36, 6);
+  EXPECT_FALSE(geometric_model.StaticallyStable(&why));
+  EXPECT_NE(why.find("no static pitch stability"), std::string::npos) << why;
+  EXPECT_NEAR(geometric_model.platform().pitch_stiffness_Nmprad, -2.002e9, 0.001e9);
+  const FowtModel nominal_model(nominal, rotor, 36, 6);
+  EXPECT_TRUE(nominal_model.StaticallyStable(&why)) << why;
+  const double c55 = nominal_model.platform().pitch_stiffness_Nmprad;
+  EXPECT_NEAR(c55, 1.286e9, 0.001e9);
+  EXPECT_GT(c55, 1.1e9);
+  EXPECT_LT(c55, 1.3e9);
 }
 
 TEST(Platform, ImpossibleGeometryIsAnError) {

@@ -180,6 +180,11 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     p.quadratic_pitch_drag_Nms2 = s.Number("quadratic_pitch_drag_Nms2", kNonNeg);
     p.max_static_pitch_deg =
         s.Number("max_static_pitch_deg", Range::Positive(45));
+    p.hydrostatics = s.Choice("hydrostatics", {"geometric", "nominal"}) == "nominal"
+                         ? Hydrostatics::kNominal
+                         : Hydrostatics::kGeometric;
+    p.wamit_hydrostatic_pitch_stiffness_Nmprad =
+        s.Number("wamit_hydrostatic_pitch_stiffness_Nmprad", kPos);
     if (!(p.pontoon_center_depth_m < p.draft_m)) {
       throw InputError(
           s.Where("pontoon_center_depth_m", "must be shallower than draft_m"));

@@ -78,6 +78,12 @@ struct TowerConfig {
   double drag_center_mode_value;      // phi at the centroid
 };
 
+// Where the hydrostatic pitch stiffness rho g (I_wp + V z_B) comes from
+// (core/model/platform.h): the geometry of each design (kGeometric), or the
+// nominal hull's WAMIT value at every design (kNominal, what the paper's WEIS
+// pipeline did).
+enum class Hydrostatics { kGeometric, kNominal };
+
 struct PlatformConfig {
   double nominal_column_spacing_m;
   double nominal_column_diameter_m;
@@ -106,6 +112,10 @@ struct PlatformConfig {
   // Trims with a larger static platform pitch are rejected: the linear
   // hydrostatics and small-angle kinematics are not valid there.
   double max_static_pitch_deg;
+  Hydrostatics hydrostatics;  // "geometric" or "nominal"
+  // rho g (I_wp + V z_B) of the nominal hull from its WAMIT model; the
+  // hydrostatic term of every design under kNominal, unused otherwise.
+  double wamit_hydrostatic_pitch_stiffness_Nmprad;
 };
 
 struct MooringConfig {

@@ -149,8 +149,10 @@ Raw ComputeRaw(const StudyConfig& c, double cs, double cd, double steel_factor,
 
   // Stiffness.
   p.hydrostatic_pitch_stiffness_Nmprad =
-      rho * g * (p.waterplane_inertia_m4 +
-                 p.displaced_volume_m3 * p.buoyancy_center_z_m);
+      pc.hydrostatics == Hydrostatics::kNominal
+          ? pc.wamit_hydrostatic_pitch_stiffness_Nmprad
+          : rho * g * (p.waterplane_inertia_m4 +
+                       p.displaced_volume_m3 * p.buoyancy_center_z_m);
   p.gravity_pitch_stiffness_Nmprad =
       -g * (all.mz + c.tower.mass_kg * c.tower.cg_height_m +
             c.rna.mass_kg * c.rna.cg_height_m);

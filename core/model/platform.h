@@ -7,7 +7,21 @@
 // (length L_p = c_s - r_in - c_d/2) and thin struts at the top.
 //   V    = pi/4 D_c^2 T + 3 pi/4 c_d^2 T + 3 w h L_p + V_junction
 //   I_wp = pi D_c^4/64 + 3 pi c_d^4/64 + 1.5 c_s^2 pi/4 c_d^2
-//   C55  = rho g (I_wp + V z_B) - g sum_i m_i z_i + K55_moor
+//   C55  = C55_hs - g sum_i m_i z_i + K55_moor
+// with the hydrostatic term C55_hs set by platform.hydrostatics:
+//   geometric  C55_hs = rho g (I_wp + V z_B) of the design's own hull;
+//   nominal    C55_hs = platform.wamit_hydrostatic_pitch_stiffness_Nmprad at
+//              every design: the nominal hull's WAMIT value (2.182173e5 m^4
+//              x rho g = 2.193 GN m/rad), which is what the paper's WEIS
+//              pipeline used (HydroDyn read the nominal platform's WAMIT
+//              files for every design; FACTS.md).
+// Only C55_hs changes: V, z_B, I_wp, masses, CG, inertias, added inertia,
+// the gravity term and the mooring stay those of the geometry, and so does
+// the ballast that V fixes. Static stability (C55 > 0, FowtModel::
+// StaticallyStable) follows from whichever C55_hs is in use: under nominal
+// the small-diameter corner, unstable with its own waterplane, is a design.
+// At the nominal design the two differ by the geometric model's error
+// against WAMIT (docs/model.md).
 // Hull steel is the shell area times thickness and density, scaled by one
 // factor so the nominal design has the reference steel mass. Seawater
 // ballast closes the vertical force balance
@@ -42,7 +56,7 @@ struct PlatformProperties {
   double pitch_inertia_cg_kgm2 = 0;
   double pitch_inertia_swl_kgm2 = 0;   // platform alone about SWL
   double added_pitch_inertia_kgm2 = 0;
-  double hydrostatic_pitch_stiffness_Nmprad = 0;  // rho g (I_wp + V z_B)
+  double hydrostatic_pitch_stiffness_Nmprad = 0;  // C55_hs (above)
   double gravity_pitch_stiffness_Nmprad = 0;      // platform + tower + RNA
   double mooring_pitch_stiffness_Nmprad = 0;
   double pitch_stiffness_Nmprad = 0;               // sum of the three
