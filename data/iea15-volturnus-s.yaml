@@ -138,6 +138,9 @@ constraints:                       # PAPER Table 1
   blade_pitch_max_rad: 0.3948
   tower_base_shear_max_N: 5.0e6
   tower_base_ss_moment_max_Nm: 32.0e6
+  # Whether Problem (OC) bounds those two outputs: true, PAPER Table 1;
+  # false, none (the authors' code, OutputCon_flag False: FORMULATION).
+  output_bounds: true
   # fowtccd choice (the paper is silent): state and output bounds hold from
   # t = 10 s on. The initial operating point (rated speed 0.7917 rad/s) is
   # above gen_speed_max; without a settling window every rated-region case

@@ -591,6 +591,21 @@ TEST(StudyConfig, HydrostaticsSwitch) {
             Hydrostatics::kNominal);
 }
 
+// constraints.output_bounds is a required boolean, true in the default file;
+// false: Problem (OC) has no output bound.
+TEST(StudyConfig, OutputBoundsSwitch) {
+  EXPECT_TRUE(testing::DefaultConfig().constraints.output_bounds);
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("output_bounds: true", "output_bounds: off2"); },
+                         "constraints.output_bounds: expected true or false"));
+  EXPECT_TRUE(ThrowsWith([] { LoadEdited("  output_bounds: true\n", ""); },
+                         "constraints: missing key 'output_bounds'"));
+  StudyConfig c = LoadEdited("output_bounds: true", "output_bounds: false");
+  EXPECT_FALSE(c.constraints.output_bounds);
+  const OcpOptions o = OcpOptionsFromConfig(c);
+  EXPECT_TRUE(o.output_bounds.empty());
+  EXPECT_TRUE(o.IsValid(nullptr));
+}
+
 // OcpOptions has no values of its own: every member left unset is invalid.
 TEST(StudyConfig, UnsetOcpOptionIsInvalid) {
   EXPECT_FALSE(OcpOptions{}.IsValid(nullptr));

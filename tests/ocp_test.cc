@@ -156,6 +156,21 @@ TEST(Transcription, ActiveConstraintsNameEveryBoundThatIsMet) {
   EXPECT_TRUE(has(names(), "gen_speed_max"));
 }
 
+// constraints.output_bounds false (the authors' code): Problem (OC) has no
+// output rows; true (the default): the two tower-base bounds of Table 1.
+TEST(Transcription, OutputBoundsSwitchOffLeavesNoOutputRows) {
+  StudyConfig c = testing::DefaultConfig();
+  c.constraints.output_bounds = false;
+  const WindOnMesh w = ShortCase(7, 30, 61);
+  const OcpProblem off(RomLpv(), w, OcpOptionsFromConfig(c, 6.0));
+  EXPECT_EQ(off.num_outputs_bounded(), 0);
+  EXPECT_TRUE(off.output_bounds().empty());
+  const OcpProblem on(RomLpv(), w, Options(6));
+  ASSERT_EQ(on.num_outputs_bounded(), 2);
+  EXPECT_EQ(on.output_bounds()[0].max, c.constraints.tower_base_shear_max_N);
+  EXPECT_EQ(on.output_bounds()[1].max, c.constraints.tower_base_ss_moment_max_Nm);
+}
+
 // With the dynamics switched off (A = B = 0, d = 0) the problem decouples by
 // node: minimize -k eta tau omega_o + a_tau (tau - r_tau)^2 +
 // a_beta (beta - r_beta)^2 with 0 <= beta: tau* = r_tau + k eta omega_o /

@@ -20,9 +20,11 @@ DEFINE_string(solver, "", "ceres or ipopt (default: the config's solver.backend)
 DEFINE_int32(nodes, 0, "mesh points, 3..100000 (default: the config's solver.nodes)");
 DEFINE_string(wind_file, "", "an OpenFAST .wnd or WEIS .mat wind series instead of --case");
 DEFINE_bool(trace, false, "ceres only: print every augmented-Lagrangian iteration to stderr");
-DEFINE_string(output_constraints, "twr_bs_fxt_N,twr_bs_mxt_Nm",
-              "bounded outputs, comma separated, empty for none "
-              "(default: twr_bs_fxt_N,twr_bs_mxt_Nm)");
+DEFINE_string(output_constraints, "",
+              "bounded outputs of twr_bs_fxt_N,twr_bs_mxt_Nm (the config's "
+              "constraints bounds), comma separated, empty for none (default: "
+              "both when the config's constraints.output_bounds is true, none "
+              "when false)");
 
 namespace fowtccd::cli {
 
@@ -38,24 +40,32 @@ std::vector<std::string> Split(const std::string& s) {
 }
 
 // The bounds and weights from the config, with the bound flags given and
-// the output bounds --output-constraints keeps (*disabled: the others).
+// the output bounds of the paper's Table 1 that --output-constraints keeps
+// (when given; else the config's, by constraints.output_bounds); *disabled:
+// the others.
 OcpOptions OcpOptionsFromFlags(const StudyConfig& config, std::vector<std::string>* disabled) {
   std::optional<double> theta_max_deg, omega_max_radps;
   theta_max_deg = ThetaMaxFromFlags();
   omega_max_radps = OmegaMaxFromFlags();
   OcpOptions oo = OcpOptionsFromConfig(config, theta_max_deg, omega_max_radps);
-  std::vector<OutputBound> kept;
-  for (const std::string& name : Split(FLAGS_output_constraints)) {
-    bool found = false;
-    for (const OutputBound& b : oo.output_bounds) {
-      if (b.name == name) kept.push_back(b), found = true;
-    }
-    if (!found) {
-      throw FlagError("output_constraints", "unknown constraint '" + name +
-                                                "' (known: twr_bs_fxt_N, twr_bs_mxt_Nm)");
+  StudyConfig bounded = config;
+  bounded.constraints.output_bounds = true;
+  const std::vector<OutputBound> table1 = OcpOptionsFromConfig(bounded).output_bounds;
+  std::vector<OutputBound> kept = oo.output_bounds;
+  if (FlagGiven("output_constraints")) {
+    kept.clear();
+    for (const std::string& name : Split(FLAGS_output_constraints)) {
+      bool found = false;
+      for (const OutputBound& b : table1) {
+        if (b.name == name) kept.push_back(b), found = true;
+      }
+      if (!found) {
+        throw FlagError("output_constraints", "unknown constraint '" + name +
+                                                  "' (known: twr_bs_fxt_N, twr_bs_mxt_Nm)");
+      }
     }
   }
-  for (const OutputBound& b : oo.output_bounds) {
+  for (const OutputBound& b : table1) {
     bool on = false;
     for (const auto& k : kept) on |= k.name == b.name;
     if (!on) disabled->push_back(b.name);

@@ -244,7 +244,8 @@ StudyConfig LoadStudyConfig(const std::string& path) {
                      s.Number("blade_pitch_max_rad", Range::Closed(0, 1.6)),
                      s.Number("tower_base_shear_max_N", kPos),
                      s.Number("tower_base_ss_moment_max_Nm", kPos),
-                     s.Number("bounds_start_s", Range::Closed(0, 1e5))};
+                     s.Number("bounds_start_s", Range::Closed(0, 1e5)),
+                     s.Bool("output_bounds")};
     if (!(c.constraints.bounds_start_s < c.wind_cases.horizon_s)) {
       throw InputError(s.Where("bounds_start_s",
                                "must be below wind_cases.horizon_s (" +

@@ -158,6 +158,9 @@ struct ConstraintsConfig {
   double tower_base_shear_max_N;
   double tower_base_ss_moment_max_Nm;
   double bounds_start_s;  // state/output bounds hold from this time on
+  // Whether Problem (OC) bounds the two tower-base outputs above (true: the
+  // paper's Table 1) or none (false: the authors' code, OutputCon_flag False).
+  bool output_bounds;
 };
 
 // What the control penalty Pi_c weighs: the deviation from the operating

@@ -49,8 +49,10 @@ OcpOptions OcpOptionsFromConfig(const StudyConfig& c, std::optional<double> thet
   o.theta_max_rad = theta_max_deg.value_or(k.platform_pitch_max_deg) * M_PI / 180;
   o.torque_max_Nm = k.gen_torque_max_Nm;
   o.pitch_max_rad = k.blade_pitch_max_rad;
-  o.output_bounds = {{"twr_bs_fxt_N", k.tower_base_shear_max_N},
-                     {"twr_bs_mxt_Nm", k.tower_base_ss_moment_max_Nm}};
+  if (k.output_bounds) {
+    o.output_bounds = {{"twr_bs_fxt_N", k.tower_base_shear_max_N},
+                       {"twr_bs_mxt_Nm", k.tower_base_ss_moment_max_Nm}};
+  }
   o.power_weight = c.objective.power_weight;
   o.torque_penalty = c.objective.torque_penalty;
   o.pitch_penalty = c.objective.pitch_penalty;

@@ -78,7 +78,8 @@ struct OcpOptions {
 
 // Table 1 of the paper from the config (constraints, objective, drivetrain
 // efficiency; output bounds on tower-base fore-aft shear and side-to-side
-// moment). theta_max_deg and omega_max_radps replace the config's
+// moment when constraints.output_bounds is true, none when it is false, as
+// in the authors' code). theta_max_deg and omega_max_radps replace the config's
 // constraints.platform_pitch_max_deg and gen_speed_max_radps when given.
 OcpOptions OcpOptionsFromConfig(const StudyConfig& config,
                                 std::optional<double> theta_max_deg = std::nullopt,
