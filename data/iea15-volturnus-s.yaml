@@ -103,7 +103,7 @@ platform:
   # (core/model/platform.h): `geometric`, each design's own waterplane and
   # displaced volume (fowtccd's model; RAFT and FloatingSE's metacentric
   # height agree: FACTS), or `nominal`, the WAMIT value below at every design
-  # (the paper's WEIS pipeline).
+  # (the paper's WEIS pipeline: data/paper-pipeline.yaml).
   hydrostatics: geometric
   # FACTS: the nominal hull's WAMIT C(5,5) = 2.182173e5 m^4, x rho g with
   # this file's water_density_kgpm3 1025 and gravity_mps2 9.80665. Used only

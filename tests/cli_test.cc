@@ -360,6 +360,28 @@ TEST(Cli, SolveFlagsTheSs2pyOptimumAboveTheCeiling) {
   EXPECT_NE(r.out.find("warning: the optimum's mean power"), std::string::npos) << r.out;
 }
 
+// The paper-pipeline variant (a base: chain from another folder, here on a
+// 60 s horizon): its solve has the authors' speed bound and no output
+// bound; --output-constraints picks Table 1 bounds back when given.
+TEST(Cli, SolveWithThePaperPipelineHasNoOutputBounds) {
+  const std::string base = testing::TempDir("cli");
+  const std::string config = base + "/short-paper.yaml";
+  testing::WriteFile(config, "schema_version: 1\nbase: " + DataDir() +
+                                 "/paper-pipeline.yaml\nwind_cases:\n  horizon_s: 60.0\n");
+  const CliRun r = Cli("solve --config=" + config + " --case=3 --nodes=121 --out=" + base + "/o");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = nlohmann::json::parse(testing::ReadFile(base + "/o/summary.json"));
+  EXPECT_EQ(s["disabled_constraints"],
+            nlohmann::json::parse(R"(["twr_bs_fxt_N", "twr_bs_mxt_Nm"])"));
+  EXPECT_DOUBLE_EQ(s["omega_max_radps"].get<double>(), 0.9424);
+  const CliRun one = Cli("solve --config=" + config +
+                         " --case=3 --nodes=121 --output-constraints=twr_bs_fxt_N --out=" + base +
+                         "/one");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const auto s1 = nlohmann::json::parse(testing::ReadFile(base + "/one/summary.json"));
+  EXPECT_EQ(s1["disabled_constraints"], nlohmann::json::parse(R"(["twr_bs_mxt_Nm"])"));
+}
+
 TEST(Cli, SolveBelowTheRomsTrimIsNotReplayedButSaysWhy) {
   // A steady 1 m/s: the LPV model (extrapolated) has an optimum, the ROM no
   // power-producing trim to start a replay from. The solve is a result all

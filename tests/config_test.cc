@@ -575,6 +575,42 @@ TEST(StudyInheritance, RefusesBadChains) {
                              ":" + std::to_string(LineOf(c.base_text, "schema_version")) + ")"));
 }
 
+// The results store's key is computed on the merged YAML: the shipped
+// paper-pipeline variant and a full copy with the same values (another
+// folder, its own copies of the tables) have one key, and it is not the
+// default's.
+TEST(StudyInheritance, PaperPipelineKeyIsThatOfTheEquivalentFullFile) {
+  const std::string variant = DataDir() + "/paper-pipeline.yaml";
+  const std::string dir = testing::TempDir("inherit_key");
+  for (const char* t : {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt"}) {
+    fs::copy_file(DataDir() + "/" + t, dir + "/" + t);
+  }
+  const std::string full = dir + "/full.yaml";
+  testing::WriteFile(full, testing::Edited(DefaultText(),
+                                           {{"name: IEA-15MW on VolturnUS-S (fowtccd default)",
+                                             "name: a full copy"},
+                                            {"hydrostatics: geometric", "hydrostatics: nominal"},
+                                            {"gen_speed_max_radps: 0.7850",
+                                             "gen_speed_max_radps: 0.9424"},
+                                            {"output_bounds: true", "output_bounds: false"}}));
+  EXPECT_EQ(CanonicalSettingsText(variant), CanonicalSettingsText(full));
+  EXPECT_NE(CanonicalSettingsText(variant), CanonicalSettingsText(DefaultConfigPath()));
+  const std::string key = CanonicalSettingsText(variant);
+  EXPECT_EQ(key.find("\nbase:"), std::string::npos) << key;
+  EXPECT_NE(key.rfind("base:", 0), 0u) << key;
+
+  const StudyConfig p = LoadStudyConfig(variant);
+  EXPECT_EQ(p.platform.hydrostatics, Hydrostatics::kNominal);
+  EXPECT_EQ(p.constraints.gen_speed_max_radps, 0.9424);
+  EXPECT_FALSE(p.constraints.output_bounds);
+  EXPECT_TRUE(OcpOptionsFromConfig(p).output_bounds.empty());
+  EXPECT_EQ(p.rotor.performance_table, testing::DefaultConfig().rotor.performance_table);
+  EXPECT_EQ(p.name, "IEA-15MW on VolturnUS-S (the paper authors' pipeline)");
+  // The cost section is the base's.
+  EXPECT_EQ(p.cost.capital_at_min_plant_per_kw,
+            testing::DefaultConfig().cost.capital_at_min_plant_per_kw);
+}
+
 // platform.hydrostatics is a required choice, geometric in the default
 // file, whose WAMIT stiffness is 2.182173e5 m^4 x rho g with its rho and g.
 TEST(StudyConfig, HydrostaticsSwitch) {

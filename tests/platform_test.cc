@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/model/fowt_model.h"
+#include "core/util/paths.h"
 #include "tests/test_util.h"
 
 namespace fowtccd {
@@ -216,6 +217,9 @@ TEST(Platform, SmallCornerStabilityFollowsTheHydrostaticsSwitch) {
   EXPECT_NEAR(c55, 1.286e9, 0.001e9);
   EXPECT_GT(c55, 1.1e9);
   EXPECT_LT(c55, 1.3e9);
+  // The shipped variant says nominal.
+  const StudyConfig paper = LoadStudyConfig(DataDir() + "/paper-pipeline.yaml");
+  EXPECT_TRUE(FowtModel(paper, rotor, 36, 6).StaticallyStable(&why)) << why;
 }
 
 TEST(Platform, ImpossibleGeometryIsAnError) {
