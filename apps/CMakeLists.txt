@@ -38,3 +38,6 @@ target_link_libraries(validation_report PRIVATE fowtccd_apps_common fowtccd_core
 
 add_executable(make_peak_shaving_table tools/make_peak_shaving_table.cc)
 target_link_libraries(make_peak_shaving_table PRIVATE fowtccd_core gflags)
+
+add_executable(make_capital_cost_table tools/make_capital_cost_table.cc)
+target_link_libraries(make_capital_cost_table PRIVATE fowtccd_core gflags)

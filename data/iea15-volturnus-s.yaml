@@ -147,14 +147,23 @@ objective:                         # PAPER Eq. (OC), (powerCor), (pitchPen)
   control_penalty: deviation
 
 # The economics of a plant (core/economics: capital cost, AEP, LCOE).
+# COST: the paper's cost table, WEIS examples/14_level2ccd/turbinecost_newDV
+#       (../shared/data/weis-ccd/turbinecost_newDV.mat; its fcr, wlf, OC_kW).
 cost:
-  fixed_charge_rate: 0.056         # PAPER Table 1
-  wake_loss_factor: 0.15           # PAPER Table 1
-  opex_per_kw_yr: 137.0            # FACTS (WISDEM default)
-  # Capital cost, linear in the hull steel mass of core/model/platform.h,
-  # through these values at the plant grid's corners (PAPER Sec. 5.4).
-  capital_at_min_plant_per_kw: 4740.7   # PAPER Sec. 5.4, at (36, 6)
-  capital_at_max_plant_per_kw: 5407.2   # PAPER Sec. 5.4, at (78, 24)
+  fixed_charge_rate: 0.056         # COST fcr (= PAPER Table 1)
+  wake_loss_factor: 0.15           # COST wlf (= PAPER Table 1)
+  opex_per_kw_yr: 137.0            # COST OC_kW (= FACTS, WISDEM default)
+  # Capital cost per plant design (core/economics/capital_cost.h):
+  #   paper_table  the paper's cost table (turbine + ORBIT balance of system
+  #                with FloatingSE's platform cost), bilinear between its
+  #                30 x 30 nodes; derived from COST by
+  #                scripts/make-capital-cost-table.sh;
+  #   steel_mass   linear in fowtccd's hull steel mass through two corner
+  #                values: replace capital_table by
+  #                  capital_at_min_plant_per_kw: 4740.7   # PAPER Sec. 5.4, at (36, 6)
+  #                  capital_at_max_plant_per_kw: 5407.2   # PAPER Sec. 5.4, at (78, 24)
+  capital_model: paper_table
+  capital_table: paper_capital_cost.txt
   # F_s, F_d of PAPER Eq. (capital-cost-sens); 1 = the nominal cost model.
   # They scale only what c_s and c_d add over the lower corner's cost.
   spacing_cost_factor: 1.0

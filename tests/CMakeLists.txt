@@ -24,6 +24,7 @@ set(FOWTCCD_TESTS
   replay_test
   banded_lu_test
   economics_test
+  capital_cost_table_test
   infeasibility_certificate_test
   plant_evaluation_test
   reader_mutation_test
@@ -58,6 +59,11 @@ add_dependencies(cli_test fowtccd)
 add_dependencies(config_test make_peak_shaving_table)
 target_compile_definitions(config_test PRIVATE
   FOWTCCD_PEAK_SHAVING_TOOL_PATH="$<TARGET_FILE:make_peak_shaving_table>")
+# capital_cost_table_test regenerates the shipped cost table with its tool.
+add_dependencies(capital_cost_table_test make_capital_cost_table)
+target_compile_definitions(capital_cost_table_test PRIVATE
+  FOWTCCD_CAPITAL_COST_TOOL_PATH="$<TARGET_FILE:make_capital_cost_table>")
+target_link_libraries(capital_cost_table_test PRIVATE PkgConfig::MATIO)
 add_dependencies(sweep_cli_test fowtccd)
 add_dependencies(optimize_cli_test fowtccd)
 target_link_libraries(sweep_cli_test PRIVATE SQLite::SQLite3)

@@ -279,6 +279,8 @@ TEST(Cli, LinearizeSmallGrid) {
           "performance_table: " + DataDir() + "/iea15_rotor_performance.txt");
   replace("peak_shaving_table: iea15_peak_shaving.txt",
           "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
+  replace("capital_table: paper_capital_cost.txt",
+          "capital_table: " + DataDir() + "/paper_capital_cost.txt");
   testing::WriteFile(base + "/small.yaml", text);
   const CliRun r = Cli("linearize --config=" + base + "/small.yaml --out=" + base + "/db");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -454,7 +456,9 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
                       {"performance_table: iea15_rotor_performance.txt",
                        "performance_table: " + DataDir() + "/iea15_rotor_performance.txt"},
                       {"peak_shaving_table: iea15_peak_shaving.txt",
-                       "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt"}}) {
+                       "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt"},
+                      {"capital_table: paper_capital_cost.txt",
+                       "capital_table: " + DataDir() + "/paper_capital_cost.txt"}}) {
     const size_t at = text.find(a);
     ASSERT_NE(at, std::string::npos) << a;
     text.replace(at, a.size(), b);

@@ -39,6 +39,11 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to,
     text.replace(ps, ps_key.size(),
                  "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
+  const std::string cc_key = "capital_table: paper_capital_cost.txt";
+  const size_t cc = text.find(cc_key);
+  if (cc != std::string::npos) {
+    text.replace(cc, cc_key.size(), "capital_table: " + DataDir() + "/paper_capital_cost.txt");
+  }
   const std::string path = testing::TempDir("config") + "/study.yaml";
   testing::WriteFile(path, text);
   if (path_out) *path_out = path;

@@ -197,15 +197,28 @@ TEST(Aep, BadInputThrows) {
   EXPECT_TRUE(ThrowsWith([&] { wb.Pdf(kNaN); }, "wind speed must be finite"));
 }
 
-// The default study's capital cost model, built once.
+// The default study with cost.capital_model: steel_mass through the
+// paper's corners (the paper_table model: capital_cost_table_test.cc).
+const StudyConfig& SteelConfig() {
+  static const StudyConfig c = [] {
+    StudyConfig k = testing::DefaultConfig();
+    k.cost.capital_model = CapitalModel::kSteelMass;
+    k.cost.capital_table = {};
+    k.cost.capital_at_min_plant_per_kw = 4740.7;
+    k.cost.capital_at_max_plant_per_kw = 5407.2;
+    return k;
+  }();
+  return c;
+}
+
+// The steel-mass capital cost model, built once.
 const CapitalCostModel& DefaultCapex() {
-  static const CapitalCostModel m =
-      CapitalCostModel::FromConfig(testing::DefaultConfig());
+  static const CapitalCostModel m = CapitalCostModel::FromConfig(SteelConfig());
   return m;
 }
 
 TEST(CapitalCost, CornersReproduceThePaper) {
-  const StudyConfig& c = testing::DefaultConfig();
+  const StudyConfig& c = SteelConfig();
   const CapitalCostModel& m = DefaultCapex();
   EXPECT_DOUBLE_EQ(m.PerKw(36, 6), 4740.7);
   EXPECT_NEAR(m.PerKw(78, 24), 5407.2, 1e-9);
@@ -222,7 +235,7 @@ TEST(CapitalCost, CornersReproduceThePaper) {
 }
 
 TEST(CapitalCost, IncreasesAlongEveryGridLine) {
-  const StudyConfig& c = testing::DefaultConfig();
+  const StudyConfig& c = SteelConfig();
   const CapitalCostModel& m = DefaultCapex();
   const auto cs = c.plant_grid.column_spacing_m.Values();
   const auto cd = c.plant_grid.column_diameter_m.Values();
@@ -240,7 +253,7 @@ TEST(CapitalCost, IncreasesAlongEveryGridLine) {
 }
 
 TEST(CapitalCost, UnitFactorsGiveTheCapitalCostAndTheSteelModelIsSeparable) {
-  const StudyConfig& c = testing::DefaultConfig();
+  const StudyConfig& c = SteelConfig();
   const CapitalCostModel& m = DefaultCapex();
   double max_interaction = 0;
   for (double cs : c.plant_grid.column_spacing_m.Values()) {
@@ -366,7 +379,7 @@ TEST(Lcoe, PlantEconomicsOfAHandPlant) {
 }
 
 TEST(Lcoe, EvaluatePlantUsesTheConfigsFactorsAndRating) {
-  StudyConfig c = testing::DefaultConfig();
+  StudyConfig c = SteelConfig();
   c.cost.spacing_cost_factor = 0.8;
   c.cost.diameter_cost_factor = 1.2;
   const CapitalCostModel& m = DefaultCapex();
@@ -411,15 +424,24 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to) {
     text.replace(ps, ps_key.size(),
                  "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
+  const std::string cc_key = "capital_table: paper_capital_cost.txt";
+  const size_t cc = text.find(cc_key);
+  if (cc != std::string::npos) {
+    text.replace(cc, cc_key.size(), "capital_table: " + DataDir() + "/paper_capital_cost.txt");
+  }
   const std::string path = testing::TempDir("economics") + "/study.yaml";
   testing::WriteFile(path, text);
   return LoadStudyConfig(path);
 }
 
-TEST(CostConfig, DefaultHasThePaperCorners) {
+TEST(CostConfig, DefaultIsThePapersTableAndEconomics) {
   const CostConfig& k = testing::DefaultConfig().cost;
-  EXPECT_EQ(k.capital_at_min_plant_per_kw, 4740.7);
-  EXPECT_EQ(k.capital_at_max_plant_per_kw, 5407.2);
+  EXPECT_EQ(k.capital_model, CapitalModel::kPaperTable);
+  EXPECT_EQ(k.capital_table.capital_per_kW.size(), 900u);
+  // turbinecost_newDV.mat's fcr, wlf and OC_kW (its derived table's header).
+  EXPECT_EQ(k.fixed_charge_rate, 0.056);
+  EXPECT_EQ(k.wake_loss_factor, 0.15);
+  EXPECT_EQ(k.opex_per_kw_yr, 137.0);
   EXPECT_EQ(k.spacing_cost_factor, 1.0);
   EXPECT_EQ(k.diameter_cost_factor, 1.0);
   EXPECT_EQ(k.aep_weighting, AepWeighting::kTrapezoid);
@@ -450,10 +472,11 @@ TEST(CostConfig, BadCostValuesNameFileAndLine) {
           ": cost.spacing_cost_factor:"));
   EXPECT_TRUE(ThrowsWith(
       [&] {
-        LoadEdited("capital_at_max_plant_per_kw: 5407.2",
-                   "capital_at_max_plant_per_kw: 4000.0");
+        LoadEdited("capital_model: paper_table\n  capital_table: paper_capital_cost.txt\n",
+                   "capital_model: steel_mass\n  capital_at_min_plant_per_kw: 4740.7\n"
+                   "  capital_at_max_plant_per_kw: 4000.0\n");
       },
-      "study.yaml:" + std::to_string(LineOf("capital_at_max_plant_per_kw:")) +
+      "study.yaml:" + std::to_string(LineOf("capital_model:") + 2) +
           ": cost.capital_at_max_plant_per_kw: must be greater than "
           "capital_at_min_plant_per_kw"));
   EXPECT_TRUE(ThrowsWith(

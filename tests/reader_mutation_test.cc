@@ -282,6 +282,12 @@ std::string ShippedYaml() {
     text.replace(ps, ps_key.size(),
                  "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
+  const std::string cc_key = "capital_table: paper_capital_cost.txt";
+  const size_t cc = text.find(cc_key);
+  EXPECT_NE(cc, std::string::npos) << "test bug: capital table line not found";
+  if (cc != std::string::npos) {
+    text.replace(cc, cc_key.size(), "capital_table: " + DataDir() + "/paper_capital_cost.txt");
+  }
   return text;
 }
 

@@ -74,7 +74,9 @@ std::string ShortSweepConfig(const std::string& dir,
                                          "/iea15_rotor_performance.txt"},
                              {"peak_shaving_table: iea15_peak_shaving.txt",
                               "peak_shaving_table: " + DataDir() +
-                                  "/iea15_peak_shaving.txt"}});
+                                  "/iea15_peak_shaving.txt"},
+                             {"capital_table: paper_capital_cost.txt",
+                              "capital_table: " + DataDir() + "/paper_capital_cost.txt"}});
   text = Edited(text, more);
   const std::string path = dir + "/short.yaml";
   WriteFile(path, text);

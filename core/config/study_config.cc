@@ -1,6 +1,8 @@
 #include "core/config/study_config.h"
 
 #include <cmath>
+#include <iterator>
+#include <vector>
 
 #include "core/config/yaml_section.h"
 #include "core/util/error.h"
@@ -42,6 +44,40 @@ void RequireIncreasing(const YamlSection& s, const std::string& key,
       throw InputError(s.Where(key, "must be strictly increasing (entry " +
                                         std::to_string(i) + ")"));
     }
+  }
+}
+
+// cost.capital_model and the keys of that model alone: the other model's
+// keys are refused (a value that would be ignored).
+void ReadCapitalModel(const YamlSection& s, const std::string& path, CostConfig* k) {
+  const bool table = s.Choice("capital_model", {"paper_table", "steel_mass"}) == "paper_table";
+  k->capital_model = table ? CapitalModel::kPaperTable : CapitalModel::kSteelMass;
+  const char* mine[] = {"capital_table"};
+  const char* steel[] = {"capital_at_min_plant_per_kw", "capital_at_max_plant_per_kw"};
+  for (const char* key : table ? std::vector<const char*>(std::begin(steel), std::end(steel))
+                               : std::vector<const char*>(std::begin(mine), std::end(mine))) {
+    if (s.Has(key)) {
+      throw InputError(s.Where(key, std::string("only with capital_model: ") +
+                                        (table ? "steel_mass" : "paper_table") +
+                                        " (this file has capital_model: " +
+                                        (table ? "paper_table" : "steel_mass") + ")"));
+    }
+  }
+  if (table) {
+    try {
+      k->capital_table = ReadCapitalCostTable(ResolveRelative(s.String("capital_table"), path));
+    } catch (const InputError& e) {
+      throw InputError(s.Where("capital_table", e.what()));
+    }
+    return;
+  }
+  const Range positive = Range::Positive();
+  k->capital_at_min_plant_per_kw = s.Number("capital_at_min_plant_per_kw", positive);
+  k->capital_at_max_plant_per_kw = s.Number("capital_at_max_plant_per_kw", positive);
+  if (!(k->capital_at_max_plant_per_kw > k->capital_at_min_plant_per_kw)) {
+    throw InputError(s.Where("capital_at_max_plant_per_kw",
+                             "must be greater than capital_at_min_plant_per_kw (" +
+                                 Num(k->capital_at_min_plant_per_kw) + ")"));
   }
 }
 
@@ -268,16 +304,7 @@ StudyConfig LoadStudyConfig(const std::string& path) {
     k.fixed_charge_rate = s.Number("fixed_charge_rate", Range::Closed(0, 1));
     k.wake_loss_factor = s.Number("wake_loss_factor", {0, 1, false, true});
     k.opex_per_kw_yr = s.Number("opex_per_kw_yr", kNonNeg);
-    k.capital_at_min_plant_per_kw =
-        s.Number("capital_at_min_plant_per_kw", kPos);
-    k.capital_at_max_plant_per_kw =
-        s.Number("capital_at_max_plant_per_kw", kPos);
-    if (!(k.capital_at_max_plant_per_kw > k.capital_at_min_plant_per_kw)) {
-      throw InputError(s.Where(
-          "capital_at_max_plant_per_kw",
-          "must be greater than capital_at_min_plant_per_kw (" +
-              Num(k.capital_at_min_plant_per_kw) + ")"));
-    }
+    ReadCapitalModel(s, path, &k);
     k.spacing_cost_factor = s.Number("spacing_cost_factor", Range::Positive(kMaxCostFactor));
     k.diameter_cost_factor = s.Number("diameter_cost_factor", Range::Positive(kMaxCostFactor));
     k.weibull_shape = s.Number("weibull_shape", kPos);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/capital_cost_table.h"
 #include "core/config/peak_shaving_table.h"
 
 namespace fowtccd {
@@ -167,15 +168,24 @@ enum class AepWeighting {
   kPdfNormalized,        // f(W_i) / sum_j f(W_j)
 };
 
+// Where a plant's capital cost comes from (core/economics/capital_cost.h).
+enum class CapitalModel {
+  kPaperTable,  // the paper's cost table, bilinear between its nodes
+  kSteelMass,   // linear in the hull steel mass through two corner values
+};
+
 struct CostConfig {
   double fixed_charge_rate;          // per year
   double wake_loss_factor;           // f_wl in [0, 1)
   double opex_per_kw_yr;
-  // Capital cost at the plant grid's lower (min, min) and upper (max, max)
-  // corners; core/economics/capital_cost.h interpolates linearly in the
-  // hull steel mass between them.
-  double capital_at_min_plant_per_kw;
-  double capital_at_max_plant_per_kw;
+  CapitalModel capital_model;        // key capital_model
+  // kPaperTable: the table (key capital_table: the file); empty otherwise.
+  CapitalCostTable capital_table;
+  // kSteelMass: capital cost at the plant grid's lower (min, min) and upper
+  // (max, max) corners, linear in the hull steel mass between them; 0
+  // otherwise.
+  double capital_at_min_plant_per_kw = 0;
+  double capital_at_max_plant_per_kw = 0;
   // F_s, F_d: scale the part of the capital cost that column spacing and
   // column diameter add over the lower corner (cost-sensitivity study).
   double spacing_cost_factor;

@@ -33,7 +33,10 @@ double CapitalCostSplit::Scaled(const CostFactors& f) const {
 
 CapitalCostModel::CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower,
                                    Corner upper)
-    : steel_mass_kg_(std::move(steel_mass_kg)), lower_(lower), upper_(upper) {
+    : kind_(CapitalModel::kSteelMass),
+      steel_mass_kg_(std::move(steel_mass_kg)),
+      lower_(lower),
+      upper_(upper) {
   if (!(std::isfinite(lower.capex_per_kW) &&
         std::isfinite(upper.capex_per_kW))) {
     throw InputError(
@@ -57,7 +60,24 @@ CapitalCostModel::CapitalCostModel(SteelMassFn steel_mass_kg, Corner lower,
            (mass_upper_kg - mass_lower_kg_);
 }
 
+CapitalCostModel::CapitalCostModel(const CapitalCostTable& table)
+    : kind_(CapitalModel::kPaperTable),
+      table_(std::make_shared<const CapitalCostTable>(table)) {
+  if (table.column_spacing_m.size() < 2 || table.column_diameter_m.size() < 2 ||
+      table.capital_per_kW.size() !=
+          table.column_spacing_m.size() * table.column_diameter_m.size()) {
+    throw InputError("capital cost table " + table.path + ": not a full grid of at least 2 x 2");
+  }
+  const double cs0 = table.column_spacing_m.front(), cs1 = table.column_spacing_m.back();
+  const double cd0 = table.column_diameter_m.front(), cd1 = table.column_diameter_m.back();
+  lower_ = {cs0, cd0, table.PerKw(cs0, cd0)};
+  upper_ = {cs1, cd1, table.PerKw(cs1, cd1)};
+}
+
 CapitalCostModel CapitalCostModel::FromConfig(const StudyConfig& config) {
+  if (config.cost.capital_model == CapitalModel::kPaperTable) {
+    return CapitalCostModel(config.cost.capital_table);
+  }
   auto copy = std::make_shared<const StudyConfig>(config);
   const PlantGridConfig& g = config.plant_grid;
   return CapitalCostModel(
@@ -70,7 +90,15 @@ CapitalCostModel CapitalCostModel::FromConfig(const StudyConfig& config) {
        config.cost.capital_at_max_plant_per_kw});
 }
 
+void CapitalCostModel::RequireSteelMass(const char* what) const {
+  if (kind_ != CapitalModel::kSteelMass) {
+    throw InputError(std::string("capital cost: ") + what +
+                     " is defined for capital_model: steel_mass only");
+  }
+}
+
 double CapitalCostModel::SteelMassKg(double cs, double cd) const {
+  RequireSteelMass("the hull steel mass");
   const double m = steel_mass_kg_(cs, cd);
   if (!std::isfinite(m)) {
     throw InputError("capital cost: hull steel mass at " + At(cs, cd) +
@@ -79,7 +107,19 @@ double CapitalCostModel::SteelMassKg(double cs, double cd) const {
   return m;
 }
 
+double CapitalCostModel::intercept_per_kw() const {
+  RequireSteelMass("the intercept");
+  return lower_.capex_per_kW - slope_ * mass_lower_kg_;
+}
+
+double CapitalCostModel::per_kg_per_kw() const {
+  RequireSteelMass("the cost per kg");
+  return slope_;
+}
+
 double CapitalCostModel::PerKw(double cs, double cd) const {
+  CheckInBox(cs, cd);
+  if (table_) return table_->PerKw(cs, cd);
   return lower_.capex_per_kW +
          slope_ * (SteelMassKg(cs, cd) - mass_lower_kg_);
 }
@@ -91,8 +131,10 @@ void CapitalCostModel::CheckInBox(double cs, double cd) const {
   throw InputError("plant design c_s=" + Num(cs) + " m, c_d=" + Num(cd) +
                    " m is outside the capital cost model's box [" +
                    Num(lower_.column_spacing_m) + ", " + Num(upper_.column_spacing_m) + "] x [" +
-                   Num(lower_.column_diameter_m) + ", " + Num(upper_.column_diameter_m) +
-                   "] m (the plant grid, whose corners calibrate it): refused, not extrapolated");
+                   Num(lower_.column_diameter_m) + ", " + Num(upper_.column_diameter_m) + "] m (" +
+                   (table_ ? "the cost table " + table_->path
+                           : std::string("the plant grid, whose corners calibrate it")) +
+                   "): refused, not extrapolated");
 }
 
 CapitalCostSplit CapitalCostModel::Split(double cs, double cd) const {
