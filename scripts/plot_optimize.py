@@ -12,7 +12,13 @@ Reads from DIR (written by `fowtccd optimize --plot`):
     surrogate_map.csv  cs_m,cd_m,predicted_lcoe,admissible (a full lattice)
     stored_plants.csv  cs_m,cd_m,feasible,lcoe_per_MWh     (every stored plant)
 
-and writes DIR/optimize_map.png: left, the surrogate's predicted LCOE
+and writes DIR/optimize_map.png. After a run over several pitch limits
+(`--theta-max-deg=T1,T2,...`) each of the three files ends in a
+theta_max_deg column, and the script writes one map per limit,
+DIR/optimize_map_theta<T>.png (T as in the sweep's maps: 6, 5.5), from that
+limit's rows.
+
+Each map: left, the surrogate's predicted LCOE
 (pcolormesh over the lattice; inadmissible designs, i.e. statically
 unstable or untrimmable, blank); right, when the store holds a dense
 grid (the stored plants on the c_s and c_d values that occur >= 3 times
@@ -57,21 +63,33 @@ def number(text, where):
         raise InputError(f"{where}: expected a number, got '{text}'")
 
 
-def read(dir_, name):
+def read(dir_, name, with_theta):
+    """The rows of DIR/name as numbers; with_theta: the header ends in
+    theta_max_deg (a run over several pitch limits), None: either."""
     path = os.path.join(dir_, name)
     try:
         with open(path, newline="") as f:
             rows = list(csv.reader(f))
     except OSError as e:
         raise InputError(f"{path}: cannot read: {e.strerror}")
-    if not rows or rows[0] != HEADERS[name]:
-        raise InputError(f"{path}:1: expected the header {','.join(HEADERS[name])}")
+    plain, limits = HEADERS[name], HEADERS[name] + ["theta_max_deg"]
+    headers = {None: [plain, limits], False: [plain], True: [limits]}[with_theta]
+    if not rows or rows[0] not in headers:
+        raise InputError(f"{path}:1: expected the header "
+                         + " or ".join(",".join(h) for h in headers))
+    header = rows[0]
     out = []
     for i, row in enumerate(rows[1:], start=2):
-        if len(row) != len(HEADERS[name]):
-            raise InputError(f"{path}:{i}: expected {len(HEADERS[name])} fields")
+        if len(row) != len(header):
+            raise InputError(f"{path}:{i}: expected {len(header)} fields")
         out.append([number(v, f"{path}:{i}") for v in row])
-    return out
+    return out, header == limits
+
+
+def format_theta(theta):
+    """6.0 -> '6', 5.5 -> '5.5' (as scripts/plot_sweep.py's file names)."""
+    text = f"{theta:.6f}".rstrip("0").rstrip(".")
+    return "0" if text in ("", "-0") else text
 
 
 def edges(values):
@@ -97,10 +115,27 @@ def main(argv):
     if len(argv) != 2:
         raise InputError("usage: plot_optimize.py DIR")
     dir_ = argv[1]
-    history = read(dir_, "history.csv")
-    lattice = read(dir_, "surrogate_map.csv")
-    stored = read(dir_, "stored_plants.csv")
+    history, limits = read(dir_, "history.csv", None)
+    lattice, _ = read(dir_, "surrogate_map.csv", limits)
+    stored, _ = read(dir_, "stored_plants.csv", limits)
+    if not limits:
+        draw(dir_, history, lattice, stored, "optimize_map.png", "")
+        return
+    # One map per pitch limit, in history.csv's order; each limit's rows
+    # without their theta_max_deg field.
+    thetas = []
+    for r in history:
+        if r[-1] not in thetas:
+            thetas.append(r[-1])
+    for theta in thetas:
+        pick = lambda rows: [r[:-1] for r in rows if r[-1] == theta]
+        name = format_theta(theta)
+        draw(dir_, pick(history), pick(lattice), pick(stored),
+             f"optimize_map_theta{name}.png", f", theta {name} deg")
 
+
+def draw(dir_, history, lattice, stored, png, what):
+    """DIR/png from one optimization's rows; `what` ends each panel title."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -108,7 +143,7 @@ def main(argv):
 
     surf = grid([(r[0], r[1], r[2] if r[3] == 1 else math.nan) for r in lattice])
     if surf is None:
-        raise InputError(f"{os.path.join(dir_, 'surrogate_map.csv')}: not a full lattice")
+        raise InputError(f"{os.path.join(dir_, 'surrogate_map.csv')}: not a full lattice{what}")
     # The dense grid: the stored plants on the c_s and c_d values that occur
     # at least 3 times and at least half as often as the most frequent one
     # (a sweep's axes), if they form a full grid.
@@ -130,7 +165,7 @@ def main(argv):
     finite = [v for row in surf[2] for v in row if math.isfinite(v)]
     finite += [r[3] for r in history if math.isfinite(r[3])]
     if not finite:
-        raise InputError("no finite LCOE to draw")
+        raise InputError(f"no finite LCOE to draw{what}")
     vmin, vmax = min(finite), float(np.percentile(finite, 90))
     if not vmax > vmin:
         vmax = vmin + 1
@@ -170,13 +205,14 @@ def main(argv):
                        c="grey", label="other stored plants")
         ax.set_xlabel("column spacing c_s [m]")
         ax.set_ylabel("column diameter c_d [m]")
-        ax.set_title(title)
+        ax.set_title(title + what)
     axes[0][0].legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    final = os.path.join(dir_, "optimize_map.png")
+    final = os.path.join(dir_, png)
     tmp = final + ".tmp"
     fig.savefig(tmp, dpi=110, format="png")
     os.replace(tmp, final)
+    plt.close(fig)
     print(final)
 
 

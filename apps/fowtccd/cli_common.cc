@@ -43,11 +43,12 @@ DEFINE_string(reduction, "truncate",
               "lin:DIR only, dropped states: truncate (as WEIS) or residualize "
               "(default: truncate)");
 
-// A string flag: one value for solve and evaluate, a list for sweep (gflags
-// gives a flag one type for every command).
+// A string flag: one value for solve and evaluate, a list for sweep and
+// optimize (gflags gives a flag one type for every command).
 DEFINE_string(theta_max_deg, "",
-              "platform pitch bound Theta_p,max, deg, in (0, 45]; sweep: a comma list "
-              "(default: the config's constraints.platform_pitch_max_deg)");
+              "platform pitch bound Theta_p,max, deg, in (0, 45]; sweep, optimize: a comma "
+              "list of distinct bounds (default: the config's "
+              "constraints.platform_pitch_max_deg)");
 
 // A flag whose default comes from the config is read only when given
 // (FlagGiven); its gflags default is never used.

@@ -86,8 +86,8 @@ nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& 
 // evaluate); nullopt when not given.
 std::optional<double> ThetaMaxFromFlags();
 
-// --theta-max-deg as a comma list of distinct bounds in (0, 45] deg (sweep);
-// {fallback} when not given.
+// --theta-max-deg as a comma list of distinct bounds in (0, 45] deg (sweep,
+// optimize), in the order given; {fallback} when not given.
 std::vector<double> ThetaMaxListFromFlags(double fallback);
 
 // --omega-max-radps, a positive, finite generator-speed bound in rad/s

@@ -1,8 +1,10 @@
 // fowtccd optimize: the surrogate-guided outer loop (core/outer/optimizer.h)
 // on the plant problem (core/outer/plant_problem.h), every plant evaluated
 // through the results store the sweep uses, so plants a sweep or an earlier
-// run stored are reused. This file parses the flags, runs the plants here or
-// over MPI ranks, and writes history.csv, summary.json and the plot data.
+// run stored are reused. One optimization per pitch limit of --theta-max-deg,
+// one after another, each with its own surrogates, all over the one store.
+// This file parses the flags, runs the plants here or over MPI ranks, and
+// writes history.csv, summary.json and the plot data.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -42,9 +44,11 @@ DEFINE_string(model, "cases",
 DEFINE_string(initial, "4x4",
               "optimize: initial design, NSxND grid over the plant box, lhs:N (a Latin "
               "hypercube of N points, fixed seed) or store (every plant stored in "
-              "--out's results.sqlite at these limits, e.g. a coarse sweep's) (default: 4x4)");
+              "--out's results.sqlite at these limits, e.g. a coarse sweep's; per pitch "
+              "limit, its own plants) (default: 4x4)");
 DEFINE_int32(budget, 40,
-             "optimize: plant evaluations, the initial design included, 1..2000 (default: 40)");
+             "optimize: plant evaluations per pitch limit, the initial design included, "
+             "1..2000 (default: 40)");
 DEFINE_int32(batch, 1,
              "optimize: plants proposed per iteration, q >= 1 (default: the number of MPI "
              "processes, 1 without mpirun)");
@@ -115,8 +119,10 @@ std::string Fixed(double v, int digits) {
 struct Setup {
   StudyConfig config, costed;
   std::string dir, script;
-  double theta = 0, omega = 0;
-  OptimizerOptions options;
+  std::vector<double> thetas;  // --theta-max-deg, in the order given
+  double omega = 0;
+  OptimizerOptions options;               // its initial design: initials[k]
+  std::vector<Eigen::MatrixXd> initials;  // per pitch limit (rank 0)
   int threads = 1;
   Eigen::Vector2d lo, hi;
   std::shared_ptr<const RotorPerformance> rotor;
@@ -153,7 +159,26 @@ void OptionsFromFlags(int ranks, int local_ranks, Setup* s) {
   s->threads = ThreadsFromFlags(std::max(1, hw / local_ranks));
 }
 
-// Rank 0: the folder, the store and the initial design's admissible count.
+// Refuses an initial design without an admissible plant or with more than
+// --budget of them; `at` names its pitch limit ("" when it has none).
+void CheckInitial(const Setup& s, const Eigen::MatrixXd& initial, const std::string& at) {
+  // The initial design's admissible plants are all evaluated first.
+  int usable = 0;
+  for (Eigen::Index i = 0; i < initial.rows(); ++i) {
+    usable += DesignAdmissible(s.config, s.rotor, initial(i, 0), initial(i, 1));
+  }
+  if (usable == 0) {
+    throw FlagError("initial", "no plant of the initial design '" + FLAGS_initial + "'" + at +
+                                   " is statically stable and trimmable");
+  }
+  if (usable > FLAGS_budget) {
+    throw FlagError("budget", "the initial design '" + FLAGS_initial + "'" + at + " has " +
+                                  std::to_string(usable) + " admissible plants, more than " +
+                                  std::to_string(FLAGS_budget) + " evaluations");
+  }
+}
+
+// Rank 0: the folder, the store and the initial designs' admissible counts.
 void OpenStoreAndInitial(Setup* s) {
   const std::string store_path = (fs::path(s->dir) / "results.sqlite").string();
   const bool from_store = FLAGS_initial == "store";
@@ -167,28 +192,22 @@ void OpenStoreAndInitial(Setup* s) {
         ResultsStore::Open(store_path, OuterLoopSettingsText(ConfigPathFromFlags(), s->config)));
   };
   if (from_store) {
+    // Per pitch limit, the plants stored at that limit (theta is part of a
+    // plant's key: a plant of another limit is another plant).
     open();
-    s->options.initial = StoredDesigns(*s->store, s->theta, s->omega, s->lo, s->hi);
-    if (s->options.initial.rows() == 0) {
-      throw FlagError("initial", "store: " + store_path + " holds no plant at theta " +
-                                     Num(s->theta) + " deg, omega " + Num(s->omega) +
-                                     " rad/s inside the plant box");
+    for (double theta : s->thetas) {
+      Eigen::MatrixXd initial = StoredDesigns(*s->store, theta, s->omega, s->lo, s->hi);
+      if (initial.rows() == 0) {
+        throw FlagError("initial", "store: " + store_path + " holds no plant at theta " +
+                                       Num(theta) + " deg, omega " + Num(s->omega) +
+                                       " rad/s inside the plant box");
+      }
+      CheckInitial(*s, initial,
+                   s->thetas.size() > 1 ? " at theta " + Num(theta) + " deg" : "");
+      s->initials.push_back(std::move(initial));
     }
-  }
-  // The initial design's admissible plants are all evaluated first.
-  int usable = 0;
-  for (Eigen::Index i = 0; i < s->options.initial.rows(); ++i) {
-    usable += DesignAdmissible(s->config, s->rotor, s->options.initial(i, 0),
-                               s->options.initial(i, 1));
-  }
-  if (usable == 0) {
-    throw FlagError("initial", "no plant of the initial design '" + FLAGS_initial +
-                                   "' is statically stable and trimmable");
-  }
-  if (usable > FLAGS_budget) {
-    throw FlagError("budget", "the initial design '" + FLAGS_initial + "' has " +
-                                  std::to_string(usable) + " admissible plants, more than " +
-                                  std::to_string(FLAGS_budget) + " evaluations");
+  } else {
+    CheckInitial(*s, s->initials.front(), "");  // the same design at every limit
   }
   s->script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
   if (FLAGS_plot && !fs::exists(s->script)) throw FlagError("plot", s->script + " not found");
@@ -199,20 +218,38 @@ void OpenStoreAndInitial(Setup* s) {
 void SetUpFromFlags(const MpiSession& mpi, Setup* s) {
   s->config = LoadConfigFromFlags();
   s->dir = OutFromFlags();
-  s->theta = ThetaMaxFromFlags().value_or(s->config.constraints.platform_pitch_max_deg);
+  s->thetas = ThetaMaxListFromFlags(s->config.constraints.platform_pitch_max_deg);
   s->omega = OmegaMaxFromFlags().value_or(s->config.constraints.gen_speed_max_radps);
   s->costed = CostedFromFlags(s->config);
   OptionsFromFlags(mpi.size(), mpi.local_size(), s);
   PlantBox(s->config, &s->lo, &s->hi);
-  if (FLAGS_initial != "store") s->options.initial = InitialFromFlags(s->lo, s->hi);
+  if (FLAGS_initial != "store") {
+    s->initials.assign(s->thetas.size(), InitialFromFlags(s->lo, s->hi));
+  }
   s->rotor = LoadRotorPerformance(s->config);
   if (mpi.rank() == 0) OpenStoreAndInitial(s);
 }
 
-std::string HistoryCsv(const OptimizerResult& r) {
+// With several pitch limits, history.csv, surrogate_map.csv and
+// stored_plants.csv end in a theta_max_deg column; with one they are as
+// before the list.
+bool SeveralLimits(const Setup& s) { return s.thetas.size() > 1; }
+
+std::string LimitColumn(const Setup& s, const char* text) {
+  return SeveralLimits(s) ? text : "";
+}
+
+// "theta 4 deg (2/5): " with several pitch limits, "" with one.
+std::string LimitLabel(const Setup& s, std::size_t k) {
+  if (!SeveralLimits(s)) return "";
+  return "theta " + Num(s.thetas[k]) + " deg (" + std::to_string(k + 1) + "/" +
+         std::to_string(s.thetas.size()) + "): ";
+}
+
+// history.csv's rows of one limit's run; `tail` its theta_max_deg field
+// (",T", or "" with one limit).
+std::string HistoryRows(const OptimizerResult& r, const std::string& tail) {
   std::ostringstream csv;
-  csv << "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
-         "expected_improvement,n_infeasible_cases\n";
   for (const OptimizerSample& s : r.history) {
     const bool finite = std::isfinite(s.outcome.objective);
     const bool proposed = s.iteration > 0;
@@ -222,15 +259,17 @@ std::string HistoryCsv(const OptimizerResult& r) {
         << CsvOrEmpty(proposed && !std::isnan(s.predicted_sd), s.predicted_sd) << ","
         << CsvOrEmpty(proposed, s.expected_improvement) << ","
         << std::count(s.outcome.case_feasible.begin(), s.outcome.case_feasible.end(), false)
-        << "\n";
+        << tail << "\n";
   }
   return csv.str();
 }
 
-nlohmann::json SummaryJson(const Setup& s, const OptimizerResult& r, const PlantProblem& plants,
-                           int ranks, double elapsed_s) {
-  nlohmann::json j = {{"cs_m", nullptr}, {"cd_m", nullptr}, {"lcoe_per_MWh", nullptr},
-                      {"aep_MWh", nullptr}, {"capex_per_kW", nullptr}};
+// summary.json's entry of one pitch limit: its optimum (the best evaluated
+// plant; nulls when none has a finite LCOE) and its optimization's counts.
+nlohmann::json LimitJson(double theta, const OptimizerResult& r, const PlantProblem& plants,
+                         double elapsed_s) {
+  nlohmann::json j = {{"theta_max_deg", theta}, {"cs_m", nullptr},       {"cd_m", nullptr},
+                      {"lcoe_per_MWh", nullptr}, {"aep_MWh", nullptr}, {"capex_per_kW", nullptr}};
   if (r.x.size()) {
     const PlantEconomics* e = plants.EvaluatedEconomics(r.x(0), r.x(1));
     if (!e) throw std::logic_error("optimize: the optimum's economics are missing");
@@ -255,7 +294,102 @@ nlohmann::json SummaryJson(const Setup& s, const OptimizerResult& r, const Plant
                      {"merged_duplicates", r.fits.merged_duplicates},
                      {"failed_fits", r.fits.failed_fits},
                      {"min_rcond", Finite(r.fits.min_rcond)}};
-  j["theta_max_deg"] = s.theta;
+  return j;
+}
+
+// One pitch limit's optimization, as the files need it once its problem is
+// gone.
+struct LimitRun {
+  nlohmann::json entry;  // summary.json's optimum[k]
+  std::string history;   // history.csv's rows
+  std::string map, stored;  // --plot: surrogate_map.csv's, stored_plants.csv's rows
+  long long evaluations = 0, reused = 0, solves = 0;
+};
+
+// --plot's rows of one limit: the surrogate's LCOE on a kMapPoints^2
+// lattice and every stored plant of these settings (a sweep's grid among
+// them) at this limit and omega, with the run's cost factors.
+void PlotRows(const Setup& s, double theta, const std::string& tail, const OptimizerResult& r,
+              const PlantProblem& plants, LimitRun* run) {
+  std::ostringstream map;
+  const std::vector<double> gs = AxisGrid{s.lo(0), s.hi(0), kMapPoints}.Values();
+  const std::vector<double> gd = AxisGrid{s.lo(1), s.hi(1), kMapPoints}.Values();
+  for (double cs : gs) {
+    for (double cd : gd) {
+      const bool ok = plants.problem().admissible(Eigen::Vector2d(cs, cd));
+      const double f = ok && r.predict ? r.predict(Eigen::Vector2d(cs, cd)) : std::nan("");
+      map << Csv(cs) << "," << Csv(cd) << "," << CsvOrEmpty(std::isfinite(f) || std::isinf(f), f)
+          << "," << (ok ? 1 : 0) << tail << "\n";
+    }
+  }
+  std::ostringstream stored;
+  for (const PlantRecord& p : s.store->Plants(s.store->hash())) {
+    if (p.key.theta_max_deg != theta || p.key.omega_max_radps != s.omega) continue;
+    const double f = p.design_feasible ? plants.EconomicsOf(p).lcoe_per_MWh
+                                       : std::numeric_limits<double>::infinity();
+    stored << Csv(p.key.cs_m) << "," << Csv(p.key.cd_m) << "," << (p.design_feasible ? 1 : 0)
+           << "," << CsvOrEmpty(p.design_feasible, f) << tail << "\n";
+  }
+  run->map = map.str();
+  run->stored = stored.str();
+}
+
+// Pitch limit k's optimization over the store, its own surrogates; stdout
+// its optimum, stderr its progress and count (times since the run's start
+// t0).
+LimitRun OptimizeAtLimit(Setup& s, std::size_t k, const StorePlants& store_plants, double t0) {
+  const double theta = s.thetas[k];
+  const double t = SteadySeconds();
+  const std::string label = LimitLabel(s, k);
+  const PlantProblem plants(s.config, s.costed, s.rotor, &*s.store, theta, s.omega, store_plants);
+  OptimizerOptions options = s.options;
+  options.initial = s.initials[k];
+  options.on_progress = [&](const OptimizerProgress& p) {
+    std::cerr << "fowtccd optimize: " << label << "iteration " << p.iteration << ", "
+              << p.evaluations << " plant evaluations, incumbent " << Fixed(p.incumbent, 4)
+              << " $/MWh, max EI " << (std::isnan(p.max_ei) ? "-" : Num(p.max_ei))
+              << " $/MWh, " << Fixed(SteadySeconds() - t0, 1) << " s\n";
+  };
+  const OptimizerResult r = RunOptimizer(plants.problem(), options);
+  const std::string tail = SeveralLimits(s) ? "," + Csv(theta) : "";
+  LimitRun run;
+  run.entry = LimitJson(theta, r, plants, SteadySeconds() - t);
+  run.history = HistoryRows(r, tail);
+  run.evaluations = static_cast<long long>(r.history.size());
+  run.reused = r.reused;
+  run.solves = plants.inner_solves();
+  if (FLAGS_plot) PlotRows(s, theta, tail, r, plants, &run);
+  if (r.x.size()) {
+    std::cout << "optimum " << Fixed(r.objective, 4) << " $/MWh at c_s " << Fixed(r.x(0), 3)
+              << " m, c_d " << Fixed(r.x(1), 3) << " m (theta " << Num(theta) << " deg)\n";
+  } else {
+    std::cout << "no design with a finite LCOE (theta " << Num(theta) << " deg)\n";
+  }
+  std::cerr << "fowtccd optimize: " << label << run.evaluations << " plant evaluations ("
+            << run.reused << " reused, " << run.solves << " solves), stop: "
+            << OptimizerStopName(r.stop) << ", " << Fixed(SteadySeconds() - t0, 1) << " s\n";
+  return run;
+}
+
+// summary.json: the run's totals and settings, and `optimum`, one entry per
+// pitch limit in the order given; with one limit its entry's fields are
+// also at the top level (the layout before the list).
+nlohmann::json SummaryJson(const Setup& s, const std::vector<LimitRun>& runs, int ranks,
+                           double elapsed_s) {
+  nlohmann::json j = runs.size() == 1 ? runs.front().entry : nlohmann::json::object();
+  nlohmann::json optima = nlohmann::json::array();
+  long long evaluations = 0, reused = 0, solves = 0;
+  for (const LimitRun& run : runs) {
+    optima.push_back(run.entry);
+    evaluations += run.evaluations;
+    reused += run.reused;
+    solves += run.solves;
+  }
+  j["optimum"] = optima;
+  j["plant_evaluations"] = evaluations;
+  j["inner_solves"] = solves;
+  j["reused"] = reused;
+  j["elapsed_s"] = elapsed_s;
   j["omega_max_radps"] = s.omega;
   j["cost_factors"] = {s.costed.cost.spacing_cost_factor, s.costed.cost.diameter_cost_factor};
   j["surrogate"] = FLAGS_surrogate;
@@ -270,36 +404,81 @@ nlohmann::json SummaryJson(const Setup& s, const OptimizerResult& r, const Plant
   return j;
 }
 
-// --plot: the surrogate's LCOE on a kMapPoints^2 lattice and every stored
-// plant of these settings (a sweep's grid among them) at these limits and
-// cost factors, then scripts/plot_optimize.py.
-void WritePlot(const Setup& s, const OptimizerResult& r, const PlantProblem& plants) {
-  std::ostringstream map;
-  map << "cs_m,cd_m,predicted_lcoe,admissible\n";
-  const std::vector<double> gs = AxisGrid{s.lo(0), s.hi(0), kMapPoints}.Values();
-  const std::vector<double> gd = AxisGrid{s.lo(1), s.hi(1), kMapPoints}.Values();
-  for (double cs : gs) {
-    for (double cd : gd) {
-      const bool ok = plants.problem().admissible(Eigen::Vector2d(cs, cd));
-      const double f = ok && r.predict ? r.predict(Eigen::Vector2d(cs, cd)) : std::nan("");
-      map << Csv(cs) << "," << Csv(cd) << "," << CsvOrEmpty(std::isfinite(f) || std::isinf(f), f)
-          << "," << (ok ? 1 : 0) << "\n";
+// history.csv, summary.json and, with --plot, the plot data and
+// scripts/plot_optimize.py's maps (one per pitch limit).
+void WriteOutputs(const Setup& s, const std::vector<LimitRun>& runs, int ranks,
+                  double elapsed_s) {
+  std::string history =
+      "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
+      "expected_improvement,n_infeasible_cases" +
+      LimitColumn(s, ",theta_max_deg") + "\n";
+  for (const LimitRun& run : runs) history += run.history;
+  ReplaceFileDurably(s.dir, "history.csv", history);
+  ReplaceFileDurably(s.dir, "summary.json", SummaryJson(s, runs, ranks, elapsed_s).dump(2) + "\n");
+  if (SeveralLimits(s)) {
+    long long evaluations = 0, reused = 0, solves = 0;
+    for (const LimitRun& run : runs) {
+      evaluations += run.evaluations;
+      reused += run.reused;
+      solves += run.solves;
     }
+    std::cerr << "fowtccd optimize: " << runs.size() << " pitch limits, " << evaluations
+              << " plant evaluations (" << reused << " reused, " << solves << " solves), "
+              << Fixed(elapsed_s, 1) << " s\n";
   }
-  std::ostringstream stored;
-  stored << "cs_m,cd_m,feasible,lcoe_per_MWh\n";
-  for (const PlantRecord& p : s.store->Plants(s.store->hash())) {
-    if (p.key.theta_max_deg != s.theta || p.key.omega_max_radps != s.omega) continue;
-    const double f = p.design_feasible ? plants.EconomicsOf(p).lcoe_per_MWh
-                                       : std::numeric_limits<double>::infinity();
-    stored << Csv(p.key.cs_m) << "," << Csv(p.key.cd_m) << "," << (p.design_feasible ? 1 : 0)
-           << "," << CsvOrEmpty(p.design_feasible, f) << "\n";
+  if (!FLAGS_plot) return;
+  std::string map = "cs_m,cd_m,predicted_lcoe,admissible" + LimitColumn(s, ",theta_max_deg") + "\n";
+  std::string stored =
+      "cs_m,cd_m,feasible,lcoe_per_MWh" + LimitColumn(s, ",theta_max_deg") + "\n";
+  for (const LimitRun& run : runs) {
+    map += run.map;
+    stored += run.stored;
   }
-  ReplaceFileDurably(s.dir, "surrogate_map.csv", map.str());
-  ReplaceFileDurably(s.dir, "stored_plants.csv", stored.str());
+  ReplaceFileDurably(s.dir, "surrogate_map.csv", map);
+  ReplaceFileDurably(s.dir, "stored_plants.csv", stored);
   RunPlotScript("/usr/bin/python3 '" + s.script + "' '" + s.dir + "'",
                 "scripts/plot_optimize.py", "history.csv and summary.json");
 }
+
+// One plant evaluation on s.threads threads per process, by an evaluator at
+// the plant's limits, built when its first plant needs solving; warm starts
+// from the nearest plant this process evaluated at those limits in this
+// run. The pitch limits are optimized one after another, so a plant at
+// other limits drops the evaluator and warm starts (a few MB a plant) of
+// the previous ones.
+class PlantEvaluations {
+ public:
+  explicit PlantEvaluations(const Setup& s) : s_(s) {}
+
+  EvaluatedPlant operator()(const PlantKey& key) {
+    if (!evaluator_ || key.theta_max_deg != theta_ || key.omega_max_radps != omega_) {
+      evaluator_.reset();
+      done_.clear();
+      PlantEvaluatorOptions o;
+      o.theta_max_deg = key.theta_max_deg;
+      o.omega_max_radps = key.omega_max_radps;
+      o.plant_model = PlantModel::kDirect;
+      o.threads = s_.threads;
+      evaluator_ = std::make_unique<PlantEvaluator>(s_.config, o);
+      theta_ = key.theta_max_deg;
+      omega_ = key.omega_max_radps;
+    }
+    const PlantEvaluation* warm =
+        warm_start_ ? NearestEvaluated(done_, s_.config.plant_grid, key.cs_m, key.cd_m) : nullptr;
+    PlantEvaluation e = evaluator_->Evaluate(key.cs_m, key.cd_m, warm);
+    e.record.key = key;
+    EvaluatedPlant out{e.record, StoredSummary(e.economics), nullptr};
+    if (warm_start_) done_.push_back(std::move(e));
+    return out;
+  }
+
+ private:
+  const Setup& s_;
+  const bool warm_start_ = FLAGS_warm_start;
+  std::unique_ptr<PlantEvaluator> evaluator_;
+  double theta_ = 0, omega_ = 0;  // evaluator_'s limits
+  std::vector<PlantEvaluation> done_;
+};
 
 }  // namespace
 
@@ -316,25 +495,9 @@ int RunOptimize() {
     return *rc;
   }
 
-  // One plant evaluation, on s.threads threads per process; warm starts from
-  // the nearest plant this process evaluated in this run.
-  PlantEvaluatorOptions eo;
-  eo.theta_max_deg = s.theta;
-  eo.omega_max_radps = s.omega;
-  eo.plant_model = PlantModel::kDirect;
-  eo.threads = s.threads;
-  std::unique_ptr<PlantEvaluator> evaluator;
-  std::vector<PlantEvaluation> done;
-  const bool warm_start = FLAGS_warm_start;
+  PlantEvaluations evaluations(s);
   const Evaluate evaluate_plant = [&](const PlantKey& key, const EvaluatedPlant*) {
-    if (!evaluator) evaluator = std::make_unique<PlantEvaluator>(s.config, eo);
-    const PlantEvaluation* warm =
-        warm_start ? NearestEvaluated(done, s.config.plant_grid, key.cs_m, key.cd_m) : nullptr;
-    PlantEvaluation e = evaluator->Evaluate(key.cs_m, key.cd_m, warm);
-    e.record.key = key;
-    EvaluatedPlant out{e.record, StoredSummary(e.economics), nullptr};
-    if (warm_start) done.push_back(std::move(e));
-    return out;
+    return evaluations(key);
   };
   const PlantJob job = [&](std::size_t index, const PlantKey& key) {
     const double t = SteadySeconds();
@@ -365,37 +528,19 @@ int RunOptimize() {
       writer.Store(pending[m.index], m.record, m.summary, m.evaluate_s);
     });
   };
-  const PlantProblem plants(s.config, s.costed, s.rotor, &store, s.theta, s.omega, store_plants);
 
-  s.options.on_progress = [&](const OptimizerProgress& p) {
-    std::cerr << "fowtccd optimize: iteration " << p.iteration << ", " << p.evaluations
-              << " plant evaluations, incumbent " << Fixed(p.incumbent, 4)
-              << " $/MWh, max EI " << (std::isnan(p.max_ei) ? "-" : Num(p.max_ei))
-              << " $/MWh, " << Fixed(SteadySeconds() - t0, 1) << " s\n";
-  };
-  OptimizerResult r;
+  // The pitch limits one after another, each its own problem and surrogates.
+  std::vector<LimitRun> runs;
   try {
-    r = RunOptimizer(plants.problem(), s.options);
+    for (std::size_t k = 0; k < s.thetas.size(); ++k) {
+      runs.push_back(OptimizeAtLimit(s, k, store_plants, t0));
+    }
   } catch (const std::exception& e) {
     if (!pool) throw;
     AbortJob(mpi, "fowtccd optimize", e);  // the other ranks wait for work
   }
   if (pool) pool->Close();
-
-  const double elapsed = SteadySeconds() - t0;
-  ReplaceFileDurably(s.dir, "history.csv", HistoryCsv(r));
-  ReplaceFileDurably(s.dir, "summary.json",
-                     SummaryJson(s, r, plants, mpi.size(), elapsed).dump(2) + "\n");
-  if (r.x.size()) {
-    std::cout << "optimum " << Fixed(r.objective, 4) << " $/MWh at c_s " << Fixed(r.x(0), 3)
-              << " m, c_d " << Fixed(r.x(1), 3) << " m (theta " << Num(s.theta) << " deg)\n";
-  } else {
-    std::cout << "no design with a finite LCOE\n";
-  }
-  std::cerr << "fowtccd optimize: " << r.history.size() << " plant evaluations (" << r.reused
-            << " reused, " << plants.inner_solves() << " solves), stop: "
-            << OptimizerStopName(r.stop) << ", " << Fixed(elapsed, 1) << " s\n";
-  if (FLAGS_plot) WritePlot(s, r, plants);
+  WriteOutputs(s, runs, mpi.size(), SteadySeconds() - t0);
   return 0;
 }
 

@@ -118,7 +118,7 @@ const Command kCommands[] = {
     {"optimize", fowtccd::cli::RunOptimize,
      {"config", "theta_max_deg", "omega_max_radps", "cost_factors", "surrogate", "model",
       "initial", "budget", "batch", "tolerance", "threads", "warm_start", "plot", "out"},
-     "fowtccd optimize [--config=F] [--theta-max-deg=6] [--omega-max-radps=Y]\n"
+     "fowtccd optimize [--config=F] [--theta-max-deg=T1,T2,...] [--omega-max-radps=Y]\n"
      "    [--cost-factors=FS,FD] [--surrogate=kriging|rbf] [--model=cases|lcoe]\n"
      "    [--initial=4x4|lhs:N|store] [--budget=N] [--batch=q] [--tolerance=1e-4] [--threads=N]\n"
      "    [--warm-start=true|false] [--plot] --out=DIR\n"
@@ -129,13 +129,14 @@ const Command kCommands[] = {
      "  tolerance times the incumbent LCOE or the budget is spent. Designs that are\n"
      "  statically unstable or untrimmable are outside the search. Every plant is\n"
      "  evaluated (as evaluate) through DIR/results.sqlite, the sweep's store, so\n"
-     "  plants a sweep or an earlier run stored there are reused. Writes history.csv\n"
-     "  (one row per plant evaluation) and summary.json (the optimum, evaluations,\n"
-     "  solves, reuse, stop reason); one progress line per iteration on stderr;\n"
-     "  --plot adds the surrogate's LCOE map (scripts/plot_optimize.py). Under\n"
-     "  mpirun the plants of each batch are shared out over the processes (rank 0\n"
-     "  runs the optimizer and alone writes the store and the files); --batch\n"
-     "  defaults to the number of processes.\n"},
+     "  plants a sweep or an earlier run stored there are reused. One optimization\n"
+     "  per pitch limit, one after another, each with its own surrogates. Writes\n"
+     "  history.csv (one row per plant evaluation) and summary.json (the optimum per\n"
+     "  pitch limit, evaluations, solves, reuse, stop reason); one progress line per\n"
+     "  iteration on stderr; --plot adds the surrogate's LCOE map per pitch limit\n"
+     "  (scripts/plot_optimize.py). Under mpirun the plants of each batch are shared\n"
+     "  out over the processes (rank 0 runs the optimizer and alone writes the store\n"
+     "  and the files); --batch defaults to the number of processes.\n"},
 };
 
 void PrintOverview() {
