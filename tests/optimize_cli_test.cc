@@ -1,7 +1,8 @@
 // fowtccd optimize as a user runs it (on 60 s of each wind case, 241
 // nodes): against a 12 x 12 sweep in the same folder (its store reused, its
 // grid minimum matched within 0.1 % in <= 40 plant evaluations), a rerun
-// that solves nothing, and bad input refused with one line naming the flag
+// that solves nothing, several pitch limits in one run (each as its own
+// single-limit run), and bad input refused with one line naming the flag
 // and nothing written.
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -141,6 +143,163 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   EXPECT_LE(s3["lcoe_per_MWh"].get<double>(), lcoe);
 }
 
+// history.csv's header of a single-limit run.
+constexpr const char* kHistoryHeader =
+    "iteration,cs_m,cd_m,lcoe_per_MWh,feasible,predicted_lcoe,predicted_sd,"
+    "expected_improvement,n_infeasible_cases";
+
+// A run's history.csv rows per pitch limit (its last field, dropped), in
+// file order, each row joined back into its line.
+std::map<double, std::vector<std::string>> RowsByLimit(const std::string& path) {
+  std::string header;
+  std::map<double, std::vector<std::string>> out;
+  for (std::vector<std::string> r : ReadCsv(path, &header)) {
+    const double theta = std::stod(r.back());
+    r.pop_back();
+    std::string line;
+    for (std::size_t i = 0; i < r.size(); ++i) line += (i ? "," : "") + r[i];
+    out[theta].push_back(line);
+  }
+  return out;
+}
+
+// --theta-max-deg=7,5 (a short budget, the default 4 x 4 initial design):
+// one optimization per pitch limit over one store, reported in the order
+// given; the single-limit runs at 7 and then 5 into the same folder
+// afterwards reuse every plant and report the same optimum and history.
+// Then --initial=store takes, per limit, the plants stored at that limit,
+// and a limit without any, or a repeated limit, is refused before any work.
+TEST(OptimizeCli, SeveralPitchLimitsEachAsItsOwnRun) {
+  const std::string dir = testing::TempDir("optimize_cli") + "/limits";
+  const std::string config = testing::ShortSweepConfig(testing::TempDir("optimize_cli_cfg4"));
+  const std::string common = "--config=" + config + " --threads=2 --out=" + dir;
+  const testing::CommandRun run = Cli("optimize --theta-max-deg=7,5 --budget=12 --plot " + common);
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("fowtccd optimize: theta 7 deg (1/2): iteration 0,"), std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("fowtccd optimize: theta 5 deg (2/2): iteration 0,"), std::string::npos)
+      << run.out;
+  const nlohmann::json s = Summary(dir);
+  ASSERT_EQ(s["optimum"].size(), 2u) << s.dump(2);
+  // The top level: the run's totals, no one limit's optimum.
+  EXPECT_FALSE(s.contains("theta_max_deg"));
+  EXPECT_FALSE(s.contains("lcoe_per_MWh"));
+  std::string header;
+  ReadCsv(dir + "/history.csv", &header);
+  EXPECT_EQ(header, std::string(kHistoryHeader) + ",theta_max_deg");
+  const auto rows = RowsByLimit(dir + "/history.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  const std::string store = dir + "/results.sqlite";
+  const double thetas[] = {7, 5};
+  const std::string names[] = {"7", "5"};
+  long long evaluations = 0, solves = 0;
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& o = s["optimum"][k];
+    const std::string& t = names[k];
+    EXPECT_EQ(o["theta_max_deg"].get<double>(), thetas[k]);
+    ASSERT_TRUE(o["lcoe_per_MWh"].is_number()) << o.dump(2);
+    const std::vector<std::string>& hist = rows.at(thetas[k]);
+    ASSERT_EQ(hist.size(), o["plant_evaluations"].get<std::size_t>()) << t;
+    // Its plants: the distinct designs of its rows, stored at this limit.
+    std::set<std::pair<std::string, std::string>> designs;
+    double best = std::numeric_limits<double>::infinity();
+    for (const std::string& line : hist) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+      designs.insert({f[1], f[2]});
+      if (f[4] == "1") best = std::min(best, std::stod(f[3]));
+    }
+    EXPECT_EQ(best, o["lcoe_per_MWh"].get<double>()) << t;
+    const std::string at = "SELECT count(*) FROM plants WHERE theta_max_deg = " + t;
+    EXPECT_EQ(StoreCount(store, at.c_str()), static_cast<long long>(designs.size())) << t;
+    evaluations += o["plant_evaluations"].get<long long>();
+    solves += o["inner_solves"].get<long long>();
+    // --plot: one map per limit.
+    const std::string png = testing::ReadFile(dir + "/optimize_map_theta" + t + ".png");
+    ASSERT_GT(png.size(), 8u) << t;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << t;
+  }
+  EXPECT_EQ(s["plant_evaluations"].get<long long>(), evaluations);
+  EXPECT_EQ(s["inner_solves"].get<long long>(), solves);
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"), solves);
+
+  // One limit at a time: every plant is the run's, the optimum and the
+  // history (without the limit column) the same.
+  for (int k = 0; k < 2; ++k) {
+    const std::string& t = names[k];
+    const testing::CommandRun one = Cli("optimize --theta-max-deg=" + t + " --budget=12 " + common);
+    ASSERT_EQ(one.code, 0) << one.out;
+    const nlohmann::json s1 = Summary(dir);
+    const nlohmann::json& o = s["optimum"][k];
+    EXPECT_EQ(s1["inner_solves"].get<long long>(), 0) << t;
+    EXPECT_EQ(s1["reused"], s1["plant_evaluations"]) << t;
+    for (const char* key : {"theta_max_deg", "cs_m", "cd_m", "lcoe_per_MWh", "aep_MWh",
+                            "capex_per_kW", "plant_evaluations", "stop_reason"}) {
+      EXPECT_EQ(s1[key], o[key]) << t << " " << key;
+    }
+    ASSERT_EQ(s1["optimum"].size(), 1u);
+    EXPECT_EQ(s1["optimum"][0]["lcoe_per_MWh"], o["lcoe_per_MWh"]) << t;
+    std::string expected = std::string(kHistoryHeader) + "\n";
+    for (const std::string& line : rows.at(thetas[k])) expected += line + "\n";
+    EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), expected) << t;
+  }
+
+  // --initial=store: per limit, every stable plant stored at that limit is
+  // its initial design; the optimum cannot be worse than the first run's.
+  long long most = 0;
+  std::map<double, long long> stable;
+  for (int k = 0; k < 2; ++k) {
+    const std::string q =
+        "SELECT count(*) FROM plants WHERE design_feasible = 1 AND theta_max_deg = " + names[k];
+    stable[thetas[k]] = StoreCount(store, q.c_str());
+    most = std::max(most, stable[thetas[k]]);
+  }
+  const int budget = static_cast<int>(most) + 2;
+  const testing::CommandRun seeded = Cli("optimize --theta-max-deg=7,5 --initial=store --budget=" +
+                                         std::to_string(budget) + " " + common);
+  ASSERT_EQ(seeded.code, 0) << seeded.out;
+  const nlohmann::json s3 = Summary(dir);
+  ASSERT_EQ(s3["optimum"].size(), 2u);
+  const auto rows3 = RowsByLimit(dir + "/history.csv");
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& o = s3["optimum"][k];
+    const std::string& t = names[k];
+    EXPECT_EQ(o["theta_max_deg"].get<double>(), thetas[k]);
+    const std::vector<std::string>& hist = rows3.at(thetas[k]);
+    EXPECT_EQ(std::count_if(hist.begin(), hist.end(),
+                            [](const std::string& r) { return r.rfind("0,", 0) == 0; }),
+              stable[thetas[k]])
+        << t;
+    EXPECT_LE(o["plant_evaluations"].get<int>(), budget) << t;
+    EXPECT_GE(o["reused"].get<long long>(), stable[thetas[k]]) << t;
+    EXPECT_LE(o["lcoe_per_MWh"].get<double>(), s["optimum"][k]["lcoe_per_MWh"].get<double>())
+        << t;
+  }
+
+  // Refused, one line naming the flag (exit 2), the folder unchanged.
+  const std::string summary = testing::ReadFile(dir + "/summary.json");
+  const std::string history = testing::ReadFile(dir + "/history.csv");
+  const long long plants = StoreCount(store, "SELECT count(*) FROM plants");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--theta-max-deg=7,9 --initial=store", "holds no plant at theta 9 deg"},
+      {"--theta-max-deg=7,5,7", "bound 7 given twice"},
+      {"--theta-max-deg=5,46", "expected a bound in (0, 45]"},
+  };
+  for (const auto& [flags, needle] : bad) {
+    const testing::CommandRun r = Cli("optimize " + flags + " " + common);
+    const std::string flag = flags.find("initial") != std::string::npos ? "--initial: "
+                                                                         : "--theta-max-deg: ";
+    EXPECT_EQ(r.code, 2) << flags << ": " << r.out;
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flags << ": " << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << flags << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << flags << ": " << r.out;
+  }
+  EXPECT_EQ(testing::ReadFile(dir + "/summary.json"), summary);
+  EXPECT_EQ(testing::ReadFile(dir + "/history.csv"), history);
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM plants"), plants);
+}
+
 // --plot: the plot data (the surrogate on a 61 x 61 lattice, the stored
 // plants) and scripts/plot_optimize.py's PNG; a short budget (the initial
 // grid and one infill plant).
@@ -186,6 +345,8 @@ TEST(OptimizeCli, BadInputNamesTheFlagAndWritesNothing) {
       {"--tolerance=2", "--tolerance"},
       {"--cost-factors=1", "--cost-factors"},
       {"--theta-max-deg=100", "--theta-max-deg"},
+      {"--theta-max-deg=6,6", "--theta-max-deg: bound 6 given twice"},
+      {"--theta-max-deg=4,100", "--theta-max-deg: expected a bound in (0, 45]"},
       {"--omega-max-radps=-1", "--omega-max-radps"},
       {"--threads=-3", "--threads"},
   };
