@@ -154,6 +154,42 @@ TEST(MpiOptimize, SameHistoryAsOneProcess) {
   EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"), b["inner_solves"].get<long long>());
 }
 
+// optimize over two pitch limits under mpirun -np 2: the same history (both
+// limits, in turn) as one process with --batch=2, so the ranks evaluate
+// each plant at its own limit, also once the limit changes; each limit's
+// plants stored once.
+TEST(MpiOptimize, SeveralPitchLimitsSameHistoryAsOneProcess) {
+  const std::string base = testing::TempDir("mpi_sweep") + "/optimize_limits";
+  const std::string config = testing::ShortSweepConfig(base);
+  const std::string args = std::string(FOWTCCD_CLI_PATH) + " optimize --config=" + config +
+                           " --theta-max-deg=7,5 --initial=3x3 --budget=9 --warm-start=false"
+                           " --threads=1 ";
+  const testing::CommandRun one =
+      testing::RunCommand(args + "--batch=2 --out=" + base + "/one");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const testing::CommandRun mpi = testing::RunCommand(kMpirun + args + "--out=" + base + "/mpi");
+  ASSERT_EQ(mpi.code, 0) << mpi.out;
+  EXPECT_EQ(testing::ReadFile(base + "/mpi/history.csv"),
+            testing::ReadFile(base + "/one/history.csv"));
+  const nlohmann::json a = nlohmann::json::parse(testing::ReadFile(base + "/one/summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(testing::ReadFile(base + "/mpi/summary.json"));
+  EXPECT_EQ(b["ranks"], 2);
+  ASSERT_EQ(b["optimum"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    for (const char* key : {"theta_max_deg", "cs_m", "cd_m", "lcoe_per_MWh",
+                            "plant_evaluations", "inner_solves"}) {
+      EXPECT_EQ(a["optimum"][k][key], b["optimum"][k][key]) << k << " " << key;
+    }
+  }
+  const std::string store = base + "/mpi/results.sqlite";
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM plants"),
+            b["plant_evaluations"].get<long long>());
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM (SELECT DISTINCT cs_m, cd_m, theta_max_deg "
+                              "FROM plants)"),
+            b["plant_evaluations"].get<long long>());
+  EXPECT_EQ(StoreCount(store, "SELECT count(*) FROM solves"), b["inner_solves"].get<long long>());
+}
+
 // optimize: an evaluation that throws on either rank (solver.backend ipopt
 // is refused when the evaluator is built) ends the job with one rank's
 // line, not a hang.
