@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Where the optima do not replay: a map of the replay verdicts of a sweep.
 
-    scripts/plot_replay.py DIR/results.sqlite --theta 6 --out FILE.png
+    scripts/plot_replay.py DIR/results.sqlite --theta 6 --out FILE.png [--lcoe DIR/lcoe.csv]
 
 For each feasible plant of the store at pitch limit --theta, over the wind
 cases whose solve was optimal, the worst replay verdict on the nonlinear ROM
@@ -11,8 +11,14 @@ the operating point its linear models are taken at and replays ~4 % above
 its optimum (drifted, in the safe direction), which would hide the rest.
 One cell per plant (pcolormesh, no interpolation); statically infeasible
 designs grey; a star at the least finite LCOE. Reads the store read-only.
+
+The store's economics columns are those of the cost settings of the run that
+stored each plant (docs/store-format.md), not of a later recost; --lcoe takes
+the star from a sweep's lcoe.csv instead (its rows at --theta), so it marks
+the optimum of the cost settings that wrote that file.
 """
 import argparse
+import csv
 import sqlite3
 import sys
 
@@ -31,6 +37,7 @@ def main():
     ap.add_argument("store")
     ap.add_argument("--theta", type=float, required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--lcoe", help="the sweep's lcoe.csv: the star at its least finite LCOE")
     a = ap.parse_args()
     try:
         db = sqlite3.connect(f"file:{a.store}?mode=ro", uri=True)
@@ -66,6 +73,9 @@ def main():
         if lcoe is not None and np.isfinite(lcoe) and (best is None or lcoe < best[0]):
             best = (lcoe, x, y)
 
+    if a.lcoe:
+        best = least_lcoe(a.lcoe, a.theta)
+
     def edges(v):
         v = np.asarray(v)
         if len(v) == 1:
@@ -92,6 +102,22 @@ def main():
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(f"wrote {a.out}")
+
+
+def least_lcoe(path, theta):
+    """(lcoe, cs, cd) of the least finite LCOE of lcoe.csv at theta, or None."""
+    best = None
+    try:
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                if abs(float(row["theta_max_deg"]) - theta) > 1e-9 or not row["lcoe_per_MWh"]:
+                    continue
+                lcoe = float(row["lcoe_per_MWh"])
+                if np.isfinite(lcoe) and (best is None or lcoe < best[0]):
+                    best = (lcoe, float(row["cs_m"]), float(row["cd_m"]))
+    except (OSError, KeyError, ValueError) as e:
+        sys.exit(f"{path}: {e}")
+    return best
 
 
 if __name__ == "__main__":
