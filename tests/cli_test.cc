@@ -299,7 +299,7 @@ TEST(Cli, ValidateLpvRomWritesEveryFile) {
   const std::string dir = testing::TempDir("cli") + "/val";
   const CliRun r = Cli("validate-lpv --source=rom --out=" + dir);
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"hinf.csv", "alternate_points.csv", "time_domain.csv",
+  for (const char* f : {"hinf.csv", "transfer_functions.csv", "alternate_points.csv", "time_domain.csv",
                         "plant_hinf.csv", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   }

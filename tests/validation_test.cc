@@ -75,6 +75,35 @@ TEST_F(RomValidation, TrainingWindsHaveNoErrorLeftOutOnesDo) {
   EXPECT_EQ(r.sparsity.mismatch(), 0);  // the ROM's pattern is fixed
 }
 
+// The transfer functions written beside the H-infinity errors are those two
+// models: at every frequency | |G_true| - |G_lpv| | <= |G_true - G_lpv| <=
+// the H-infinity error (found on a finer grid; 1 % for the grids'
+// difference), and the largest |G_true| is the channel's own norm (to the
+// 200-point grid's resolution).
+TEST_F(RomValidation, TransferFunctionsAreTheModelsTheErrorCompares) {
+  const ValidationReport& r = *report_;
+  EXPECT_EQ(r.responses.size(), 11u * 4 * kResponsePoints);  // left-out winds x channels
+  for (const HinfRow& h : r.hinf) {
+    if (h.training) continue;
+    double gap = 0, peak = 0;
+    int n = 0;
+    for (const ResponseRow& f : r.responses) {
+      if (f.wind_mps != h.wind_mps || f.channel != h.channel) continue;
+      ++n;
+      gap = std::max(gap, std::abs(f.mag_true - f.mag_lpv));
+      peak = std::max(peak, f.mag_true);
+    }
+    EXPECT_EQ(n, kResponsePoints) << h.wind_mps << " " << h.channel;
+    EXPECT_LE(gap, 1.01 * h.hinf_err + 1e-300) << h.wind_mps << " " << h.channel;
+    if (h.hinf_rel > 0) {
+      // 200 points resolve a lightly damped peak to within ~6 % (measured).
+      const double norm = h.hinf_err / h.hinf_rel;
+      EXPECT_LE(peak, 1.01 * norm) << h.wind_mps << " " << h.channel;
+      EXPECT_GE(peak, 0.9 * norm) << h.wind_mps << " " << h.channel;
+    }
+  }
+}
+
 TEST_F(RomValidation, LargestErrorsAtRegionChanges) {
   // gen speed / blade pitch: the worst left-out wind is in the transition
   // region (the paper: 8-12 m/s), not far above rated.

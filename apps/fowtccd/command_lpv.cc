@@ -102,6 +102,13 @@ int RunValidateLpv() {
       << "," << (r.training ? 1 : 0) << "\n";
   }
   out.Add("hinf.csv", h.str());
+  std::ostringstream fr;
+  fr << "wind_mps,channel,omega_radps,mag_true,mag_lpv\n";
+  for (const ResponseRow& r : rep.responses) {
+    fr << Csv(r.wind_mps) << "," << r.channel << "," << Csv(r.omega_radps) << ","
+       << Csv(r.mag_true) << "," << Csv(r.mag_lpv) << "\n";
+  }
+  out.Add("transfer_functions.csv", fr.str());
   std::ostringstream a;
   a << "wind_mps,quantity,truth,predicted,abs_err\n";
   for (const AlternateRow& r : rep.alternate) {

@@ -52,7 +52,8 @@ const Command kCommands[] = {
      "  the plant-direction check at 12 m/s. lin/mat models are opened first:\n"
      "  the generator-torque feedback ServoDyn's law left in A is removed\n"
      "  (--torque-feedback=keep: read as they are). Writes hinf.csv,\n"
-     "  alternate_points.csv, time_domain.csv and plant_hinf.csv (rom),\n"
+     "  transfer_functions.csv, alternate_points.csv, time_domain.csv and\n"
+     "  plant_hinf.csv (rom),\n"
      "  torque_feedback.csv (lin/mat, the gain removed per wind), summary.json.\n"},
     {"lpv-eval", fowtccd::cli::RunLpvEval,
      {"source", "config", "wind", "cs", "cd", "plant_interp", "extrapolation", "reduction",

@@ -107,6 +107,17 @@ ValidationReport ValidateLpv(const LinearModelSet& set,
       }
     }
     if (training) continue;
+    for (const Channel& c : channels) {
+      for (int i = 0; i < kResponsePoints; ++i) {
+        const double w = opt.sweep.omega_min_radps *
+                         std::pow(opt.sweep.omega_max_radps / opt.sweep.omega_min_radps,
+                                  i / double(kResponsePoints - 1));
+        rep.responses.push_back(
+            {truth.wind_mps, c.name, w,
+             std::abs(ChannelResponse(truth.A, truth.B, c.state, c.input, w)),
+             std::abs(ChannelResponse(pred.A, pred.B, c.state, c.input, w))});
+      }
+    }
     auto add = [&](const std::string& q, double t, double p) {
       rep.alternate.push_back({truth.wind_mps, q, t, p});
     };

@@ -28,6 +28,10 @@
 
 namespace fowtccd {
 
+// Frequencies per channel and wind in ValidationReport::responses, log-spaced
+// over SweepOptions' range.
+inline constexpr int kResponsePoints = 200;
+
 struct ValidationOptions {
   LpvOptions lpv;
   SweepOptions sweep;
@@ -42,6 +46,16 @@ struct HinfRow {
   double hinf_rel;      // hinf_err / ||G_true||_inf
   double omega_radps;   // where the error peaks
   bool training;        // true: a training wind (error ~0 by construction)
+};
+
+// |G(j omega)| of one channel at a left-out wind: the true model and the
+// LPV model trained without that wind (P5's two models), on a log grid.
+struct ResponseRow {
+  double wind_mps;
+  std::string channel;
+  double omega_radps;
+  double mag_true;
+  double mag_lpv;
 };
 
 struct AlternateRow {
@@ -76,6 +90,7 @@ struct ValidationReport {
   double p3_worst_wind_mps = 0;
   std::vector<AlternateRow> alternate;
   std::vector<HinfRow> hinf;
+  std::vector<ResponseRow> responses;  // left-out winds, kResponsePoints each
   double max_hinf_err_db = -1e300;  // over left-out winds and channels
   double worst_wind_mps = 0;
   std::string worst_channel;
