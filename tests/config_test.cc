@@ -43,6 +43,11 @@ StudyConfig LoadEdited(const std::string& from, const std::string& to,
     text.replace(ps, ps_key.size(),
                  "peak_shaving_table: " + DataDir() + "/iea15_peak_shaving.txt");
   }
+  const std::string cc_key = "capital_table: paper_capital_cost.txt";
+  const size_t cc = text.find(cc_key);
+  if (cc != std::string::npos) {
+    text.replace(cc, cc_key.size(), "capital_table: " + DataDir() + "/paper_capital_cost.txt");
+  }
   const std::string path = testing::TempDir("config") + "/study.yaml";
   testing::WriteFile(path, text);
   if (path_out) *path_out = path;
@@ -404,7 +409,8 @@ Chain MakeChain(const std::string& tag,
   c.dir = testing::TempDir(tag);
   fs::create_directories(c.dir + "/base");
   fs::create_directories(c.dir + "/variant");
-  for (const char* t : {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt"}) {
+  for (const char* t :
+       {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt", "paper_capital_cost.txt"}) {
     fs::copy_file(DataDir() + "/" + t, c.dir + "/base/" + t);
   }
   c.base_text = testing::Edited(DefaultText(), edits);
@@ -456,12 +462,15 @@ TEST(StudyInheritance, OverridesOneScalarAndOneListAndKeepsTheRest) {
   EXPECT_EQ(sv.solver.backend, sb.solver.backend);
   EXPECT_EQ(sv.wind_cases.seeds, sb.wind_cases.seeds);
   EXPECT_EQ(sv.constraints.gen_speed_max_radps, sb.constraints.gen_speed_max_radps);
-  EXPECT_EQ(sv.cost.capital_at_max_plant_per_kw, sb.cost.capital_at_max_plant_per_kw);
+  EXPECT_EQ(sv.cost.capital_model, sb.cost.capital_model);
+  EXPECT_EQ(sv.cost.capital_table.capital_per_kW, sb.cost.capital_table.capital_per_kW);
   EXPECT_EQ(sv.name, sb.name);
   EXPECT_EQ(sv.source_file, v);
-  // Both tables are named in the base only: they resolve in dir/base/.
+  // The tables are named in the base only: they resolve in dir/base/.
   EXPECT_EQ(fs::path(sv.rotor.performance_table).lexically_normal(),
             fs::path(c.dir + "/base/iea15_rotor_performance.txt").lexically_normal());
+  EXPECT_EQ(fs::path(sv.cost.capital_table.path).lexically_normal(),
+            fs::path(c.dir + "/base/paper_capital_cost.txt").lexically_normal());
   EXPECT_EQ(sv.schedule.peak_shaving.wind_mps, sb.schedule.peak_shaving.wind_mps);
   // One the variant names resolves in the variant's folder.
   fs::create_directories(c.variant_dir + "/tables");
@@ -582,7 +591,8 @@ TEST(StudyInheritance, RefusesBadChains) {
 TEST(StudyInheritance, PaperPipelineKeyIsThatOfTheEquivalentFullFile) {
   const std::string variant = DataDir() + "/paper-pipeline.yaml";
   const std::string dir = testing::TempDir("inherit_key");
-  for (const char* t : {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt"}) {
+  for (const char* t :
+       {"iea15_rotor_performance.txt", "iea15_peak_shaving.txt", "paper_capital_cost.txt"}) {
     fs::copy_file(DataDir() + "/" + t, dir + "/" + t);
   }
   const std::string full = dir + "/full.yaml";
@@ -607,8 +617,8 @@ TEST(StudyInheritance, PaperPipelineKeyIsThatOfTheEquivalentFullFile) {
   EXPECT_EQ(p.rotor.performance_table, testing::DefaultConfig().rotor.performance_table);
   EXPECT_EQ(p.name, "IEA-15MW on VolturnUS-S (the paper authors' pipeline)");
   // The cost section is the base's.
-  EXPECT_EQ(p.cost.capital_at_min_plant_per_kw,
-            testing::DefaultConfig().cost.capital_at_min_plant_per_kw);
+  EXPECT_EQ(p.cost.capital_model, testing::DefaultConfig().cost.capital_model);
+  EXPECT_EQ(p.cost.capital_table.path, testing::DefaultConfig().cost.capital_table.path);
 }
 
 // platform.hydrostatics is a required choice, geometric in the default
