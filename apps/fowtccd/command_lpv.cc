@@ -29,6 +29,32 @@ std::vector<double> Vec(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+// hinf.csv, transfer_functions.csv and alternate_points.csv of a report.
+void AddValidationTables(const ValidationReport& rep, StagedOutput* out) {
+  std::ostringstream h;
+  h << "wind_mps,channel,hinf_err,hinf_err_db,hinf_rel,omega_radps,training\n";
+  for (const HinfRow& r : rep.hinf) {
+    h << Csv(r.wind_mps) << "," << r.channel << "," << Csv(r.hinf_err) << ","
+      << Csv(r.hinf_err_db) << "," << Csv(r.hinf_rel) << "," << Csv(r.omega_radps)
+      << "," << (r.training ? 1 : 0) << "\n";
+  }
+  out->Add("hinf.csv", h.str());
+  std::ostringstream fr;
+  fr << "wind_mps,channel,omega_radps,mag_true,mag_lpv\n";
+  for (const ResponseRow& r : rep.responses) {
+    fr << Csv(r.wind_mps) << "," << r.channel << "," << Csv(r.omega_radps) << ","
+       << Csv(r.mag_true) << "," << Csv(r.mag_lpv) << "\n";
+  }
+  out->Add("transfer_functions.csv", fr.str());
+  std::ostringstream a;
+  a << "wind_mps,quantity,truth,predicted,abs_err\n";
+  for (const AlternateRow& r : rep.alternate) {
+    a << Csv(r.wind_mps) << "," << r.quantity << "," << Csv(r.truth) << ","
+      << Csv(r.predicted) << "," << Csv(std::abs(r.predicted - r.truth)) << "\n";
+  }
+  out->Add("alternate_points.csv", a.str());
+}
+
 }  // namespace
 
 int RunLpvEval() {
@@ -94,28 +120,7 @@ int RunValidateLpv() {
   }
   const ValidationReport rep = ValidateLpv(set, rom.get(), vo);
 
-  std::ostringstream h;
-  h << "wind_mps,channel,hinf_err,hinf_err_db,hinf_rel,omega_radps,training\n";
-  for (const HinfRow& r : rep.hinf) {
-    h << Csv(r.wind_mps) << "," << r.channel << "," << Csv(r.hinf_err) << ","
-      << Csv(r.hinf_err_db) << "," << Csv(r.hinf_rel) << "," << Csv(r.omega_radps)
-      << "," << (r.training ? 1 : 0) << "\n";
-  }
-  out.Add("hinf.csv", h.str());
-  std::ostringstream fr;
-  fr << "wind_mps,channel,omega_radps,mag_true,mag_lpv\n";
-  for (const ResponseRow& r : rep.responses) {
-    fr << Csv(r.wind_mps) << "," << r.channel << "," << Csv(r.omega_radps) << ","
-       << Csv(r.mag_true) << "," << Csv(r.mag_lpv) << "\n";
-  }
-  out.Add("transfer_functions.csv", fr.str());
-  std::ostringstream a;
-  a << "wind_mps,quantity,truth,predicted,abs_err\n";
-  for (const AlternateRow& r : rep.alternate) {
-    a << Csv(r.wind_mps) << "," << r.quantity << "," << Csv(r.truth) << ","
-      << Csv(r.predicted) << "," << Csv(std::abs(r.predicted - r.truth)) << "\n";
-  }
-  out.Add("alternate_points.csv", a.str());
+  AddValidationTables(rep, &out);
   if (!removed.points.empty()) {
     std::ostringstream k;
     k << "wind_mps,gain_Nm_s_per_rad,drivetrain_mismatch\n";
