@@ -497,6 +497,32 @@ TEST(StudyInheritance, BasesChain) {
   EXPECT_EQ(s.wind_cases.mean_speeds_mps.size(), 11u);  // from the base
 }
 
+// `key: null` in a variant removes the inherited key: a variant switches the
+// capital cost model without the other model's key; null for a key the base
+// chain does not have is refused, naming the line.
+TEST(StudyInheritance, NullRemovesAnInheritedKey) {
+  const Chain c = MakeChain("inherit_null");
+  const std::string v = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\ncost:\n  capital_model: steel_mass\n"
+         "  capital_table: null\n  capital_at_min_plant_per_kw: 4740.7\n"
+         "  capital_at_max_plant_per_kw: 5407.2\n");
+  const StudyConfig s = LoadStudyConfig(v);
+  EXPECT_EQ(s.cost.capital_model, CapitalModel::kSteelMass);
+  EXPECT_EQ(s.cost.capital_at_max_plant_per_kw, 5407.2);
+  EXPECT_TRUE(s.cost.capital_table.capital_per_kW.empty());
+  // Without the null the base's table key is refused beside steel_mass.
+  const std::string kept = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\ncost:\n  capital_model: steel_mass\n"
+         "  capital_at_min_plant_per_kw: 4740.7\n  capital_at_max_plant_per_kw: 5407.2\n",
+      "kept.yaml");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(kept); },
+                         "cost.capital_table: only with capital_model: paper_table"));
+  const std::string absent = WriteVariant(
+      c, "schema_version: 1\nbase: ../base/study.yaml\ncost:\n  no_such_key: ~\n", "absent.yaml");
+  EXPECT_TRUE(ThrowsWith([&] { LoadStudyConfig(absent); },
+                         absent + ":4: cost.no_such_key: null removes an inherited key"));
+}
+
 // An error names the file and line the value was written in: the derived
 // file's for its own values, the base's for inherited ones.
 TEST(StudyInheritance, ErrorsNameTheFileTheValueWasWrittenIn) {

@@ -210,6 +210,17 @@ void MergeInto(YAML::Node into, const YAML::Node& over, const std::string& path,
     const std::string dotted = Join(path, key);
     // The const lookup: a missing key is not added as a placeholder.
     const YAML::Node found = static_cast<const YAML::Node&>(into)[key];
+    if (it->second.IsNull()) {  // `key: null` removes what the base gives
+      if (!found) {
+        throw InputError(Located(file, it->first.Mark().line + 1,
+                                 dotted + ": null removes an inherited key, but the base "
+                                          "chain has no '" + dotted + "'"));
+      }
+      into.remove(key);
+      Forget(dotted, origins);
+      origins->erase(dotted);
+      continue;
+    }
     if (found && found.IsMap() && it->second.IsMap()) {
       MergeInto(found, it->second, dotted, file, origins);
       continue;

@@ -21,7 +21,10 @@
 // keys: where both hold a mapping at a key the two merge key by key,
 // recursively; any other value the file gives (a scalar, a list, or a
 // mapping over a scalar) replaces the base's whole. Bases chain (a base may
-// have its own base); a cycle is an error naming the files. Every file of a
+// have its own base); a cycle is an error naming the files. A key given
+// `null` (or `~`, or no value) in a derived file removes the base's key (a
+// variant switching cost.capital_model drops the other model's keys); null
+// for a key no base has is an error. Every file of a
 // chain is checked as above, and every file with a base states the same
 // `schema_version` as its base (a variant says which schema it was written
 // for; a base moved to another schema is not silently reinterpreted). The
