@@ -413,6 +413,26 @@ class Report:
             f"{num(ladder['paper']['lcoe_per_MWh'] - ladder['paper_pdf_normalized']['lcoe_per_MWh'])} "
             "$/MWh (trapezoid, the authors' code, covers only the 4-24 m/s mass of the Weibull "
             "pdf; the normalized weightings do not: core/economics/aep.h).\n")
+        add("## The LPV models (Sec. 4)\n")
+        add("`fowtccd validate-lpv` (`out/paper/validate-rom`, `out/paper/validate-ss2py`): the LPV "
+            "model trained on every other wind, its H∞ error at the winds left out.\n")
+        add("| result | paper (OpenFAST models) | fowtccd's ROM | SS2py.mat, opened |")
+        add("|---|---|---|---|")
+        vr = load_json(self.path("validate-rom", "summary.json"))
+        vs = load_json(self.path("validate-ss2py", "summary.json"))
+        for ch in ["gen_speed_radps/blade_pitch_rad", "platform_pitch_rad/blade_pitch_rad"]:
+            def worst(v):
+                if not v:
+                    return "n/a (no ../shared/data)"
+                h = v["hinf_by_channel"][ch]
+                return (f"at {h['worst_wind_mps']:g} m/s: {h['max_hinf_err_db']:.2f} dB, "
+                        f"{100 * h['max_hinf_rel']:.0f} % of the channel's norm")
+            pv = ("largest at 12 m/s, close at 22 m/s" if ch.startswith("gen_speed")
+                  else "not given")
+            add(f"| largest H∞ error, {ch} | {pv} | {worst(vr)} | {worst(vs)} |")
+        add("\nThe errors peak near rated wind, where the schedule changes region, at the "
+            "left-out wind nearest to it on each model's own wind grid (the paper's grid of "
+            "left-out winds is not given).\n")
         add("## One subproblem: the nominal plant, case 7, ω_max,1, Θ_p ≤ 4°\n")
         t = read_csv(self.path("nominal-case7-theta4", "trajectory.csv"))
         c7 = load_json(self.path("nominal-case7-theta4", "summary.json"))
@@ -440,6 +460,8 @@ class Report:
         add(f"| one subproblem, average | 0.74 s | {t_solves / max(n_solves, 1):.2f} s over the "
             f"{n_solves:,} solves of the map sweep (`out/paper/sweep-default/results.sqlite`, "
             "table solves), one thread each |")
+        add(f"| the 11 cases of one plant | 8.2 s in parallel | {d['elapsed_s']:.1f} s on 2 threads "
+            "(`out/paper/nominal/default`, the replays included) |")
         add("| one pitch limit, 60 x 60 plants | 8.2 h | 21.5 min on 2 cores "
             "([dense-sweep.md](dense-sweep.md)); `optimize` needs 13-15 plants instead of 3,600 "
             "([optimize.md](optimize.md)) |")

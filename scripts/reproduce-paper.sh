@@ -28,9 +28,9 @@ bin=$root/build/apps/fowtccd
 mkdir -p "$out/configs"
 start=$SECONDS
 ss2py=$root/../shared/data/weis-lpv/SS2py.mat
-# 5 single runs, 8 variants x 2 designs, 2 SS2py runs, 2 x 5 optimizations,
+# 5 single runs, 8 variants x 2 designs, 3 SS2py runs, 2 x 5 optimizations,
 # 2 paper_geometric runs, 3 sweeps
-total=38
+total=39
 [ -f "$ss2py" ] || total=36
 n=0
 mkdir -p "$out/logs"
@@ -108,6 +108,8 @@ done
 # The authors' OpenFAST models of the nominal plant, with the paper's
 # switches: opened (fowtccd's default) and as shipped (their torque law in A).
 if [ -f "$ss2py" ]; then
+  step "LPV validation (SS2py.mat, opened)" "$out/validate-ss2py/summary.json" \
+    "$bin" validate-lpv --source=mat:"$ss2py" --out="$out/validate-ss2py"
   for tf in remove keep; do
     step "nominal plant on SS2py.mat (torque feedback $tf), paper switches" \
       "$out/ss2py-$tf/11/summary.json" bash -c '
