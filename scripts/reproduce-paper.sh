@@ -22,10 +22,10 @@ root=$PWD
 out=${1:-out/paper}
 grid=${FOWTCCD_PAPER_GRID:-16x16}   # the maps' grid (the optima come from optimize)
 scripts/install-deps.sh
-echo "reproduce-paper: building (scripts/build.sh)"
-scripts/build.sh >/dev/null
+mkdir -p "$out/configs" "$out/logs"
+echo "reproduce-paper: building (scripts/build.sh; output in $out/logs/build.log)"
+scripts/build.sh >"$out/logs/build.log" 2>&1 || { tail -20 "$out/logs/build.log" >&2; exit 1; }
 bin=$root/build/apps/fowtccd
-mkdir -p "$out/configs"
 start=$SECONDS
 ss2py=$root/../shared/data/weis-lpv/SS2py.mat
 # 5 single runs, 8 variants x 2 designs, 3 SS2py runs, 2 x 5 optimizations,
@@ -33,7 +33,6 @@ ss2py=$root/../shared/data/weis-lpv/SS2py.mat
 total=39
 [ -f "$ss2py" ] || total=36
 n=0
-mkdir -p "$out/logs"
 failed() {  # failed LOG: the step's last lines, exit 1 (finished steps are kept)
   echo "reproduce-paper: step $n failed; its output: $1" >&2
   tail -3 "$1" >&2
