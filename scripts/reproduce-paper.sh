@@ -63,7 +63,7 @@ step() {  # step TITLE DONE_FILE COMMAND...: runs COMMAND unless DONE_FILE exist
 # `base:`, core/config/study_config.h). Written every run (cheap, and a
 # changed default is picked up).
 data=$root/data
-variant() {  # variant NAME BASE_FILE YAML_BODY
+variant() {  # variant NAME BASE_FILE YAML_BODY (BASE_FILE absolute, or beside the variant)
   printf 'schema_version: 1\nbase: %s\nname: %s\n%s\n' "$2" "$1" "$3" >"$out/configs/$1.yaml"
 }
 variant steel_mass "$data/iea15-volturnus-s.yaml" 'cost:
@@ -73,7 +73,7 @@ variant steel_mass "$data/iea15-volturnus-s.yaml" 'cost:
   capital_at_max_plant_per_kw: 5407.2'
 variant nominal_hydrostatics "$data/iea15-volturnus-s.yaml" 'platform:
   hydrostatics: nominal'
-variant nominal_hydrostatics_omega2 "$out/configs/nominal_hydrostatics.yaml" 'constraints:
+variant nominal_hydrostatics_omega2 nominal_hydrostatics.yaml 'constraints:
   gen_speed_max_radps: 0.9424'
 variant paper_geometric "$data/paper-pipeline.yaml" 'platform:
   hydrostatics: geometric'
