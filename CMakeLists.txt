@@ -29,6 +29,7 @@ include(FowtccdLayers)
 add_subdirectory(surrogate)  # independent maths, below the outer loop
 add_subdirectory(core)
 add_subdirectory(apps)
+include(FowtccdInstall)      # cmake --install: bin/, share/fowtccd/
 fowtccd_write_layer_table(${PROJECT_BINARY_DIR}/fowtccd_layers.cmake)
 
 include(CTest)

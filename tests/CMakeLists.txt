@@ -131,3 +131,11 @@ add_test(NAME plot_sweep
   COMMAND ${FOWTCCD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py
           ${FOWTCCD_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py
           ${CMAKE_CURRENT_BINARY_DIR}/plot_sweep)
+
+# cmake --install into a temporary prefix that is then moved: the moved
+# fowtccd runs evaluate (the build tree's LCOE) and trim from its own
+# share/fowtccd (tests/install_test.sh).
+add_test(NAME install_moved_prefix
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND}
+          ${PROJECT_BINARY_DIR} $<TARGET_FILE:fowtccd>)
+set_tests_properties(install_moved_prefix PROPERTIES TIMEOUT 600)

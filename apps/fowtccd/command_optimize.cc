@@ -209,7 +209,7 @@ void OpenStoreAndInitial(Setup* s) {
   } else {
     CheckInitial(*s, s->initials.front(), "");  // the same design at every limit
   }
-  s->script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_optimize.py").string();
+  if (FLAGS_plot) s->script = ScriptPath("plot_optimize.py");
   if (FLAGS_plot && !fs::exists(s->script)) throw FlagError("plot", s->script + " not found");
   if (!from_store) open();
 }

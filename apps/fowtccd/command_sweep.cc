@@ -121,7 +121,7 @@ void SetUpFromFlags(const MpiSession& mpi, Setup* s) {
   // Default: this host's hardware threads shared by its ranks.
   const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   s->threads = ThreadsFromFlags(std::max(1, hw / mpi.local_size()));
-  s->script = (fs::path(DataDir()).parent_path() / "scripts" / "plot_sweep.py").string();
+  if (FLAGS_plot) s->script = ScriptPath("plot_sweep.py");
   if (FLAGS_plot && !fs::exists(s->script)) {
     throw FlagError("plot", s->script + " not found");
   }

@@ -6,12 +6,20 @@
 
 namespace fowtccd {
 
-// The project's data/ folder. FOWTCCD_DATA_DIR overrides the compiled-in
-// source location (for installed copies).
+// The folder of the shipped files (data/, scripts/, docs/): an installed
+// copy's <dir of the running executable>/../share/fowtccd when it holds
+// data/iea15-volturnus-s.yaml, else the source folder compiled in (a build
+// tree). Neither: InputError naming both places.
+std::string ShareDir();
+
+// The shipped data folder: FOWTCCD_DATA_DIR if set, else ShareDir()/data.
 std::string DataDir();
 
 // The default study file: DataDir()/iea15-volturnus-s.yaml.
 std::string DefaultConfigPath();
+
+// A shipped script (e.g. "plot_sweep.py"): DataDir()/../scripts/<name>.
+std::string ScriptPath(const std::string& name);
 
 // The shared reference data folder (../shared/data beside the project), or
 // FOWTCCD_SHARED_DATA if set. May not exist: callers check.
