@@ -13,6 +13,9 @@ fowtccd_add_layer(apps_mpi DIR apps/mpi
   PRIVATE util)
 target_link_libraries(fowtccd_apps_mpi PRIVATE MPI::MPI_CXX Threads::Threads)
 
+# fowtccd::Version(), git describe at build time (cmake/FowtccdVersion.cmake).
+include(FowtccdVersion)
+
 add_executable(fowtccd
   fowtccd/main.cc
   fowtccd/cli_common.cc
@@ -25,7 +28,7 @@ add_executable(fowtccd
   fowtccd/command_sweep.cc
   fowtccd/command_optimize.cc)
 target_link_libraries(fowtccd PRIVATE fowtccd_apps_common fowtccd_apps_mpi fowtccd_core gflags
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json fowtccd_version)
 
 add_executable(fowtccd_bench bench/fowtccd_bench.cc)
 target_link_libraries(fowtccd_bench PRIVATE fowtccd_apps_common fowtccd_core gflags nlohmann_json::nlohmann_json)

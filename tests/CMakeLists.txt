@@ -55,6 +55,9 @@ foreach(t ${FOWTCCD_TESTS})
   endif()
 endforeach()
 add_dependencies(cli_test fowtccd)
+# cli_test compares fowtccd --version with git describe of the source tree.
+target_compile_definitions(cli_test PRIVATE
+  FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOWTCCD_PROJECT_VERSION="${PROJECT_VERSION}")
 # config_test regenerates the shipped peak-shaving table with its tool.
 add_dependencies(config_test make_peak_shaving_table)
 target_compile_definitions(config_test PRIVATE
@@ -139,3 +142,11 @@ add_test(NAME install_moved_prefix
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_COMMAND}
           ${PROJECT_BINARY_DIR} $<TARGET_FILE:fowtccd>)
 set_tests_properties(install_moved_prefix PROPERTIES TIMEOUT 600)
+
+# The version header's fallback (not a git checkout: the project version),
+# and that an unchanged version leaves the header as it was.
+add_test(NAME version_header
+  COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/version_header
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/version_header_test.cmake)

@@ -108,6 +108,55 @@ TEST(Cli, HelpOfEveryCommandListsExactlyItsFlags) {
   EXPECT_NE(Cli("frobnicate").code, 0);
 }
 
+// fowtccd help, --help and no arguments: one line per command, what it
+// answers, in the order a new user runs them, and how to get its flags.
+TEST(Cli, OverviewHasOneLinePerCommandInOrder) {
+  const std::vector<std::string> order = {"trim",  "linearize", "validate-lpv",
+                                          "lpv-eval", "wind", "solve",
+                                          "evaluate", "sweep", "optimize"};
+  for (const std::string args : {"help", "--help", ""}) {
+    const CliRun r = Cli(args);
+    EXPECT_EQ(r.code, args.empty() ? 2 : 0) << "'" << args << "'";
+    std::istringstream lines(r.out);
+    std::vector<std::string> listed;
+    for (std::string line; std::getline(lines, line);) {
+      const size_t at = line.find_first_not_of(' ');
+      if (at == std::string::npos) continue;
+      const std::string word = line.substr(at, line.find(' ', at) - at);
+      if (std::find(order.begin(), order.end(), word) == order.end()) continue;
+      listed.push_back(word);
+      EXPECT_GT(line.size(), word.size() + at + 10) << "no answer on the line: " << line;
+    }
+    EXPECT_EQ(listed, order) << "'" << args << "': " << r.out;
+    EXPECT_NE(r.out.find("fowtccd <command> --help"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("default study: " + DefaultConfigPath()), std::string::npos) << r.out;
+  }
+}
+
+// fowtccd --version and fowtccd version: "fowtccd <git describe --always
+// --dirty of the source tree>", taken when the binary was built (the build
+// regenerates it: after a cmake --build they agree; an edit or a commit
+// since the last build makes them differ), or the project version when the
+// source is not a git checkout.
+TEST(Cli, VersionIsGitDescribeOfTheSourceTreeAtBuildTime) {
+  const CliRun a = Cli("--version"), b = Cli("version");
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(a.out, "fowtccd " + testing::CliVersion() + "\n");
+  const std::string src = FOWTCCD_SOURCE_DIR;
+  const CliRun top = testing::RunCommand("git -C '" + src + "' rev-parse --show-toplevel");
+  std::error_code ec;
+  if (top.code != 0 ||
+      !fs::equivalent(top.out.substr(0, top.out.find('\n')), src, ec)) {
+    EXPECT_EQ(testing::CliVersion(), FOWTCCD_PROJECT_VERSION);
+    GTEST_SKIP() << src << " is not a git checkout: the project version, not git describe";
+  }
+  const CliRun git = testing::RunCommand("git -C '" + src + "' describe --always --dirty");
+  ASSERT_EQ(git.code, 0) << git.out;
+  EXPECT_EQ(a.out, "fowtccd " + git.out)
+      << "(a tree edited or committed since the last build differs until it is rebuilt)";
+}
+
 // Every command runs with every flag it does not take (one at a time, with
 // valid values otherwise): non-zero exit, one line naming the flag, before
 // any work (no output folder).
@@ -146,6 +195,25 @@ TEST(Cli, BenchRejectsAnUnknownSuite) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
+// fowtccd_bench --help: its own usage (every suite, its flags), not gflags'
+// list of every linked flag.
+TEST(Cli, BenchHelpListsItsSuitesAndFlags) {
+  const fs::path bench = fs::path(FOWTCCD_CLI_PATH).parent_path() / "fowtccd_bench";
+  if (!fs::exists(bench)) GTEST_SKIP() << "fowtccd_bench not built";
+  const CliRun r = RunProgram(bench.string(), "--help");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("fowtccd_bench ", 0), 0u) << r.out;
+  for (const char* suite : {"database", "lpv", "ocp", "warm", "probe", "ss2py", "plant", "replay",
+                            "all"}) {
+    EXPECT_NE(r.out.find(std::string("\n  ") + suite + " "), std::string::npos) << suite;
+  }
+  for (const char* flag : {"--suite", "--config", "--repeats", "--plant_threads"}) {
+    EXPECT_NE(r.out.find(std::string("\n  ") + flag + " "), std::string::npos) << flag;
+  }
+  EXPECT_EQ(r.out.find("logtostderr"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Flags from"), std::string::npos) << r.out;
 }
 
 // Values out of range, and flags given in a combination where they would
@@ -225,6 +293,7 @@ TEST(Cli, TrimWritesOperatingPointsAndSummary) {
   }
   EXPECT_NEAR(s["rated_power_W"].get<double>(), 15e6, 0.005 * 15e6);
   EXPECT_TRUE(s["statically_stable"].get<bool>());
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
 }
 
 TEST(Cli, UnstableDesignReportedNotLinearized) {
@@ -289,6 +358,7 @@ TEST(Cli, LinearizeSmallGrid) {
   // (78, 6) is stable but too soft: its trim exceeds the validity limit.
   EXPECT_EQ(s["n_trim_failed"].get<int>(), 1);
   EXPECT_EQ(s["n_models"].get<int>(), 4 * 23);
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   EXPECT_DOUBLE_EQ(s["unstable_designs"][0]["column_diameter_m"].get<double>(), 6.0);
   EXPECT_TRUE(s.contains("elapsed_s"));
   EXPECT_TRUE(fs::exists(base + "/db/linear_models.json"));
@@ -310,6 +380,7 @@ TEST(Cli, ValidateLpvRomWritesEveryFile) {
                         "sparsity_mismatch"}) {
     EXPECT_TRUE(s.contains(k)) << k;
   }
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   EXPECT_LT(s["time_domain"]["platform_pitch_rms_err_rad"]["lpv"].get<double>(),
             s["time_domain"]["platform_pitch_rms_err_rad"]["lti"].get<double>());
 }
@@ -337,6 +408,7 @@ TEST(Cli, WindCaseSeries) {
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   EXPECT_DOUBLE_EQ(s["mean_speed_mps"].get<double>(), 12.0);
   EXPECT_NEAR(s["series_mean_mps"].get<double>(), 12.0, 0.01);
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   const CliRun bad = Cli("wind --out=" + dir + "2");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("--case=N is required"), std::string::npos);
@@ -426,6 +498,7 @@ TEST(Cli, SolveWritesTrajectoryAndSummary) {
     EXPECT_EQ(s["status"].get<std::string>(), "optimal") << solver;
     EXPECT_EQ(s["backend"].get<std::string>(), solver);
     EXPECT_EQ(s["nodes"].get<int>(), 121);
+    EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
     const StudyConfig& config = testing::DefaultConfig();
     EXPECT_DOUBLE_EQ(s["theta_max_deg"].get<double>(),
                      ceres ? config.constraints.platform_pitch_max_deg : 7.0);
@@ -525,10 +598,12 @@ TEST(Cli, EvaluateWritesCasesAndSummary) {
   const auto s = nlohmann::json::parse(testing::ReadFile(dir + "/summary.json"));
   std::set<std::string> keys;
   for (auto it = s.begin(); it != s.end(); ++it) keys.insert(it.key());
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   EXPECT_EQ(keys, (std::set<std::string>{"cs_m", "cd_m", "feasible", "reason", "aep_MWh",
                                          "capex_per_kW", "opex_per_kW_yr", "lcoe_per_MWh",
                                          "n_infeasible_cases", "n_replays_not_consistent",
-                                         "n_cases_above_ceiling", "elapsed_s"}));
+                                         "n_cases_above_ceiling", "elapsed_s",
+                                         "fowtccd_version"}));
   EXPECT_EQ(s["n_cases_above_ceiling"].get<int>(), 0);
   EXPECT_TRUE(s["feasible"].get<bool>());
   // LCOE = (fcr capex + opex) P_rated / AEP, P_rated in kW.

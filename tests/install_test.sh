@@ -1,7 +1,8 @@
 #!/bin/bash
 # cmake --install into a temporary prefix, then the prefix moved elsewhere:
-# the moved fowtccd finds its shipped data relative to itself and gives the
-# build tree's LCOE for the same plant; trim runs there too.
+# the moved fowtccd finds its shipped data relative to itself (its help names
+# the default study there) and gives the build tree's LCOE for the same
+# plant; trim runs there too.
 #
 #   install_test.sh <cmake> <build dir> <the build tree's fowtccd>
 #
@@ -44,6 +45,12 @@ run() {  # run <label> <command...>: the command must exit 0
   "$@" > "$tmp/$label.log" 2>&1 || { cat "$tmp/$label.log" >&2; fail "$label: '$*' failed"; }
 }
 lcoe() { grep -o '"lcoe_per_MWh": [^,}]*' "$1/summary.json" | sed 's/.*: //'; }
+
+run installed_help "$installed" help
+grep -qF "default study: $tmp/T2/share/fowtccd/data/iea15-volturnus-s.yaml" "$tmp/installed_help.log" ||
+  fail "the moved fowtccd's help does not name its own default study: $(grep 'default study' "$tmp/installed_help.log")"
+[ "$("$installed" --version)" = "$("$built" --version)" ] ||
+  fail "the installed --version differs from the build tree's"
 
 run installed_evaluate "$installed" evaluate --cs=51.75 --cd=12.5 --threads=2 --out="$tmp/installed"
 run built_evaluate "$built" evaluate --cs=51.75 --cd=12.5 --threads=2 --out="$tmp/built"

@@ -72,6 +72,7 @@ TEST(OptimizeCli, MatchesTheSweepMinimumReusesItsStoreAndRerunsWithoutSolving) {
   RecordProperty("grid_min_lcoe", std::to_string(grid_min));
   EXPECT_LE(lcoe, grid_min * (1 + 1e-3)) << run.out;
   EXPECT_LE(s["plant_evaluations"].get<int>(), 40);
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   for (const char* key : {"cs_m", "cd_m", "aep_MWh", "capex_per_kW", "inner_solves", "reused",
                           "elapsed_s", "loo_rmse_per_MWh", "stop_reason"}) {
     EXPECT_TRUE(s.contains(key)) << key;

@@ -165,6 +165,7 @@ TEST(SweepCli, WritesReusesRecostsAndRefusesBadInput) {
   EXPECT_EQ(s["plants"], 4);
   EXPECT_EQ(s["evaluated"], 4);
   EXPECT_EQ(s["reused"], 0);
+  EXPECT_EQ(s["fowtccd_version"], testing::CliVersion());
   const double best = MinFiniteLcoe(rows);
   ASSERT_TRUE(std::isfinite(best)) << testing::ReadFile(dir + "/lcoe.csv");
   EXPECT_EQ(s["optimum"].size(), 1u);

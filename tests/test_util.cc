@@ -88,6 +88,17 @@ std::string SharedData(const std::string& relative) {
   return fs::exists(p) ? p.string() : "";
 }
 
+std::string CliVersion() {
+  static const std::string version = [] {
+    const CommandRun r = RunCommand(std::string(FOWTCCD_CLI_PATH) + " --version");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.rfind("fowtccd ", 0), 0u) << r.out;
+    EXPECT_FALSE(r.out.empty() || r.out.back() != '\n') << r.out;
+    return r.out.size() > 9 ? r.out.substr(8, r.out.size() - 9) : std::string();
+  }();
+  return version;
+}
+
 CommandRun RunCommand(const std::string& command) {
   CommandRun r{0, ""};
   FILE* p = popen((command + " 2>&1").c_str(), "r");

@@ -40,6 +40,10 @@ struct CommandRun {
 };
 CommandRun RunCommand(const std::string& command);
 
+// The version `fowtccd --version` prints (FOWTCCD_CLI_PATH's), without
+// "fowtccd " and the newline; every summary.json carries it.
+std::string CliVersion();
+
 // `text` with each pair's first string replaced by its second (each must
 // occur: a missing one is a test failure).
 std::string Edited(std::string text,

@@ -1,5 +1,5 @@
 // fowtccd_bench: prints one JSON line per measured figure.
-//   fowtccd_bench [--config=F] [--repeats=N]
+//   fowtccd_bench [--suite=S] [--config=F] [--repeats=N]   (--help: the suites)
 // Figures: building the default linear-model database with 1 thread and with
 // all hardware threads (wall time, best of --repeats), and the time per
 // trim + linearization. Compare ratios measured in one run: machines are noisy.
@@ -548,7 +548,44 @@ int DoMain() {
 
 }  // namespace
 
+// --help: the suites and the bench's own flags (gflags' --help would list
+// every flag linked in, logging's included; --helpfull still does).
+void PrintUsage() {
+  std::cout
+      << "fowtccd_bench [--suite=S] [--config=F] [--repeats=N] [suite flags]\n"
+         "  Measures fowtccd's building blocks; prints one JSON line per figure.\n"
+         "  Compare ratios measured in one run: machines are noisy.\n\n"
+         "suites (--suite):\n"
+         "  database  the default linear-model database built on 1 and on all threads,\n"
+         "            its JSON write and read, LPV evaluation over 2,500 nodes and\n"
+         "            reading the OpenFAST .lin folder (../shared/data, if present)\n"
+         "  lpv       the same run as database\n"
+         "  ocp       cold Ceres (and Ipopt) solves of the wind cases at the nominal\n"
+         "            plant or --cs/--cd, then the warm suite\n"
+         "  warm      warm starts after a small plant change, wind case --case\n"
+         "  probe     wind case --case cold, then re-solved from its own solution\n"
+         "  ss2py     Ceres and Ipopt on the WEIS SS2py.mat (needs ../shared/data)\n"
+         "  plant     plant evaluations cold and warm-started, and a 3 x 3 sweep\n"
+         "  replay    the nonlinear replay of the 11 cases' optima\n"
+         "  all       database, then ocp and warm (the default)\n\n"
+         "flags:\n";
+  for (const char* f : {"suite", "config", "repeats", "case", "cases", "theta_max_deg", "cs",
+                        "cd", "ipopt", "warm", "trace", "plant_threads"}) {
+    const std::string name = std::string("--") + f;
+    const gflags::CommandLineFlagInfo info = gflags::GetCommandLineFlagInfoOrDie(f);
+    std::cout << "  " << name << std::string(name.size() < 17 ? 17 - name.size() : 1, ' ')
+              << info.description << " (default " << info.default_value << ")\n";
+  }
+}
+
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-help" || a == "-h" || a == "--h") {
+      PrintUsage();
+      return 0;
+    }
+  }
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   if (FLAGS_suite == "plant") return BenchPlant();
   const std::vector<std::string> suites = {"database", "lpv", "ocp", "warm", "probe", "ss2py", "plant", "replay", "all"};

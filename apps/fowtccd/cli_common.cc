@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "apps/common/version.h"
 #include "core/io/openfast_lin.h"
 #include "core/outer/outer_loop_policy.h"
 #include "core/util/paths.h"
@@ -224,6 +225,11 @@ std::string OutFromFlags() {
     throw FlagError("out", FLAGS_out + " exists and is not a folder");
   }
   return FLAGS_out;
+}
+
+std::string SummaryText(nlohmann::json summary) {
+  summary["fowtccd_version"] = Version();
+  return summary.dump(2) + "\n";
 }
 
 nlohmann::json Finite(double v) {

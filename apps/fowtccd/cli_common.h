@@ -104,6 +104,10 @@ LpvOptions LpvOptionsFromFlags();
 // --out, required; an existing path must be a folder.
 std::string OutFromFlags();
 
+// summary.json's text: `summary` with "fowtccd_version" (fowtccd --version's
+// version) added, indented by 2. Every command writes its summary.json so.
+std::string SummaryText(nlohmann::json summary);
+
 // A JSON number, or null when not finite (JSON has no NaN).
 nlohmann::json Finite(double v);
 

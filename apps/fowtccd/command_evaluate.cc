@@ -107,7 +107,7 @@ int RunEvaluate() {
     j["n_cases_above_ceiling"] = above_ceiling;
   }
   out.Add("cases.csv", csv.str());
-  out.Add("summary.json", j.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(j));
   out.Commit();
   std::cerr << "fowtccd evaluate: c_s=" << Num(cs) << " m, c_d=" << Num(cd) << " m ("
             << PlantModelName(o.plant_model) << ", Theta_max " << Num(evaluator.theta_max_deg())

@@ -49,7 +49,7 @@ int RunLinearize() {
       {"threads", options.threads},
       {"database", "linear_models.json"}};
   out.Add("linear_models.json", ModelDatabaseToJson(db));
-  out.Add("summary.json", summary.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(summary));
   out.Commit();
   std::cerr << "fowtccd linearize: " << db.CountModels() << " models, "
             << unstable.size() << " statically unstable design(s), "

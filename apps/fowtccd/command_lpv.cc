@@ -198,7 +198,7 @@ int RunValidateLpv() {
         {"mean_hinf_err_db", plant.empty() ? 0.0 : sum_db / plant.size()},
         {"max_hinf_rel", max_rel}};
   }
-  out.Add("summary.json", summary.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(summary));
   out.Commit();
   std::cerr << "fowtccd validate-lpv: " << rep.n_models << " models; max H-inf "
             << "error " << rep.max_hinf_err_db << " dB at " << rep.worst_wind_mps

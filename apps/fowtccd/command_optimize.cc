@@ -414,7 +414,8 @@ void WriteOutputs(const Setup& s, const std::vector<LimitRun>& runs, int ranks,
       LimitColumn(s, ",theta_max_deg") + "\n";
   for (const LimitRun& run : runs) history += run.history;
   ReplaceFileDurably(s.dir, "history.csv", history);
-  ReplaceFileDurably(s.dir, "summary.json", SummaryJson(s, runs, ranks, elapsed_s).dump(2) + "\n");
+  ReplaceFileDurably(s.dir, "summary.json",
+                     SummaryText(SummaryJson(s, runs, ranks, elapsed_s)));
   if (SeveralLimits(s)) {
     long long evaluations = 0, reused = 0, solves = 0;
     for (const LimitRun& run : runs) {

@@ -196,7 +196,7 @@ int RunSolve() {
       {"above_ceiling", above_ceiling}};
   out.Add("trajectory.csv", TrajectoryCsv(problem, lpv.training().state_names, r.z));
   if (rp) out.Add("replay.csv", ReplayCsv(*rp));
-  out.Add("summary.json", j.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(j));
   out.Commit();
   std::cerr << "fowtccd solve: " << s.BriefReport() << ", mean power " << s.avg_power_W / 1e6
             << " MW, " << s.solve_time_s << " s\n"

@@ -309,7 +309,7 @@ int RunSweep() {
                       {"settings_hash", hash},
                       {"optimum", Optima(setup.thetas, rows)}};
   ReplaceFileDurably(setup.dir, "lcoe.csv", LcoeCsv(rows));
-  ReplaceFileDurably(setup.dir, "summary.json", j.dump(2) + "\n");
+  ReplaceFileDurably(setup.dir, "summary.json", SummaryText(j));
   std::cerr << "fowtccd sweep: " << s.plants << " plants (" << s.evaluated << " evaluated, "
             << s.reused << " reused, " << s.solves << " solves), " << Num(s.elapsed_s)
             << " s\n";

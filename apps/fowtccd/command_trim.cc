@@ -58,7 +58,7 @@ int RunTrim() {
   summary["statically_stable"] = stable;
   if (!stable) {
     summary["reason"] = why;
-    out.Add("summary.json", summary.dump(2) + "\n");
+    out.Add("summary.json", SummaryText(summary));
     out.Commit();
     std::cerr << "fowtccd trim: design c_s=" << cs << " m, c_d=" << cd
               << " m is statically unstable (" << why
@@ -116,7 +116,7 @@ int RunTrim() {
   summary["rotor_table_extrapolated_winds_mps"] = extrapolated;
   summary["n_operating_points"] = config.linearization.wind_speeds_mps.size();
   out.Add("operating_points.csv", csv.str());
-  out.Add("summary.json", summary.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(summary));
   out.Commit();
   if (!extrapolated.empty()) {
     std::cerr << "fowtccd trim: warning: rotor table extrapolated (tip-speed "

@@ -33,7 +33,7 @@ int RunWind() {
       {"rotor_averaged_turbulence_intensity", w.StandardDeviation() / w.Mean()},
       {"model", "IEC 61400-1 ed.3 NTM, Kaimal, rotor-disk admittance"}};
   out.Add("wind.csv", csv.str());
-  out.Add("summary.json", s.dump(2) + "\n");
+  out.Add("summary.json", SummaryText(s));
   out.Commit();
   return 0;
 }

@@ -1,5 +1,6 @@
 // fowtccd: control co-design of floating offshore wind turbines.
 //   fowtccd <command> [--flags]     (fowtccd help for the list)
+//   fowtccd --version
 #include <algorithm>
 #include <cstring>
 #include <iostream>
@@ -7,24 +8,31 @@
 #include <string>
 #include <vector>
 
+#include "apps/common/version.h"
 #include "apps/fowtccd/cli_common.h"
 #include "apps/fowtccd/commands.h"
 #include "core/util/error.h"
+#include "core/util/paths.h"
 
 namespace {
 
-// A command: its entry, the flags it takes (gflags names; any other flag set
-// on the command line is an error) and its usage text (synopsis and what it
-// does; --help appends the flags).
+// A command: what it answers (its line in the overview), its entry, the
+// flags it takes (gflags names; any other flag set on the command line is
+// an error) and its usage text (synopsis and what it does; --help appends
+// the flags).
 struct Command {
   const char* name;
+  const char* answers;
   int (*run)();
   std::vector<std::string> flags;
   const char* usage;
 };
 
+// In the order a new user runs them (fowtccd help lists them so).
 const Command kCommands[] = {
-    {"trim", fowtccd::cli::RunTrim,
+    {"trim",
+     "one design's operating points, periods and static stability",
+     fowtccd::cli::RunTrim,
      {"config", "cs", "cd", "out"},
      "fowtccd trim [--config=F] [--cs=M --cd=M] --out=DIR\n"
      "  Trims the reduced-order model at the config's linearization winds\n"
@@ -33,14 +41,18 @@ const Command kCommands[] = {
      "  platform-pitch period and tower frequency from the eigenvalues of A,\n"
      "  static stability). A statically unstable design writes summary.json\n"
      "  only, with statically_stable=false and the reason.\n"},
-    {"linearize", fowtccd::cli::RunLinearize,
+    {"linearize",
+     "the linear models of every design of the grid at every wind",
+     fowtccd::cli::RunLinearize,
      {"config", "threads", "out"},
      "fowtccd linearize [--config=F] [--threads=N] --out=DIR\n"
      "  Trims and linearizes every plant design of the config's grid at\n"
      "  every linearization wind, in parallel. Writes linear_models.json\n"
      "  (docs/database-format.md) and summary.json (n_models, n_unstable,\n"
      "  the unstable designs by name, elapsed_s).\n"},
-    {"validate-lpv", fowtccd::cli::RunValidateLpv,
+    {"validate-lpv",
+     "how well the LPV model fits its linear models (checks P1-P6)",
+     fowtccd::cli::RunValidateLpv,
      {"source", "config", "extrapolation", "reduction", "torque_feedback", "out"},
      "fowtccd validate-lpv [--source=rom|lin:DIR|mat:FILE] [--config=F]\n"
      "    [--extrapolation=linear|pchip|clamp|error] [--reduction=truncate|residualize]\n"
@@ -55,7 +67,9 @@ const Command kCommands[] = {
      "  transfer_functions.csv, alternate_points.csv, time_domain.csv and\n"
      "  plant_hinf.csv (rom),\n"
      "  torque_feedback.csv (lin/mat, the gain removed per wind), summary.json.\n"},
-    {"lpv-eval", fowtccd::cli::RunLpvEval,
+    {"lpv-eval",
+     "the LPV model (A, B, C, D, operating point) at one wind",
+     fowtccd::cli::RunLpvEval,
      {"source", "config", "wind", "cs", "cd", "plant_interp", "extrapolation", "reduction",
       "torque_feedback", "out"},
      "fowtccd lpv-eval [--source=rom|lin:DIR|mat:FILE] [--config=F] --wind=W\n"
@@ -66,14 +80,18 @@ const Command kCommands[] = {
      "  (and, for rom, at a plant design interpolated over the plant grid),\n"
      "  as lpv_model.json, with the torque-feedback gain removed per training\n"
      "  wind (lin/mat).\n"},
-    {"wind", fowtccd::cli::RunWind,
+    {"wind",
+     "the turbulent rotor-effective wind of one wind case (DLC 1.1)",
+     fowtccd::cli::RunWind,
      {"config", "case", "out"},
      "fowtccd wind [--config=F] --case=N --out=DIR\n"
      "  The rotor-effective turbulent wind of DLC 1.1 case N (1..11: mean 4, 6,\n"
      "  ..., 24 m/s; IEC class I/B NTM, Kaimal spectrum, rotor-disk averaging,\n"
      "  one fixed seed per case). Writes wind.csv (t_s, wind_mps) and\n"
      "  summary.json.\n"},
-    {"solve", fowtccd::cli::RunSolve,
+    {"solve",
+     "one design's power-optimal control in one wind case (Problem OC)",
+     fowtccd::cli::RunSolve,
      {"config", "source", "case", "wind_file", "theta_max_deg", "omega_max_radps", "cs", "cd",
       "solver", "nodes", "output_constraints", "trace", "extrapolation", "plant_interp",
       "reduction", "torque_feedback", "out"},
@@ -88,7 +106,9 @@ const Command kCommands[] = {
      "  mesh). Writes trajectory.csv and summary.json (status optimal,\n"
      "  infeasible or failed; objective, average power, defects, violation,\n"
      "  iterations, time, active constraints).\n"},
-    {"evaluate", fowtccd::cli::RunEvaluate,
+    {"evaluate",
+     "one plant design's AEP and LCOE over all wind cases",
+     fowtccd::cli::RunEvaluate,
      {"config", "cs", "cd", "theta_max_deg", "omega_max_radps", "plant_model", "threads", "out"},
      "fowtccd evaluate [--config=F] --cs=M --cd=M [--theta-max-deg=X] [--omega-max-radps=Y]\n"
      "    [--plant-model=direct|grid] [--threads=N] --out=DIR\n"
@@ -98,7 +118,9 @@ const Command kCommands[] = {
      "  the ROM's, the only source with a plant dimension. Writes cases.csv and\n"
      "  summary.json; one line per finished case and the LCOE on stderr. An\n"
      "  unstable or untrimmable design is a result (feasible=false, reason).\n"},
-    {"sweep", fowtccd::cli::RunSweep,
+    {"sweep",
+     "the LCOE over a grid of designs and pitch limits; its optimum",
+     fowtccd::cli::RunSweep,
      {"config", "grid", "cs_range", "cd_range", "theta_max_deg", "omega_max_radps",
       "cost_factors", "threads", "warm_start", "plot", "out"},
      "fowtccd sweep [--config=F] [--grid=NSxND] [--cs-range=MIN,MAX] [--cd-range=MIN,MAX]\n"
@@ -116,7 +138,9 @@ const Command kCommands[] = {
      "  the only source with a plant dimension (no --source). Under mpirun the\n"
      "  plants are shared out one at a time to every process; rank 0 alone writes\n"
      "  the store and the files (docs/cli.md).\n"},
-    {"optimize", fowtccd::cli::RunOptimize,
+    {"optimize",
+     "the LCOE-optimal plant design in a few dozen evaluations",
+     fowtccd::cli::RunOptimize,
      {"config", "theta_max_deg", "omega_max_radps", "cost_factors", "surrogate", "model",
       "initial", "budget", "batch", "tolerance", "threads", "warm_start", "plot", "out"},
      "fowtccd optimize [--config=F] [--theta-max-deg=T1,T2,...] [--omega-max-radps=Y]\n"
@@ -140,14 +164,29 @@ const Command kCommands[] = {
      "  and the files); --batch defaults to the number of processes.\n"},
 };
 
+// One line per command, what it answers, in the order a new user runs them.
 void PrintOverview() {
   std::cout << "fowtccd: control co-design of floating offshore wind turbines\n"
-               "usage: fowtccd <command> [--flags]; fowtccd <command> --help\n\n"
-               "commands:\n";
-  for (const Command& c : kCommands) std::cout << "  " << c.name << "\n";
-  std::cout << "\ncommon flags: --config=F (study YAML; default "
-               "data/iea15-volturnus-s.yaml), --out=DIR\n"
-               "docs/cli.md has the full reference.\n";
+               "usage: fowtccd <command> [--flags]\n\n"
+               "commands, in the order a new user runs them; each answers:\n";
+  size_t width = 0;
+  for (const Command& c : kCommands) width = std::max(width, std::strlen(c.name));
+  for (const Command& c : kCommands) {
+    std::cout << "  " << c.name << std::string(width + 2 - std::strlen(c.name), ' ') << c.answers
+              << "\n";
+  }
+  std::string study, reference = "docs/cli.md";
+  try {
+    study = fowtccd::DefaultConfigPath();
+    reference = fowtccd::ShareDir() + "/" + reference;
+  } catch (const fowtccd::InputError& e) {
+    study = e.what();
+  }
+  std::cout << "\nfowtccd <command> --help: what the command does, writes, and its flags.\n"
+               "fowtccd --version: the build (also in every summary.json).\n"
+               "common flags: --config=F (study YAML), --out=DIR (the results' folder)\n"
+               "default study: "
+            << study << "\nthe full reference: " << reference << "\n";
 }
 
 bool Takes(const Command& cmd, const std::string& flag) {
@@ -244,6 +283,10 @@ int main(int argc, char** argv) {
       !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     PrintOverview();
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "version") || !std::strcmp(argv[1], "--version")) {
+    std::cout << "fowtccd " << fowtccd::Version() << "\n";
+    return 0;
   }
   const Command* cmd = nullptr;
   for (const Command& c : kCommands) {
