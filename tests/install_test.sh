@@ -2,7 +2,7 @@
 # cmake --install into a temporary prefix, then the prefix moved elsewhere:
 # the moved fowtccd finds its shipped data relative to itself (its help names
 # the default study there) and gives the build tree's LCOE for the same
-# plant; trim runs there too.
+# plant; trim and sweep --plot (the installed plot script) run there too.
 #
 #   install_test.sh <cmake> <build dir> <the build tree's fowtccd>
 #
@@ -62,4 +62,16 @@ run installed_trim "$installed" trim --out="$tmp/trim"
 grep -q '"statically_stable": true' "$tmp/trim/summary.json" ||
   fail "the installed trim's summary.json is not a stable nominal design"
 [ -s "$tmp/trim/operating_points.csv" ] || fail "the installed trim wrote no operating_points.csv"
-echo "install_test: installed, moved to $tmp/T2: evaluate lcoe_per_MWh $a as the build tree; trim ok"
+# sweep --plot runs the installed scripts/plot_sweep.py (on a 60 s variant
+# of the installed default; it needs /usr/bin/python3 with matplotlib).
+plot="skipped (no /usr/bin/python3 with matplotlib and numpy)"
+if /usr/bin/python3 -c "import matplotlib, numpy" > /dev/null 2>&1; then
+  printf 'schema_version: 1\nbase: %s\nwind_cases:\n  horizon_s: 60.0\nsolver:\n  nodes: 241\n' \
+    "$tmp/T2/share/fowtccd/data/iea15-volturnus-s.yaml" > "$tmp/short.yaml"
+  run installed_sweep "$installed" sweep --config="$tmp/short.yaml" --grid=2x2 --theta-max-deg=6 \
+    --threads=2 --plot --out="$tmp/sweep"
+  [ -s "$tmp/sweep/lcoe_theta6.png" ] || fail "the installed sweep --plot drew no lcoe_theta6.png"
+  plot="ok"
+fi
+echo "install_test: installed, moved to $tmp/T2: evaluate lcoe_per_MWh $a as the build tree;" \
+     "trim ok; sweep --plot $plot"
