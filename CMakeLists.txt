@@ -36,3 +36,6 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# The Python module, when the Python headers and pybind11 are found.
+add_subdirectory(python)

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 command -v pmccabe > /dev/null || { echo "pmccabe not found (apt-get install pmccabe)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for f in core/outer/*.cc core/outer/internal/*.cc apps/fowtccd/*.cc; do
+for f in core/outer/*.cc core/outer/internal/*.cc apps/fowtccd/*.cc python/*.cc; do
   python3 - "$f" "$tmp/$(echo "$f" | tr / _)" <<'PY'
 import re, sys
 s = open(sys.argv[1]).read()

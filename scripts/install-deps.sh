@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libmatio-dev
   coinor-libipopt-dev libsqlite3-dev libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin
-  python3 python3-matplotlib python3-numpy
+  python3 python3-dev python3-matplotlib python3-numpy pybind11-dev
 )
 missing=()
 for p in "${packages[@]}"; do
