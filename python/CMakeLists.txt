@@ -24,6 +24,7 @@ get_property(fowtccd_layers GLOBAL PROPERTY FOWTCCD_LAYERS)
 foreach(layer IN LISTS fowtccd_layers)
   set_property(TARGET fowtccd_${layer} PROPERTY POSITION_INDEPENDENT_CODE ON)
 endforeach()
+set_property(TARGET fowtccd_version PROPERTY POSITION_INDEPENDENT_CODE ON)
 
 # sweep and optimize are the CLI's commands themselves, compiled in with
 # the flags they read (apps/fowtccd/cli_common.cc).
@@ -36,7 +37,7 @@ set_target_properties(fowtccd_python PROPERTIES
   OUTPUT_NAME fowtccd
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(fowtccd_python PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fowtccd_python PRIVATE fowtccd_apps_common fowtccd_apps_mpi fowtccd_core
+target_link_libraries(fowtccd_python PRIVATE fowtccd_apps_common fowtccd_apps_mpi fowtccd_core fowtccd_version
                       gflags nlohmann_json::nlohmann_json)
 
 # Installed into the prefix's Python path (Debian's dist-packages layout):
