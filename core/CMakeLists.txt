@@ -6,6 +6,7 @@ fowtccd_add_layer(util DIR core/util
           util/folder_lock.cc)
 target_compile_definitions(fowtccd_util PRIVATE
   FOWTCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fowtccd_util PRIVATE ${CMAKE_DL_LIBS})  # dladdr (paths.cc)
 
 fowtccd_add_layer(config DIR core/config
   SOURCES config/yaml_section.cc config/study_config.cc config/peak_shaving_table.cc config/capital_cost_table.cc config/canonical_settings.cc

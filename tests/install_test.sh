@@ -73,5 +73,20 @@ if /usr/bin/python3 -c "import matplotlib, numpy" > /dev/null 2>&1; then
   [ -s "$tmp/sweep/lcoe_theta6.png" ] || fail "the installed sweep --plot drew no lcoe_theta6.png"
   plot="ok"
 fi
+# The Python module, where it was built: installed, it finds the moved
+# prefix's data from its own location and gives the CLI's LCOE.
+py="skipped (no Python module built)"
+site=$tmp/T2/lib/python3/dist-packages
+if ls "$site"/fowtccd*.so > /dev/null 2>&1; then
+  run python_evaluate env PYTHONPATH="$site" /usr/bin/python3 -c "
+import fowtccd
+print(fowtccd.default_config_path())
+print(repr(fowtccd.evaluate(cs=51.75, cd=12.5, threads=2)['lcoe_per_MWh']))"
+  [ "$(sed -n 1p "$tmp/python_evaluate.log")" = "$tmp/T2/share/fowtccd/data/iea15-volturnus-s.yaml" ] ||
+    fail "the installed Python module's default study is not the moved prefix's: $(sed -n 1p "$tmp/python_evaluate.log")"
+  p=$(sed -n 2p "$tmp/python_evaluate.log")
+  [ "$p" = "$a" ] || fail "the installed Python module's lcoe_per_MWh $p differs from the CLI's $a"
+  py="ok"
+fi
 echo "install_test: installed, moved to $tmp/T2: evaluate lcoe_per_MWh $a as the build tree;" \
-     "trim ok; sweep --plot $plot"
+     "trim ok; sweep --plot $plot; Python module $py"

@@ -7,9 +7,11 @@
 namespace fowtccd {
 
 // The folder of the shipped files (data/, scripts/, docs/): an installed
-// copy's <dir of the running executable>/../share/fowtccd when it holds
-// data/iea15-volturnus-s.yaml, else the source folder compiled in (a build
-// tree). Neither: InputError naming both places.
+// copy's <prefix>/share/fowtccd when it holds data/iea15-volturnus-s.yaml,
+// <prefix> found from the running executable (<prefix>/bin) or from the
+// shared object holding this code (the Python module,
+// <prefix>/lib/python3/dist-packages); else the source folder compiled in
+// (a build tree). Neither: InputError naming both places.
 std::string ShareDir();
 
 // The shipped data folder: FOWTCCD_DATA_DIR if set, else ShareDir()/data.
