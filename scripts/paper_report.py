@@ -516,7 +516,8 @@ class Report:
                              f"{num(o['lcoe_per_MWh'])} at {design(o['cs_m'], o['cd_m'])}")
             add(f"| ({f[0]}, {f[1]}) | {pv[0]:.2f} at {design(pv[1], pv[2])} | {cells[0]} | {cells[1]} |")
         add("\nF scales what c_s and c_d add over the cheapest design (core/economics/capital_cost.h); "
-            "the paper's table is separable within 0.25 $/kW, so the split is the paper's.\n")
+            "the paper's table is separable to 0.2504 $/kW at most over its nodes, so the split is the "
+            "paper's.\n")
         add("## The capital cost\n")
         add(f"| result | paper | fowtccd (paper_table) | steel_mass |")
         add("|---|---|---|---|")
