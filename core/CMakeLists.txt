@@ -9,7 +9,7 @@ target_compile_definitions(fowtccd_util PRIVATE
 target_link_libraries(fowtccd_util PRIVATE ${CMAKE_DL_LIBS})  # dladdr (paths.cc)
 
 fowtccd_add_layer(config DIR core/config
-  SOURCES config/yaml_section.cc config/study_config.cc config/peak_shaving_table.cc config/capital_cost_table.cc config/canonical_settings.cc
+  SOURCES config/yaml_section.cc config/study_config.cc config/peak_shaving_table.cc config/capital_cost_table.cc config/table_row.cc config/canonical_settings.cc
   PRIVATE util)
 target_link_libraries(fowtccd_config PRIVATE yaml-cpp)
 

@@ -1,5 +1,7 @@
 #include "core/config/capital_cost_table.h"
 
+#include "core/config/table_row.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -21,8 +23,7 @@ size_t Cell(const std::vector<double>& x, double v, double* t) {
   return k;
 }
 
-constexpr const char* kColumns =
-    "column_spacing_m column_diameter_m capital_per_kW";
+constexpr const char* kColumns = "column_spacing_m column_diameter_m capital_per_kW";
 
 }  // namespace
 
@@ -59,24 +60,8 @@ CapitalCostTable ReadCapitalCostTable(const std::string& path) {
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    if (IsBlank(line)) continue;
-    std::istringstream tokens(line);
-    std::string token;
     double v[3];
-    int n = 0;
-    while (tokens >> token) {
-      if (n == 3 || !ParseDouble(token, &v[n]) || !std::isfinite(v[n])) {
-        throw InputError(Located(path, number,
-                                 std::string("expected three finite numbers: ") + kColumns));
-      }
-      ++n;
-    }
-    if (n != 3) {
-      throw InputError(Located(path, number, std::string("expected three numbers: ") +
-                                                 kColumns + ", got " + std::to_string(n)));
-    }
+    if (!ReadTableRow(line, path, number, 3, kColumns, v)) continue;
     if (!(v[2] > 0)) throw InputError(Located(path, number, "capital_per_kW must be > 0"));
     // Sorted by c_s, then c_d: a row either continues the current c_s with a
     // larger c_d or starts a larger c_s.

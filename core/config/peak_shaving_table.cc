@@ -1,5 +1,7 @@
 #include "core/config/peak_shaving_table.h"
 
+#include "core/config/table_row.h"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -45,28 +47,10 @@ PeakShavingTable ReadPeakShavingTable(const std::string& path) {
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    if (IsBlank(line)) continue;
-    std::istringstream tokens(line);
-    std::string token;
     double v[3];
-    int n = 0;
-    while (tokens >> token) {
-      if (n == 3 || !ParseDouble(token, &v[n]) || !std::isfinite(v[n])) {
-        throw InputError(Located(
-            path, number,
-            "expected three finite numbers: wind_mps min_blade_pitch_rad "
-            "max_gen_speed_radps"));
-      }
-      ++n;
-    }
-    if (n != 3) {
-      throw InputError(
-          Located(path, number,
-                  "expected three numbers: wind_mps min_blade_pitch_rad "
-                  "max_gen_speed_radps, got " +
-                      std::to_string(n)));
+    if (!ReadTableRow(line, path, number, 3, "wind_mps min_blade_pitch_rad max_gen_speed_radps",
+                      v)) {
+      continue;
     }
     if (!(v[0] > 0)) {
       throw InputError(Located(path, number, "wind_mps must be > 0"));
