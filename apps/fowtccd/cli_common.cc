@@ -332,4 +332,37 @@ nlohmann::json TorqueFeedbackJson(const LpvSource& source, const SourceOptions& 
   return j;
 }
 
+nlohmann::json EvaluateSummary(const StudyConfig& config, const PlantEvaluator& evaluator,
+                               const PlantEvaluation& e, double cs, double cd) {
+  const PlantRecord& rec = e.record;
+  const double capex =
+      evaluator.capital().ScaledPerKw(cs, cd, ConfiguredCostFactors(config.cost));
+  nlohmann::json j = {{"cs_m", cs},
+                      {"cd_m", cd},
+                      {"feasible", rec.design_feasible},
+                      {"reason", rec.reason},
+                      {"aep_MWh", nullptr},
+                      {"capex_per_kW", capex},
+                      {"opex_per_kW_yr", config.cost.opex_per_kw_yr},
+                      {"lcoe_per_MWh", nullptr},
+                      {"n_infeasible_cases", nullptr},
+                      {"n_replays_not_consistent", nullptr},
+                      {"n_cases_above_ceiling", nullptr},
+                      {"elapsed_s", rec.elapsed_s}};
+  if (e.economics) {
+    int not_consistent = 0, above_ceiling = 0;
+    for (const SolveRecord& r : rec.solves) {
+      const bool optimal = r.status == OcpStatus::kOptimal;
+      not_consistent += optimal && r.replay_verdict != "consistent";
+      above_ceiling += optimal && r.avg_power_W > r.power_ceiling_W;
+    }
+    j["aep_MWh"] = e.economics->aep_MWh;
+    j["lcoe_per_MWh"] = Finite(e.economics->lcoe_per_MWh);
+    j["n_infeasible_cases"] = e.economics->infeasible_cases;
+    j["n_replays_not_consistent"] = not_consistent;
+    j["n_cases_above_ceiling"] = above_ceiling;
+  }
+  return j;
+}
+
 }  // namespace fowtccd::cli

@@ -18,6 +18,7 @@
 #include "core/config/study_config.h"
 #include "core/economics/aep.h"
 #include "core/lpv/lpv_model.h"
+#include "core/outer/plant_evaluation.h"
 #include "core/outer/plant_record.h"
 #include "core/util/folder_lock.h"
 #include "core/util/error.h"
@@ -134,6 +135,13 @@ std::string ConfigPathFromFlags();
 [[nodiscard]] FolderLock PrepareOuterLoopFolderForFlag(const std::string& dir);
 // `config` with --cost-factors=FS,FD applied (when given).
 StudyConfig CostedFromFlags(const StudyConfig& config);
+
+// The summary.json object of `fowtccd evaluate` for one plant (without the
+// version SummaryText adds): design check, AEP, capex at the config's cost
+// factors, LCOE, infeasible cases, replays not consistent, cases above the
+// power ceiling (null for an infeasible design).
+nlohmann::json EvaluateSummary(const StudyConfig& config, const PlantEvaluator& evaluator,
+                               const PlantEvaluation& e, double cs, double cd);
 
 }  // namespace fowtccd::cli
 

@@ -66,13 +66,10 @@ int RunEvaluate() {
   std::ostringstream csv;
   csv << "case,wind_mean_mps,weibull_weight,status,avg_power_W,iterations,solve_time_s,"
          "replay_verdict,replay_avg_power_W,power_ceiling_W,above_ceiling\n";
-  int not_consistent = 0, above_ceiling = 0;
   for (size_t k = 0; k < rec.solves.size(); ++k) {
     const SolveRecord& r = rec.solves[k];
     const bool optimal = r.status == OcpStatus::kOptimal;
     const bool above = optimal && r.avg_power_W > r.power_ceiling_W;
-    not_consistent += optimal && r.replay_verdict != "consistent";
-    above_ceiling += above;
     csv << r.wind_case << "," << Csv(r.wind_mean_mps) << "," << Csv(e.economics->cases[k].weight)
         << "," << OcpStatusName(r.status) << "," << (optimal ? Csv(r.avg_power_W) : "") << ","
         << r.iterations << "," << Csv(r.solve_time_s) << "," << r.replay_verdict << ","
@@ -85,27 +82,7 @@ int RunEvaluate() {
                 << Fixed(r.power_ceiling_W / 1e6, 4) << " MW\n";
     }
   }
-  const double capex =
-      evaluator.capital().ScaledPerKw(cs, cd, ConfiguredCostFactors(config.cost));
-  nlohmann::json j = {{"cs_m", cs},
-                      {"cd_m", cd},
-                      {"feasible", rec.design_feasible},
-                      {"reason", rec.reason},
-                      {"aep_MWh", nullptr},
-                      {"capex_per_kW", capex},
-                      {"opex_per_kW_yr", config.cost.opex_per_kw_yr},
-                      {"lcoe_per_MWh", nullptr},
-                      {"n_infeasible_cases", nullptr},
-                      {"n_replays_not_consistent", nullptr},
-                      {"n_cases_above_ceiling", nullptr},
-                      {"elapsed_s", rec.elapsed_s}};
-  if (e.economics) {
-    j["aep_MWh"] = e.economics->aep_MWh;
-    j["lcoe_per_MWh"] = Finite(e.economics->lcoe_per_MWh);
-    j["n_infeasible_cases"] = e.economics->infeasible_cases;
-    j["n_replays_not_consistent"] = not_consistent;
-    j["n_cases_above_ceiling"] = above_ceiling;
-  }
+  const nlohmann::json j = EvaluateSummary(config, evaluator, e, cs, cd);
   out.Add("cases.csv", csv.str());
   out.Add("summary.json", SummaryText(j));
   out.Commit();
@@ -117,7 +94,7 @@ int RunEvaluate() {
     return 0;
   }
   std::cerr << "LCOE " << Fixed(e.economics->lcoe_per_MWh, 2) << " $/MWh, AEP "
-            << Fixed(e.economics->aep_MWh, 0) << " MWh, capex " << Fixed(capex, 1)
+            << Fixed(e.economics->aep_MWh, 0) << " MWh, capex " << Fixed(j["capex_per_kW"].get<double>(), 1)
             << " $/kW, " << e.economics->infeasible_cases << " of " << rec.solves.size()
             << " cases infeasible, " << Fixed(rec.elapsed_s, 2) << " s\n";
   return 0;
